@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.18)
+project(fsw VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Fourier-domain and pre-integrated shear-warp volume rendering")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FSW_BUILD_TESTS "Build the tests" ON)
+option(FSW_BUILD_BENCH "Build the benchmarks" ON)
+option(FSW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+if(FSW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies (Debian 12 packages; see scripts/install-deps.sh) ----
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
+find_package(OpenImageIO CONFIG REQUIRED)
+find_package(NIFTI CONFIG REQUIRED)
+find_package(Teem REQUIRED NO_MODULE PATHS /usr/lib/Teem-1.12.0)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
+set(FSW_WARNINGS -Wall -Wextra)
+
+# ---- library ----
+file(GLOB_RECURSE FSW_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
+list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/cli/")
+add_library(fsw ${FSW_LIB_SOURCES})
+add_library(fsw::fsw ALIAS fsw)
+set_target_properties(fsw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                     EXPORT_NAME fsw)
+target_include_directories(fsw
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${Teem_INCLUDE_DIRS})
+target_compile_options(fsw PRIVATE ${FSW_WARNINGS})
+target_link_directories(fsw PRIVATE ${Teem_LIBRARY_DIRS})
+target_link_libraries(fsw
+  PUBLIC Threads::Threads
+  PRIVATE PkgConfig::FFTW3 OpenImageIO::OpenImageIO NIFTI::niftiio teem ZLIB::ZLIB
+          nlohmann_json::nlohmann_json TBB::tbb)
+
+# ---- command-line tool ----
+file(GLOB FSW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/cli/*.cpp)
+add_executable(fsw-cli ${FSW_CLI_SOURCES})
+set_target_properties(fsw-cli PROPERTIES OUTPUT_NAME fsw)
+target_compile_options(fsw-cli PRIVATE ${FSW_WARNINGS})
+target_include_directories(fsw-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
+target_link_libraries(fsw-cli PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# ---- benchmarks ----
+if(FSW_BUILD_BENCH)
+  file(GLOB FSW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(fsw-bench ${FSW_BENCH_SOURCES})
+  target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
+  target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
+  target_link_libraries(fsw-bench PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()
+
+# ---- tests ----
+if(FSW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install: headers, library, CMake package, pkg-config ----
+include(CMakePackageConfigHelpers)
+install(TARGETS fsw EXPORT fswTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fsw-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/fsw DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fswTargets NAMESPACE fsw:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fsw)
+configure_package_config_file(cmake/fswConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fswConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fsw)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fswConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fswConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/fswConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fsw)
+configure_file(cmake/fsw.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fsw.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fsw.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,206 @@
+// Volume container: storage, typed access, range and normalization.
+#include "fsw/volume.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "fsw/error.hpp"
+
+namespace fsw {
+
+std::size_t scalarSize(ScalarType t) {
+    switch (t) {
+        case ScalarType::UInt8: return 1;
+        case ScalarType::UInt16:
+        case ScalarType::Int16: return 2;
+        case ScalarType::Float32: return 4;
+    }
+    return 1;
+}
+
+const char* scalarName(ScalarType t) {
+    switch (t) {
+        case ScalarType::UInt8: return "uint8";
+        case ScalarType::UInt16: return "uint16";
+        case ScalarType::Int16: return "int16";
+        case ScalarType::Float32: return "float32";
+    }
+    return "?";
+}
+
+ScalarType parseScalarType(const std::string& name, const std::string& what) {
+    std::string n = name;
+    std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (n == "uint8" || n == "uchar" || n == "unsigned char" || n == "uint8_t" || n == "u8")
+        return ScalarType::UInt8;
+    if (n == "uint16" || n == "ushort" || n == "unsigned short" || n == "uint16_t" || n == "u16")
+        return ScalarType::UInt16;
+    if (n == "int16" || n == "short" || n == "signed short" || n == "int16_t" || n == "i16")
+        return ScalarType::Int16;
+    if (n == "float32" || n == "float" || n == "f32") return ScalarType::Float32;
+    throw InputError(what + ": unsupported scalar type '" + name +
+                     "' (expected uint8, uint16, int16 or float32)");
+}
+
+static uint64_t availableMemoryBytes() {
+    std::ifstream f("/proc/meminfo");
+    std::string key;
+    uint64_t value = 0;
+    std::string unit;
+    while (f >> key >> value >> unit) {
+        if (key == "MemAvailable:") return value * 1024;
+    }
+    return std::numeric_limits<uint64_t>::max();
+}
+
+void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what) {
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] <= 0) {
+            std::ostringstream s;
+            s << what << ": dimension " << "xyz"[a] << " is " << dims[a]
+              << " (expected a positive size)";
+            throw InputError(s.str());
+        }
+    }
+    // Overflow-safe product.
+    uint64_t n = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (uint64_t(dims[a]) > uint64_t(kMaxVoxels) / n) {
+            std::ostringstream s;
+            s << what << ": dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
+              << " exceed the limit of " << kMaxVoxels << " voxels";
+            throw InputError(s.str());
+        }
+        n *= uint64_t(dims[a]);
+    }
+    if (n > uint64_t(kMaxVoxels)) {
+        std::ostringstream s;
+        s << what << ": dims " << dims[0] << "x" << dims[1] << "x" << dims[2] << " = " << n
+          << " voxels exceed the limit of " << kMaxVoxels;
+        throw InputError(s.str());
+    }
+    const uint64_t bytes = n * bytesPerVoxel;
+    const uint64_t avail = availableMemoryBytes();
+    if (bytes > avail) {
+        std::ostringstream s;
+        s << what << ": dims " << dims[0] << "x" << dims[1] << "x" << dims[2] << " need "
+          << bytes / (1024 * 1024) << " MiB but only " << avail / (1024 * 1024)
+          << " MiB of memory are available";
+        throw InputError(s.str());
+    }
+}
+
+Volume::Volume(const Dims& dims, ScalarType type, const Vec3d& spacing)
+    : dims_(dims), type_(type) {
+    checkVolumeSize(dims, scalarSize(type), "volume");
+    setSpacing(spacing);
+    data_.assign(std::size_t(voxelCount()) * scalarSize(type), 0);
+}
+
+void Volume::setSpacing(const Vec3d& s) {
+    for (int a = 0; a < 3; ++a) {
+        if (!(s[a] > 0) || !std::isfinite(s[a])) {
+            std::ostringstream m;
+            m << "volume spacing " << "xyz"[a] << " is " << s[a]
+              << " (expected a positive finite number)";
+            throw InputError(m.str());
+        }
+    }
+    spacing_ = s;
+}
+
+double Volume::valueAt(int64_t i) const {
+    const uint8_t* p = data_.data();
+    switch (type_) {
+        case ScalarType::UInt8: return p[i];
+        case ScalarType::UInt16: {
+            uint16_t v;
+            std::memcpy(&v, p + 2 * i, 2);
+            return v;
+        }
+        case ScalarType::Int16: {
+            int16_t v;
+            std::memcpy(&v, p + 2 * i, 2);
+            return v;
+        }
+        case ScalarType::Float32: {
+            float v;
+            std::memcpy(&v, p + 4 * i, 4);
+            return v;
+        }
+    }
+    return 0;
+}
+
+void Volume::setValueAt(int64_t i, double v) {
+    uint8_t* p = data_.data();
+    switch (type_) {
+        case ScalarType::UInt8: p[i] = uint8_t(std::clamp(std::lround(v), 0L, 255L)); break;
+        case ScalarType::UInt16: {
+            uint16_t x = uint16_t(std::clamp(std::lround(v), 0L, 65535L));
+            std::memcpy(p + 2 * i, &x, 2);
+            break;
+        }
+        case ScalarType::Int16: {
+            int16_t x = int16_t(std::clamp(std::lround(v), -32768L, 32767L));
+            std::memcpy(p + 2 * i, &x, 2);
+            break;
+        }
+        case ScalarType::Float32: {
+            float x = float(v);
+            std::memcpy(p + 4 * i, &x, 4);
+            break;
+        }
+    }
+}
+
+void Volume::setRange(double lo, double hi) {
+    rangeMin_ = lo;
+    rangeMax_ = hi;
+}
+
+void Volume::updateRange() {
+    const int64_t n = voxelCount();
+    if (n == 0) {
+        rangeMin_ = rangeMax_ = 0;
+        return;
+    }
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int64_t i = 0; i < n; ++i) {
+        const double v = valueAt(i);
+        if (!std::isfinite(v)) {
+            const int64_t x = i % dims_[0], y = (i / dims_[0]) % dims_[1],
+                          z = i / (dims_[0] * dims_[1]);
+            std::ostringstream s;
+            s << "float data holds " << (std::isnan(v) ? "NaN" : "Inf") << " at voxel (" << x
+              << ", " << y << ", " << z << ") (expected finite values)";
+            throw InputError(s.str());
+        }
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    rangeMin_ = lo;
+    rangeMax_ = hi;
+}
+
+float Volume::normalized(int64_t x, int64_t y, int64_t z) const {
+    const double d = rangeMax_ - rangeMin_;
+    if (d <= 0) return 0.0f;
+    return float((value(x, y, z) - rangeMin_) / d);
+}
+
+std::vector<float> Volume::normalizedFloats() const {
+    const int64_t n = voxelCount();
+    std::vector<float> out(std::size_t(n), 0.0f);
+    const double d = rangeMax_ - rangeMin_;
+    if (d <= 0) return out;
+    const double inv = 1.0 / d;
+    for (int64_t i = 0; i < n; ++i) out[std::size_t(i)] = float((valueAt(i) - rangeMin_) * inv);
+    return out;
+}
+
+}  // namespace fsw

@@ -1,0 +1,51 @@
+// 1D RGBA transfer function: piecewise-linear control points over the normalized scalar
+// range [0, 1] of a volume. Opacity is given per unit length (one voxel of the finest
+// spacing), so renderers can correct it for their actual sample distance.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+namespace fsw {
+
+struct TFPoint {
+    double position;  // normalized scalar in [0, 1]
+    double r, g, b;   // colour in [0, 1], not premultiplied
+    double alpha;     // opacity per unit length, in [0, 1]
+};
+
+class TransferFunction {
+public:
+    TransferFunction() = default;
+    // Points must be sorted by position, positions in [0, 1], colours and alpha in [0, 1];
+    // throws InputError otherwise. Outside the first/last point the end values hold.
+    explicit TransferFunction(std::vector<TFPoint> points);
+
+    const std::vector<TFPoint>& points() const { return points_; }
+    // Piecewise-linear evaluation at normalized scalar s: {r, g, b, alpha}.
+    std::array<double, 4> evaluate(double s) const;
+
+    // Named presets: "grey-ramp", "ct-bone", "iso-peak" (a narrow opacity peak at 0.5),
+    // "ml-iso" (the Marschner-Lobb iso-surface at 0.5). Throws InputError for unknown names.
+    static TransferFunction preset(const std::string& name);
+    static std::vector<std::string> presetNames();
+
+    // Reads the JSON format documented in README.md:
+    // {"range": [lo, hi] (optional; positions then in data units),
+    //  "points": [{"x": 0.0, "rgb": [r, g, b], "alpha": a}, ...]}
+    // The optional range maps data values to normalized [0, 1] positions via
+    // (x - volumeMin) / (volumeMax - volumeMin); pass the volume's range for that.
+    // Throws InputError naming the file and the field.
+    static TransferFunction fromJsonFile(const std::string& path, double volumeMin = 0.0,
+                                         double volumeMax = 1.0);
+    static TransferFunction fromJsonText(const std::string& text, const std::string& what,
+                                         double volumeMin = 0.0, double volumeMax = 1.0);
+    // A preset name or a JSON file path.
+    static TransferFunction fromSpec(const std::string& presetOrPath, double volumeMin = 0.0,
+                                     double volumeMax = 1.0);
+
+private:
+    std::vector<TFPoint> points_;
+};
+
+}  // namespace fsw

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(fsw_tests ${FSW_TEST_SOURCES})
+target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
+target_include_directories(fsw_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fsw_tests PRIVATE fsw GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(fsw_tests PRIVATE
+  FSW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  FSW_CLI_PATH="$<TARGET_FILE:fsw-cli>")
+gtest_discover_tests(fsw_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Builds a tiny out-of-tree consumer against an install in a temporary prefix and runs it.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -DSANITIZE=${FSW_SANITIZE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
