@@ -15,6 +15,7 @@ option(FSW_BUILD_BENCH "Build the benchmarks" ON)
 option(FSW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 if(FSW_SANITIZE)
@@ -27,9 +28,16 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
-find_package(OpenImageIO CONFIG REQUIRED)
-find_package(NIFTI CONFIG REQUIRED)
-find_package(Teem REQUIRED NO_MODULE PATHS /usr/lib/Teem-1.12.0)
+# Debian 12's OpenImageIOConfig.cmake requires /usr/include/opencv4: use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Debian 12's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which does not exist:
+# find nifticlib by hand.
+find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI_IO_LIBRARY niftiio REQUIRED)
+find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)
+# Debian 12's TeemConfig.cmake points into its build tree: find Teem by hand.
+find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
+find_library(TEEM_LIBRARY teem REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
@@ -40,19 +48,18 @@ set(FSW_WARNINGS -Wall -Wextra)
 file(GLOB_RECURSE FSW_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
 list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/cli/")
-add_library(fsw ${FSW_LIB_SOURCES})
+add_library(fsw SHARED ${FSW_LIB_SOURCES})
 add_library(fsw::fsw ALIAS fsw)
 set_target_properties(fsw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                      EXPORT_NAME fsw)
 target_include_directories(fsw
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${Teem_INCLUDE_DIRS})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_compile_options(fsw PRIVATE ${FSW_WARNINGS})
-target_link_directories(fsw PRIVATE ${Teem_LIBRARY_DIRS})
 target_link_libraries(fsw
   PUBLIC Threads::Threads
-  PRIVATE PkgConfig::FFTW3 OpenImageIO::OpenImageIO NIFTI::niftiio teem ZLIB::ZLIB
+  PRIVATE PkgConfig::FFTW3 PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
           nlohmann_json::nlohmann_json TBB::tbb)
 
 # ---- command-line tool ----
