@@ -1,6 +1,34 @@
-// fsw-bench (placeholder until the benchmarks land in this session).
+// fsw-bench: benchmarks that print machine-readable figures (not pass/fail tests).
+#include <CLI/CLI.hpp>
 #include <cstdio>
-int main() {
-    std::fprintf(stderr, "fsw-bench: not yet\n");
+#include <exception>
+#include <map>
+
+#include "commands.hpp"
+#include "fsw/error.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"fsw-bench: speed figures for the fsw renderers"};
+    app.require_subcommand(1);
+    std::map<std::string, std::function<int()>> actions;
+    actions["classic"] = fsw::bench::addClassicBench(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    try {
+        for (auto& [name, run] : actions)
+            if (app.got_subcommand(name)) return run();
+    } catch (const fsw::InputError& e) {
+        std::fprintf(stderr, "fsw-bench: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fsw-bench: failed: %s\n", e.what());
+        return 1;
+    }
     return 2;
 }

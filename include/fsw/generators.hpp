@@ -3,6 +3,7 @@
 // index coordinates (x, y, z) (sample (i, j, k) sits at (i, j, k)); value() at integer
 // positions equals the generated volume's samples.
 #pragma once
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -40,11 +41,15 @@ public:
     double value(const Vec3d& p) const override;
     Vec3d gradient(const Vec3d& p) const override;
     Dims dims() const override { return n_; }
+    // Physical distance per index step (dx, dy, dz); 0.05 on every axis for both presets.
+    Vec3d spacing() const override;
     bool hasKnownRange() const override { return true; }
     double knownMin() const override { return 0.0; }
     double knownMax() const override { return 1.0; }
     // The analytic function at a physical point (x, y, z).
     double physicalValue(double x, double y, double z) const;
+    // Physical coordinates (x, y, z) of index position p.
+    Vec3d physicalPoint(const Vec3d& p) const;
 
 private:
     Dims n_;

@@ -30,11 +30,12 @@ public:
     static TransferFunction preset(const std::string& name);
     static std::vector<std::string> presetNames();
 
-    // Reads the JSON format documented in README.md:
-    // {"range": [lo, hi] (optional; positions then in data units),
-    //  "points": [{"x": 0.0, "rgb": [r, g, b], "alpha": a}, ...]}
-    // The optional range maps data values to normalized [0, 1] positions via
-    // (x - volumeMin) / (volumeMax - volumeMin); pass the volume's range for that.
+    // Reads the JSON format documented in README.md (and atop transfer_function.cpp):
+    // {"units": "normalized" | "data" (optional, default normalized),
+    //  "points": [{"x": 0.0, "rgb": [r, g, b], "alpha": a}, ...]}  or  {"preset": "name"}.
+    // In "data" units (also implied by an optional "range": [lo, hi]) positions are data
+    // values, mapped to normalized [0, 1] via (x - volumeMin) / (volumeMax - volumeMin) and
+    // cut to [0, 1]; pass the volume's range for that.
     // Throws InputError naming the file and the field.
     static TransferFunction fromJsonFile(const std::string& path, double volumeMin = 0.0,
                                          double volumeMax = 1.0);

@@ -1,0 +1,10 @@
+// fsw-bench subcommands.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace fsw::bench {
+
+std::function<int()> addClassicBench(CLI::App& app);
+
+}  // namespace fsw::bench

@@ -1,0 +1,43 @@
+// A sampled transfer function for the renderers' inner loops: premultiplied RGBA with the
+// opacity already corrected for the sample distance, linear interpolation between entries,
+// and a prefix count of non-transparent entries to test whole scalar intervals at once.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "fsw/transfer_function.hpp"
+
+namespace fsw {
+
+class ClassificationLut {
+public:
+    static constexpr int kEntries = 4096;
+
+    // `distance`: the sample distance in units of the TF's reference length (opacity is
+    // given per unit length): a' = 1 - (1 - a)^distance, premultiplied colour c a'.
+    ClassificationLut(const TransferFunction& tf, double distance);
+
+    // Premultiplied RGBA at normalized scalar s (clamped to [0, 1]).
+    void lookup(float s, float out[4]) const {
+        float x = std::clamp(s, 0.0f, 1.0f) * float(kEntries - 1);
+        int i = std::min(int(x), kEntries - 2);
+        const float w = x - float(i);
+        const float* a = &rgba_[std::size_t(i) * 4];
+        for (int c = 0; c < 4; ++c) out[c] = a[c] + w * (a[c + 4] - a[c]);
+    }
+    // True when every scalar in [lo, hi] classifies as fully transparent (one entry of
+    // margin on each side absorbs rounding of interpolated samples).
+    bool transparent(float lo, float hi) const {
+        const int a = std::clamp(int(std::floor(lo * float(kEntries - 1))) - 1, 0, kEntries - 1);
+        const int b = std::clamp(int(std::ceil(hi * float(kEntries - 1))) + 1, 0, kEntries - 1);
+        return prefix_[std::size_t(b) + 1] - prefix_[std::size_t(a)] == 0;
+    }
+
+private:
+    std::vector<float> rgba_;  // kEntries x 4, premultiplied, corrected
+    std::vector<int> prefix_;  // prefix_[n] = entries < n with alpha > 0
+};
+
+}  // namespace fsw

@@ -1,0 +1,41 @@
+// Blinn-Phong shading with a headlight: light and eye both along the viewing direction,
+// so the half vector equals the light vector. Two-sided (|n . l|).
+#pragma once
+#include <cmath>
+
+#include "fsw/math.hpp"
+#include "fsw/render.hpp"
+
+namespace fsw {
+
+class HeadlightShader {
+public:
+    // `normalMatrix` maps a gradient in the renderer's index coordinates to image
+    // coordinates (the inverse transpose of the linear part of the map to the image).
+    HeadlightShader(const Shading& s, const Mat4& normalMatrix) : s_(s), n_(normalMatrix) {}
+
+    // Shades premultiplied rgba in place given the index-space gradient g.
+    void shade(const float g[3], float rgba[4]) const {
+        const double nx = n_[0][0] * g[0] + n_[0][1] * g[1] + n_[0][2] * g[2];
+        const double ny = n_[1][0] * g[0] + n_[1][1] * g[1] + n_[1][2] * g[2];
+        const double nz = n_[2][0] * g[0] + n_[2][1] * g[1] + n_[2][2] * g[2];
+        const double len2 = nx * nx + ny * ny + nz * nz;
+        double lit = s_.ambient + s_.diffuse, spec = 0;
+        if (len2 > 1e-12) {
+            const double ndotl = std::abs(nz) / std::sqrt(len2);  // light along image z
+            lit = s_.ambient + s_.diffuse * ndotl;
+            spec = s_.specular * std::pow(ndotl, s_.shininess);
+        }
+        for (int c = 0; c < 3; ++c) rgba[c] = float(rgba[c] * lit + spec * rgba[3]);
+        for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c], rgba[3]);
+    }
+
+private:
+    Shading s_;
+    Mat4 n_;
+};
+
+// Inverse transpose of the linear part of m (translation dropped).
+Mat4 normalMatrix(const Mat4& m);
+
+}  // namespace fsw

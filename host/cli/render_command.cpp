@@ -1,0 +1,118 @@
+// fsw render: render a volume (or the built-in dataset) to an image file.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "cli/volume_options.hpp"
+#include "fsw/error.hpp"
+#include "fsw/render.hpp"
+
+namespace fsw::cli {
+
+namespace {
+
+struct RenderArgs {
+    VolumeOptions volume;
+    std::string output = "fsw-render.png";
+    std::string method = "classic";
+    std::string size = "512x512";
+    double azimuth = 30, elevation = 20, roll = 0, zoom = 1;
+    std::string tf;  // preset or file; default depends on the volume
+    bool shading = false;
+    int threads = 0;
+    std::string warp = "catmull-rom";
+    double ert = 0.99;
+    std::string background = "0,0,0";
+    bool noSkip = false;
+    bool quiet = false;
+};
+
+std::pair<int, int> parseSize(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    std::istringstream in(s);
+    if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w <= 0 || h <= 0 ||
+        w > 16384 || h > 16384)
+        throw InputError("--size: '" + s + "' (expected WIDTHxHEIGHT, each 1..16384, e.g. 512x512)");
+    return {w, h};
+}
+
+bool parseBackground(const std::string& s, std::array<float, 3>& rgb) {
+    if (s == "none") return false;
+    std::istringstream in(s);
+    char c1 = 0, c2 = 0;
+    if (!(in >> rgb[0] >> c1 >> rgb[1] >> c2 >> rgb[2]) || c1 != ',' || c2 != ',')
+        throw InputError("--background: '" + s + "' (expected R,G,B in [0, 1] or none)");
+    for (float v : rgb)
+        if (!(v >= 0 && v <= 1))
+            throw InputError("--background: '" + s + "' (components must lie in [0, 1])");
+    return true;
+}
+
+}  // namespace
+
+std::function<int()> addRenderCommand(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    CLI::App* sub = app.add_subcommand("render", "Render a volume to an image (PNG, EXR, TIFF)");
+    a->volume.add(*sub, true);
+    sub->add_option("-o,--output", a->output, "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
+        ->capture_default_str();
+    sub->add_option("--method", a->method, "Renderer: classic")->capture_default_str();
+    sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
+    sub->add_option("--azimuth", a->azimuth, "Rotation about the vertical axis, degrees")
+        ->capture_default_str();
+    sub->add_option("--elevation", a->elevation, "Rotation about the horizontal axis, degrees")
+        ->capture_default_str();
+    sub->add_option("--roll", a->roll, "Rotation about the viewing axis, degrees")->capture_default_str();
+    sub->add_option("--zoom", a->zoom, "1: the volume's bounding sphere fits the image")
+        ->capture_default_str();
+    sub->add_option("--tf", a->tf,
+                    "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
+                    "ml-iso); default ml-iso for the built-in volume, grey-ramp otherwise");
+    sub->add_flag("--shading", a->shading, "Blinn-Phong shading (headlight) from gradients");
+    sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
+    sub->add_option("--warp", a->warp, "Warp filter: bilinear or catmull-rom")->capture_default_str();
+    sub->add_option("--ert", a->ert, "Early ray termination opacity (1 = off)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    sub->add_option("--background", a->background, "Background R,G,B in [0,1], or none (keep alpha)")
+        ->capture_default_str();
+    sub->add_flag("--no-skip", a->noSkip, "Disable empty-space skipping (same image, slower)");
+    sub->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+    return [a]() {
+        RenderOptions o;
+        o.method = parseMethod(a->method);
+        o.warp = parseWarpFilter(a->warp);
+        o.shading.enabled = a->shading;
+        o.threads = a->threads;
+        o.ertThreshold = a->ert;
+        o.skipEmpty = !a->noSkip;
+        View view;
+        std::tie(view.width, view.height) = parseSize(a->size);
+        view.azimuth = a->azimuth;
+        view.elevation = a->elevation;
+        view.roll = a->roll;
+        view.zoom = a->zoom;
+        if (!(a->zoom > 0 && a->zoom <= 1000))
+            throw InputError("--zoom: " + std::to_string(a->zoom) + " (expected a number in (0, 1000])");
+        std::array<float, 3> bg{0, 0, 0};
+        const bool opaque = parseBackground(a->background, bg);
+        const Volume vol = a->volume.load();
+        const std::string tfSpec =
+            !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "ml-iso" : "grey-ramp");
+        const TransferFunction tf = TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
+        RenderStats stats;
+        Image img = render(vol, tf, view, o, &stats);
+        if (opaque) img = overBackground(img, bg);
+        writeImage(a->output, img);
+        if (!a->quiet)
+            std::printf("fsw: rendered %s (%s, %dx%d, %s) in %.1f ms -> wrote %s\n",
+                        a->volume.describe().c_str(), a->method.c_str(), view.width, view.height,
+                        tfSpec.c_str(), stats.totalMs, a->output.c_str());
+        return 0;
+    };
+}
+
+}  // namespace fsw::cli

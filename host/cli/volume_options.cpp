@@ -1,0 +1,52 @@
+// Volume loading for the command-line tool.
+#include "cli/volume_options.hpp"
+
+#include "fsw/error.hpp"
+#include "fsw/generators.hpp"
+#include "fsw/volume_io.hpp"
+
+namespace fsw::cli {
+
+void VolumeOptions::add(CLI::App& app, bool optionalPath) {
+    auto* p = app.add_option("volume", path,
+                             "Volume file: .nrrd .nhdr .nii .nii.gz .mhd .mha .den, or raw with "
+                             "--dims/--type" +
+                                 std::string(optionalPath
+                                                 ? " (default: built-in Marschner-Lobb 41^3)"
+                                                 : ""));
+    if (!optionalPath) p->required();
+    app.add_option("--dims", dims, "Raw volumes: dimensions X Y Z")->expected(3);
+    app.add_option("--type", type, "Raw volumes: uint8, uint16, int16 or float32")
+        ->capture_default_str();
+    app.add_option("--endian", endian, "Raw volumes: little or big")
+        ->check(CLI::IsMember({"little", "big"}))
+        ->capture_default_str();
+    app.add_option("--spacing", spacing, "Voxel spacing X Y Z (raw volumes; overrides headers)")
+        ->expected(3);
+    app.add_option("--header-bytes", headerBytes, "Raw volumes: bytes to skip before the data");
+}
+
+Volume VolumeOptions::load() const {
+    Volume v;
+    if (path.empty()) {
+        v = MarschnerLobbField::standard(41).sample();
+    } else if (!dims.empty()) {
+        RawLayout raw;
+        raw.dims = {dims[0], dims[1], dims[2]};
+        raw.type = parseScalarType(type, "--type");
+        raw.endian = endian == "big" ? Endian::Big : Endian::Little;
+        raw.headerBytes = headerBytes;
+        if (!spacing.empty()) raw.spacing = {spacing[0], spacing[1], spacing[2]};
+        v = readVolume(path, &raw);
+    } else {
+        v = readVolume(path);
+    }
+    if (!spacing.empty()) v.setSpacing({spacing[0], spacing[1], spacing[2]});
+    return v;
+}
+
+std::string VolumeOptions::describe() const {
+    return path.empty() ? std::string("built-in Marschner-Lobb 41^3") : path;
+}
+
+}  // namespace fsw::cli

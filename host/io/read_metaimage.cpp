@@ -1,0 +1,300 @@
+// MetaImage reader (.mhd with a detached data file, .mha with ElementDataFile = LOCAL).
+//
+// An own small parser of the "Key = Value" header (keys matched case-insensitively; the
+// header ends with the ElementDataFile line). Supported: NDims = 3, DimSize, ElementType
+// MET_UCHAR / MET_USHORT / MET_SHORT / MET_FLOAT, ElementSpacing (or ElementSize),
+// BinaryDataByteOrderMSB / ElementByteOrderMSB, ElementNumberOfChannels = 1, HeaderSize,
+// CompressedData (zlib or gzip stream; CompressedDataSize optional). HeaderSize = n > 0 skips
+// n bytes at the start of the data (the data file, or for LOCAL the bytes after the header);
+// HeaderSize = -1 means the samples are the last bytes of the file (uncompressed only).
+// Uncompressed data must fill the rest of the file exactly. Other keys (Offset,
+// TransformMatrix, AnatomicalOrientation, ...) are ignored. ElementDataFile = LIST or a
+// file-name pattern (several files) is refused.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "fsw/error.hpp"
+#include "fsw/volume_io.hpp"
+#include "io/io_util.hpp"
+
+namespace fsw {
+
+namespace {
+
+constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\n");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r\n");
+    return s.substr(b, e - b + 1);
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+struct Header {
+    std::map<std::string, std::string> fields;  // lowercase key -> value
+    std::map<std::string, std::string> names;   // lowercase key -> key as written
+    uint64_t headerEnd = 0;                     // byte after the ElementDataFile line
+
+    const std::string* find(const std::string& key) const {
+        const auto it = fields.find(lower(key));
+        return it == fields.end() ? nullptr : &it->second;
+    }
+};
+
+Header parseHeader(const std::string& path, uint64_t fsize) {
+    const std::vector<uint8_t> buf = io::readUpTo(path, 0, kMaxHeaderBytes);
+    const std::string text(buf.begin(), buf.end());
+    Header h;
+    std::size_t pos = 0;
+    int lineNo = 0;
+    bool done = false;
+    while (pos < text.size()) {
+        std::size_t eol = text.find('\n', pos);
+        const bool lastLine = eol == std::string::npos;
+        if (lastLine) {
+            if (fsize > text.size()) break;  // header longer than the buffer
+            eol = text.size();
+        }
+        ++lineNo;
+        const std::string line = trim(text.substr(pos, eol - pos));
+        pos = lastLine ? text.size() : eol + 1;
+        if (line.empty()) continue;
+        for (unsigned char c : line) {
+            if (c < 0x20 && c != '\t') {
+                std::ostringstream s;
+                s << "not a MetaImage header: binary data on line " << lineNo
+                  << " before the ElementDataFile field (expected 'Key = Value' text lines)";
+                io::fail(path, s.str());
+            }
+        }
+        const auto eq = line.find('=');
+        if (eq == std::string::npos) {
+            std::ostringstream s;
+            s << "malformed MetaImage header line " << lineNo << " '" << line.substr(0, 60)
+              << "' (expected 'Key = Value')";
+            io::fail(path, s.str());
+        }
+        const std::string key = trim(line.substr(0, eq));
+        const std::string value = trim(line.substr(eq + 1));
+        h.fields[lower(key)] = value;
+        h.names[lower(key)] = key;
+        if (lower(key) == "elementdatafile") {
+            h.headerEnd = pos;
+            done = true;
+            break;
+        }
+    }
+    if (!done) {
+        if (fsize > text.size())
+            io::fail(path, "no ElementDataFile field in the first 1 MiB (expected a MetaImage "
+                           "header ending with 'ElementDataFile = LOCAL' or a file name)");
+        io::fail(path, "MetaImage header has no ElementDataFile field (expected LOCAL or the "
+                       "name of the data file)");
+    }
+    return h;
+}
+
+bool parseBool(const std::string& path, const std::string& key, const std::string& v) {
+    const std::string l = lower(v);
+    if (l == "true" || l == "1" || l == "yes") return true;
+    if (l == "false" || l == "0" || l == "no") return false;
+    io::fail(path, key + " = '" + v + "' (expected True or False)");
+}
+
+std::vector<double> parseNumbers(const std::string& path, const std::string& key,
+                                 const std::string& v, std::size_t count) {
+    std::istringstream in(v);
+    std::vector<double> out;
+    for (std::string tok; in >> tok;) {
+        char* end = nullptr;
+        const double d = std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str() || *end != '\0')
+            io::fail(path, key + ": '" + tok + "' is not a number");
+        out.push_back(d);
+    }
+    if (out.size() != count) {
+        std::ostringstream s;
+        s << key << " = '" << v << "' has " << out.size() << " values (expected " << count
+          << ")";
+        io::fail(path, s.str());
+    }
+    return out;
+}
+
+int64_t parseInt(const std::string& path, const std::string& key, const std::string& v) {
+    char* end = nullptr;
+    errno = 0;
+    const long long n = std::strtoll(v.c_str(), &end, 10);
+    if (end == v.c_str() || *end != '\0' || errno == ERANGE)
+        io::fail(path, key + " = '" + v + "' is not an integer");
+    return int64_t(n);
+}
+
+}  // namespace
+
+Volume readMetaImage(const std::string& path) {
+    const uint64_t fsize = io::fileSize(path);
+    const Header h = parseHeader(path, fsize);
+
+    if (const std::string* v = h.find("ObjectType"); v && lower(*v) != "image")
+        io::fail(path, "ObjectType = '" + *v + "' (expected Image)");
+    const std::string* nd = h.find("NDims");
+    if (!nd) io::fail(path, "MetaImage header has no NDims field (expected NDims = 3)");
+    if (parseInt(path, "NDims", *nd) != 3)
+        io::fail(path, "NDims = " + *nd + " (expected 3: only 3D volumes are supported)");
+    const std::string* ds = h.find("DimSize");
+    if (!ds) io::fail(path, "MetaImage header has no DimSize field (expected 3 sizes)");
+    const std::vector<double> dv = parseNumbers(path, "DimSize", *ds, 3);
+    Dims dims{};
+    for (int a = 0; a < 3; ++a) {
+        if (!(dv[a] >= 1) || dv[a] > 9.0e18 || dv[a] != std::floor(dv[a]))
+            io::fail(path, "DimSize = '" + *ds + "' (expected 3 positive integers)");
+        dims[a] = int64_t(dv[a]);
+    }
+
+    const std::string* et = h.find("ElementType");
+    if (!et) io::fail(path, "MetaImage header has no ElementType field");
+    ScalarType type = ScalarType::UInt8;
+    const std::string etu = *et;
+    if (etu == "MET_UCHAR") type = ScalarType::UInt8;
+    else if (etu == "MET_USHORT") type = ScalarType::UInt16;
+    else if (etu == "MET_SHORT") type = ScalarType::Int16;
+    else if (etu == "MET_FLOAT") type = ScalarType::Float32;
+    else
+        io::fail(path, "unsupported ElementType '" + etu +
+                           "' (expected MET_UCHAR, MET_USHORT, MET_SHORT or MET_FLOAT)");
+    if (const std::string* c = h.find("ElementNumberOfChannels");
+        c && parseInt(path, "ElementNumberOfChannels", *c) != 1)
+        io::fail(path, "ElementNumberOfChannels = " + *c +
+                           " (expected 1: only scalar volumes are supported)");
+    if (const std::string* b = h.find("BinaryData"); b && !parseBool(path, "BinaryData", *b))
+        io::fail(path, "BinaryData = False: ASCII sample data is not supported (expected True)");
+
+    Vec3d spacing{1, 1, 1};
+    const char* spacingKey = h.find("ElementSpacing") ? "ElementSpacing" : "ElementSize";
+    if (const std::string* sp = h.find(spacingKey)) {
+        const std::vector<double> s = parseNumbers(path, spacingKey, *sp, 3);
+        spacing = io::sanitizeSpacing({s[0], s[1], s[2]});
+    }
+
+    Endian endian = Endian::Little;
+    for (const char* key : {"BinaryDataByteOrderMSB", "ElementByteOrderMSB"})
+        if (const std::string* b = h.find(key))
+            endian = parseBool(path, key, *b) ? Endian::Big : Endian::Little;
+
+    bool compressed = false;
+    if (const std::string* c = h.find("CompressedData"))
+        compressed = parseBool(path, "CompressedData", *c);
+    int64_t compressedSize = -1;
+    if (const std::string* c = h.find("CompressedDataSize")) {
+        compressedSize = parseInt(path, "CompressedDataSize", *c);
+        if (compressedSize <= 0)
+            io::fail(path, "CompressedDataSize = " + *c + " (expected a positive byte count)");
+    }
+    int64_t headerSize = 0;
+    if (const std::string* c = h.find("HeaderSize")) {
+        headerSize = parseInt(path, "HeaderSize", *c);
+        if (headerSize < -1)
+            io::fail(path, "HeaderSize = " + *c + " (expected -1 or a byte count >= 0)");
+        if (headerSize == -1 && compressed)
+            io::fail(path, "HeaderSize = -1 with CompressedData = True (expected HeaderSize "
+                           ">= 0 for compressed data)");
+    }
+
+    const std::size_t elem = scalarSize(type);
+    checkVolumeSize(dims, elem, path);
+    const uint64_t dataBytes = uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * elem;
+
+    // Where the samples are.
+    const std::string dataName = *h.find("ElementDataFile");
+    std::string dataPath;
+    uint64_t base = 0;
+    if (lower(dataName) == "local") {
+        dataPath = path;
+        base = h.headerEnd;
+    } else {
+        std::istringstream in(dataName);
+        std::vector<std::string> toks;
+        for (std::string t; in >> t;) toks.push_back(t);
+        if (toks.empty() || lower(toks[0]) == "list" ||
+            (toks.size() > 1 && dataName.find('%') != std::string::npos))
+            io::fail(path, "ElementDataFile = '" + dataName +
+                               "': lists and patterns of data files are not supported "
+                               "(expected LOCAL or one file name)");
+        dataPath = io::resolveRelative(path, dataName);
+    }
+    uint64_t dsize = 0;
+    try {
+        dsize = io::fileSize(dataPath);
+    } catch (const InputError&) {
+        io::fail(path, "data file '" + dataName + "' (ElementDataFile) not found at " + dataPath);
+    }
+    // Data errors name the header and, when detached, the data file.
+    const std::string where = dataPath == path ? "" : "data file " + dataPath + ": ";
+
+    uint64_t offset = base;
+    if (headerSize > 0) {
+        offset = base + uint64_t(headerSize);
+    } else if (headerSize == -1) {
+        if (dsize < base + dataBytes) {
+            std::ostringstream s;
+            s << "truncated data: HeaderSize = -1 needs " << dataBytes << " bytes of samples ("
+              << io::dimsString(dims) << " " << scalarName(type) << "), the file has only "
+              << (dsize > base ? dsize - base : 0);
+            io::fail(path, where + s.str());
+        }
+        offset = dsize - dataBytes;
+    }
+    if (offset > dsize) {
+        std::ostringstream s;
+        s << "truncated data: the samples should start at byte " << offset
+          << " but the file has " << dsize << " bytes";
+        io::fail(path, where + s.str());
+    }
+
+    if (!compressed) {
+        const uint64_t avail = dsize - offset;
+        if (avail != dataBytes) {
+            std::ostringstream s;
+            s << (avail < dataBytes ? "truncated data" : "data size disagrees with the header")
+              << ": DimSize " << io::dimsString(dims) << " of " << etu << " needs "
+              << dataBytes << " bytes, the file holds " << avail << " bytes of samples";
+            io::fail(path, where + s.str());
+        }
+    }
+
+    Volume v(dims, type, spacing);
+    if (!compressed) {
+        io::readExact(dataPath, offset, v.bytes(), v.byteSize());
+    } else {
+        uint64_t n = dsize - offset;
+        if (compressedSize > 0) {
+            if (uint64_t(compressedSize) > n) {
+                std::ostringstream s;
+                s << "truncated data: CompressedDataSize = " << compressedSize
+                  << " but the file holds only " << n << " bytes after the header";
+                io::fail(path, where + s.str());
+            }
+            n = uint64_t(compressedSize);
+        }
+        std::vector<uint8_t> packed(n);
+        io::readExact(dataPath, offset, packed.data(), packed.size());
+        io::inflateExact(packed.data(), packed.size(), v.bytes(), v.byteSize(), path,
+                         where + "compressed data");
+    }
+    io::toNative(v.bytes(), std::size_t(v.voxelCount()), elem, endian);
+    io::finishVolume(v, path);
+    return v;
+}
+
+}  // namespace fsw

@@ -1,0 +1,35 @@
+// One-call rendering entry point and option parsing.
+#include "fsw/render.hpp"
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/error.hpp"
+
+namespace fsw {
+
+Method parseMethod(const std::string& name) {
+    if (name == "classic") return Method::Classic;
+    if (name == "fourier" || name == "preintegrated" || name == "spatial")
+        throw InputError("--method " + name +
+                         ": not yet implemented in this version of fsw (available: classic)");
+    throw InputError("--method: unknown method '" + name +
+                     "' (expected classic; fourier, preintegrated and spatial are planned)");
+}
+
+WarpFilter parseWarpFilter(const std::string& name) {
+    if (name == "bilinear") return WarpFilter::Bilinear;
+    if (name == "catmull-rom" || name == "cubic") return WarpFilter::CatmullRom;
+    throw InputError("--warp: unknown filter '" + name + "' (expected bilinear or catmull-rom)");
+}
+
+Image render(const Volume& volume, const TransferFunction& tf, const View& view,
+             const RenderOptions& options, RenderStats* stats) {
+    switch (options.method) {
+        case Method::Classic: {
+            ClassicRenderer r(volume);
+            return r.render(tf, view, options, stats);
+        }
+    }
+    throw Error("render: unhandled method");
+}
+
+}  // namespace fsw

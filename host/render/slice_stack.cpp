@@ -1,0 +1,78 @@
+// Permuted, padded slice stacks with min-max blocks and gradients.
+#include "render/slice_stack.hpp"
+
+#include <algorithm>
+
+#include "util/parallel.hpp"
+
+namespace fsw {
+
+SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
+                             const std::array<int, 3>& perm, int threads) {
+    SliceStack s;
+    s.I = int(dims[perm[0]]);
+    s.J = int(dims[perm[1]]);
+    s.K = int(dims[perm[2]]);
+    s.rowStride = s.I + 1;
+    s.sliceStride = s.rowStride * (s.J + 1);
+    s.values.assign(std::size_t(s.sliceStride) * s.K, 0.0f);
+    // Object stride of each permuted axis.
+    const int64_t objStride[3] = {1, dims[0], dims[0] * dims[1]};
+    const int64_t di = objStride[perm[0]], dj = objStride[perm[1]], dk = objStride[perm[2]];
+    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int j = 0; j < s.J; ++j) {
+                float* dst = &s.values[std::size_t(s.index(0, j, int(k)))];
+                const float* row = &src[std::size_t(dk * k + dj * j)];
+                for (int i = 0; i < s.I; ++i) dst[i] = row[di * i];
+            }
+    });
+    s.blocksPerRow = (std::max(s.I - 1, 1) + kBlock - 1) / kBlock;
+    s.blockMin.assign(std::size_t(s.K) * s.J * s.blocksPerRow, 0.0f);
+    s.blockMax.assign(s.blockMin.size(), 0.0f);
+    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int j0 = 0; j0 < s.J; ++j0) {
+                const int j1 = std::min(j0 + 1, s.J - 1);
+                for (int b = 0; b < s.blocksPerRow; ++b) {
+                    const int ia = b * kBlock, ib = std::min(ia + kBlock, s.I - 1);
+                    float lo = 1e30f, hi = -1e30f;
+                    for (int j : {j0, j1})
+                        for (int i = ia; i <= ib; ++i) {
+                            const float v = s.values[std::size_t(s.index(i, j, int(k)))];
+                            lo = std::min(lo, v);
+                            hi = std::max(hi, v);
+                        }
+                    const std::size_t bi = s.blockIndex(int(k), j0, b);
+                    s.blockMin[bi] = lo;
+                    s.blockMax[bi] = hi;
+                }
+            }
+    });
+    return s;
+}
+
+void SliceStack::buildGradients(int threads) {
+    if (!gradients.empty()) return;
+    gradients.assign(values.size() * 3, 0.0f);
+    auto diff = [](const float* p, int64_t stride, int pos, int n) -> float {
+        if (n < 2) return 0.0f;
+        if (pos == 0) return p[stride] - p[0];
+        if (pos == n - 1) return p[0] - p[-stride];
+        return 0.5f * (p[stride] - p[-stride]);
+    };
+    parallelFor(K, threads, 1, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int j = 0; j < J; ++j)
+                for (int i = 0; i < I; ++i) {
+                    const int64_t idx = index(i, j, int(k));
+                    const float* p = &values[std::size_t(idx)];
+                    float* g = &gradients[std::size_t(idx) * 3];
+                    g[0] = diff(p, 1, i, I);
+                    g[1] = diff(p, rowStride, j, J);
+                    g[2] = diff(p, sliceStride, int(k), K);
+                }
+    });
+}
+
+}  // namespace fsw

@@ -1,0 +1,39 @@
+// The volume permuted to standard object space (i, j, k) for one principal axis: a stack
+// of K slices of I x J normalized floats, padded with one zero column and row so bilinear
+// taps never leave the array, min-max blocks for skipping transparent regions, and
+// optionally central-difference gradients (with respect to i, j, k).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "fsw/volume.hpp"
+
+namespace fsw {
+
+struct SliceStack {
+    static constexpr int kBlock = 8;  // voxels per min-max block along i
+
+    int I = 0, J = 0, K = 0;
+    int64_t rowStride = 0, sliceStride = 0;  // (I + 1), (I + 1) (J + 1)
+    std::vector<float> values;               // padded, i fastest
+    int blocksPerRow = 0;
+    // Block b of row pair (j0, j0 + 1) of slice k covers voxels i in [8b, 8b + 8]:
+    // index (k * J + j0) * blocksPerRow + b.
+    std::vector<float> blockMin, blockMax;
+    std::vector<float> gradients;  // 3 floats (d/di, d/dj, d/dk) per padded voxel; may be empty
+
+    int64_t index(int i, int j, int k) const { return i + rowStride * j + sliceStride * k; }
+    std::size_t blockIndex(int k, int j0, int b) const {
+        return (std::size_t(k) * J + j0) * blocksPerRow + b;
+    }
+
+    // Builds the stack from a normalized volume (x fastest, `dims`) for the permutation
+    // `perm` ((i, j, k) = (p[perm[0]], p[perm[1]], p[perm[2]])).
+    static SliceStack build(const std::vector<float>& normalized, const Dims& dims,
+                            const std::array<int, 3>& perm, int threads);
+    // Adds central-difference gradients (one-sided at the borders).
+    void buildGradients(int threads);
+};
+
+}  // namespace fsw

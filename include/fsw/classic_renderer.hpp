@@ -1,0 +1,34 @@
+// The classic shear-warp renderer (Lacroute): bilinear in-slice resampling, post-
+// classification, front-to-back compositing with early ray termination, opacity and colour
+// correction for the view-dependent sample distance, optional Blinn-Phong shading from
+// central-difference gradients, and a Catmull-Rom or bilinear warp.
+#pragma once
+#include <array>
+#include <memory>
+
+#include "fsw/factorization.hpp"
+#include "fsw/render.hpp"
+
+namespace fsw {
+
+class ClassicRenderer {
+public:
+    // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
+    // blocks and gradients are built on first use and cached.
+    explicit ClassicRenderer(const Volume& volume);
+    ~ClassicRenderer();
+    ClassicRenderer(const ClassicRenderer&) = delete;
+    ClassicRenderer& operator=(const ClassicRenderer&) = delete;
+
+    Image render(const TransferFunction& tf, const View& view, const RenderOptions& options,
+                 RenderStats* stats = nullptr);
+    // The intermediate (sheared) image of the last render, premultiplied RGBA.
+    const Image& intermediate() const;
+    const ShearWarp& lastFactorization() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fsw

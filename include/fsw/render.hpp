@@ -1,0 +1,54 @@
+// Rendering options shared by every pipeline, and the one-call entry point.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "fsw/image.hpp"
+#include "fsw/transfer_function.hpp"
+#include "fsw/view.hpp"
+#include "fsw/volume.hpp"
+
+namespace fsw {
+
+enum class Method { Classic };
+enum class WarpFilter { Bilinear, CatmullRom };
+
+// Parses "classic" (later issues add "fourier", "preintegrated", "spatial"); throws
+// InputError naming the option for unknown or not-yet-implemented methods.
+Method parseMethod(const std::string& name);
+WarpFilter parseWarpFilter(const std::string& name);
+
+// Blinn-Phong with a headlight (light and eye along the viewing direction), two-sided.
+struct Shading {
+    bool enabled = false;
+    double ambient = 0.3, diffuse = 0.7, specular = 0.3, shininess = 24;
+};
+
+struct RenderOptions {
+    Method method = Method::Classic;
+    Shading shading;
+    WarpFilter warp = WarpFilter::CatmullRom;
+    // Early ray termination: rays stop once their accumulated opacity reaches this
+    // (1 disables termination); terminated pixels are skipped in later slices.
+    double ertThreshold = 0.99;
+    // Skip transparent regions (min-max blocks of the volume tested against the transfer
+    // function); the image is the same either way (tests prove it), only the time differs.
+    bool skipEmpty = true;
+    // Worker threads; 0 = all cores.
+    int threads = 0;
+};
+
+struct RenderStats {
+    double totalMs = 0, compositeMs = 0, warpMs = 0, preprocessMs = 0;
+    int64_t samples = 0;  // samples classified and composited
+    int slices = 0;
+    int interWidth = 0, interHeight = 0;
+};
+
+// Renders a volume with the given method (a fresh renderer each call; for many frames of
+// one volume keep a renderer object, e.g. ClassicRenderer, to reuse its preprocessing).
+Image render(const Volume& volume, const TransferFunction& tf, const View& view,
+             const RenderOptions& options, RenderStats* stats = nullptr);
+
+}  // namespace fsw

@@ -1,0 +1,206 @@
+// Classic shear-warp renderer on scenes with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/generators.hpp"
+
+using namespace fsw;
+
+namespace {
+
+Volume constantVolume(int n, const Vec3d& spacing) {
+    Volume v({n, n, n}, ScalarType::UInt8, spacing);
+    for (int64_t i = 0; i < v.voxelCount(); ++i) v.setValueAt(i, 255);
+    v.setRange(0, 255);
+    return v;
+}
+
+TransferFunction constantTF(double r, double g, double b, double a) {
+    return TransferFunction({{0.0, r, g, b, a}, {1.0, r, g, b, a}});
+}
+
+// Chord length of the ray through the centre of the cell box [-0.5, n - 0.5]^3 (voxel
+// indices, physical spacing sp) along the physical direction dir, in physical units.
+double centralChord(int n, const Vec3d& sp, const Vec3& dir) {
+    const Vec3 d = normalize(dir);
+    double t = 1e300;
+    for (int a = 0; a < 3; ++a)
+        if (std::abs(d[a]) > 1e-12) t = std::min(t, 0.5 * n * sp[a] / std::abs(d[a]));
+    return 2 * t;
+}
+
+}  // namespace
+
+TEST(Classic, HomogeneousBoxOpacityIsAnalyticForManyViews) {
+    const double a = 0.04;  // opacity per unit length
+    const double tau = -std::log(1 - a);
+    for (const Vec3d sp : {Vec3d{1, 1, 1}, Vec3d{1, 0.7, 1.6}}) {
+        const int n = 33;
+        const Volume vol = constantVolume(n, sp);
+        ClassicRenderer r(vol);
+        const double dref = std::min({sp[0], sp[1], sp[2]});
+        for (const auto& ae : {std::pair{0.0, 0.0}, {30.0, 10.0}, {-65.0, 20.0}, {120.0, -35.0},
+                               {95.0, 50.0}, {10.0, 80.0}, {200.0, -70.0}, {45.0, 35.26}}) {
+            View view;
+            view.azimuth = ae.first;
+            view.elevation = ae.second;
+            view.width = view.height = 65;
+            RenderOptions o;
+            o.ertThreshold = 1.0;
+            const Image img = r.render(constantTF(1, 1, 1, a), view, o);
+            // The physical viewing direction: the object-space direction of M's null space,
+            // with spacing folded back in.
+            const Mat4 R = viewRotation(view);
+            const Vec3 eyeZ{R.m[2][0], R.m[2][1], R.m[2][2]};  // eye z in world coordinates
+            const double L = centralChord(n, sp, eyeZ) / dref;
+            const double expected = 1 - std::exp(-tau * L);
+            EXPECT_NEAR(img.at(32, 32)[3], expected, 2e-4)
+                << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1];
+        }
+    }
+}
+
+TEST(Classic, ConstantColourSurvivesCompositingAndWarp) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    ClassicRenderer r(vol);
+    const TransferFunction tf({{0.0, 0.2, 0.6, 0.9, 0.0}, {0.4, 0.2, 0.6, 0.9, 0.0},
+                               {0.7, 0.2, 0.6, 0.9, 0.3}, {1.0, 0.2, 0.6, 0.9, 0.3}});
+    for (WarpFilter wf : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
+        View view;
+        view.azimuth = 25;
+        view.elevation = -40;
+        view.width = view.height = 96;
+        RenderOptions o;
+        o.warp = wf;
+        const Image img = r.render(tf, view, o);
+        int checked = 0;
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) {
+                const float* p = img.at(x, y);
+                if (p[3] < 0.05f) continue;
+                ++checked;
+                EXPECT_NEAR(p[0] / p[3], 0.2, 1e-4);
+                EXPECT_NEAR(p[1] / p[3], 0.6, 1e-4);
+                EXPECT_NEAR(p[2] / p[3], 0.9, 1e-4);
+            }
+        EXPECT_GT(checked, 1000);
+    }
+}
+
+TEST(Classic, FrontSlabOccludesBackSlabOnEveryAxisAndSide) {
+    // Two opaque slabs of different colour along each axis; the one nearer the viewer (by
+    // the view matrix's depth, not by the renderer's logic) must be what the centre shows.
+    const int n = 32;
+    const TransferFunction tf({{0.0, 0, 0, 0, 0},
+                               {0.2, 1, 0, 0, 0},
+                               {0.25, 1, 0, 0, 1},
+                               {0.3, 1, 0, 0, 0},
+                               {0.7, 0, 1, 0, 0},
+                               {0.75, 0, 1, 0, 1},
+                               {0.8, 0, 1, 0, 0},
+                               {1.0, 0, 0, 0, 0}});
+    struct Case {
+        int axis;
+        double az, el;
+    };
+    const Case cases[] = {{2, 0, 0},    {2, 180, 0},   {2, 20, 15},  {2, 160, -25},
+                          {0, 90, 0},   {0, -90, 0},   {0, 70, 20},  {0, -110, -30},
+                          {1, 0, 90},   {1, 0, -90},   {1, 30, 70},  {1, 200, -65}};
+    for (const Case& c : cases) {
+        Volume vol({n, n, n}, ScalarType::Float32);
+        for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const int p[3] = {x, y, z};
+                    vol.setValueAt(vol.index(x, y, z), p[c.axis] < n / 2 ? 0.25 : 0.75);
+                }
+        vol.setRange(0, 1);
+        View view;
+        view.azimuth = c.az;
+        view.elevation = c.el;
+        view.width = view.height = 63;
+        ClassicRenderer r(vol);
+        const Image img = r.render(tf, view, RenderOptions{});
+        const Mat4 M = viewMatrix(view, vol.dims(), vol.spacing());
+        Vec3 lowC{15.5, 15.5, 15.5}, highC = lowC;
+        lowC[c.axis] = 7.5;
+        highC[c.axis] = 23.5;
+        const bool lowInFront = M.apply(lowC)[2] < M.apply(highC)[2];
+        const float* p = img.at(31, 31);
+        EXPECT_GT(p[3], 0.95f);
+        if (lowInFront) {
+            EXPECT_GT(p[0], 0.9f) << "axis " << c.axis << " az " << c.az << " el " << c.el;
+            EXPECT_LT(p[1], 0.1f) << "axis " << c.axis << " az " << c.az << " el " << c.el;
+        } else {
+            EXPECT_GT(p[1], 0.9f) << "axis " << c.axis << " az " << c.az << " el " << c.el;
+            EXPECT_LT(p[0], 0.1f) << "axis " << c.axis << " az " << c.az << " el " << c.el;
+        }
+    }
+}
+
+TEST(Classic, ImageIsIdenticalAcrossThreadCountsAndSkipping) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    ClassicRenderer r(vol);
+    const TransferFunction tf = TransferFunction::preset("ml-iso");
+    View view;
+    view.azimuth = 37;
+    view.elevation = 21;
+    view.width = view.height = 128;
+    RenderOptions o;
+    o.shading.enabled = true;
+    o.threads = 1;
+    const Image ref = r.render(tf, view, o);
+    for (int t : {2, 3, 5}) {
+        o.threads = t;
+        EXPECT_EQ(r.render(tf, view, o).pixels(), ref.pixels()) << t << " threads";
+    }
+    o.skipEmpty = false;
+    EXPECT_EQ(r.render(tf, view, o).pixels(), ref.pixels()) << "without empty-space skipping";
+}
+
+TEST(Classic, EarlyTerminationChangesOpacityByLessThanItsThreshold) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    ClassicRenderer r(vol);
+    const TransferFunction tf = TransferFunction::preset("grey-ramp");
+    View view;
+    view.azimuth = 10;
+    view.width = view.height = 64;
+    RenderOptions o;
+    o.warp = WarpFilter::Bilinear;  // a convex warp keeps the per-pixel bound
+    o.ertThreshold = 1.0;
+    const Image full = r.render(tf, view, o);
+    o.ertThreshold = 0.95;
+    const Image ert = r.render(tf, view, o);
+    double maxDiff = 0;
+    for (std::size_t i = 3; i < full.pixels().size(); i += 4)
+        maxDiff = std::max(maxDiff, double(std::abs(full.pixels()[i] - ert.pixels()[i])));
+    EXPECT_LE(maxDiff, 0.05 + 1e-5);
+}
+
+TEST(Classic, HeadlightShadingBrightestWhereTheSurfaceFacesTheViewer) {
+    const Volume vol = SphereField({48, 48, 48}, 16, 1.0).sample();
+    ClassicRenderer r(vol);
+    const TransferFunction tf({{0.0, 0.5, 0.5, 0.5, 0}, {0.45, 0.5, 0.5, 0.5, 0},
+                               {0.5, 0.5, 0.5, 0.5, 1}, {1.0, 0.5, 0.5, 0.5, 1}});
+    View view;
+    view.azimuth = 15;
+    view.width = view.height = 95;
+    view.zoom = 1.0;
+    RenderOptions o;
+    o.shading.enabled = true;
+    const Image img = r.render(tf, view, o);
+    const float* c = img.at(47, 47);
+    ASSERT_GT(c[3], 0.99f);
+    // Facing the light: ambient + diffuse = 1, plus specular 0.3 -> 0.8 for grey 0.5.
+    EXPECT_NEAR(c[0] / c[3], 0.5 * (o.shading.ambient + o.shading.diffuse) + o.shading.specular,
+                0.03);
+    // Near the silhouette (radius 16 voxels of a 48-voxel volume's ~83-voxel diagonal on 95
+    // pixels): the normal is almost perpendicular to the view, darker.
+    const double pxPerVoxel = 95.0 / std::sqrt(3.0 * 47 * 47);
+    const int edge = 47 + int(15.0 * pxPerVoxel);
+    const float* e = img.at(edge, 47);
+    ASSERT_GT(e[3], 0.5f);
+    EXPECT_LT(e[0] / e[3], 0.6 * c[0] / c[3]);
+}

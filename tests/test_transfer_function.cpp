@@ -1,0 +1,224 @@
+// Transfer functions: evaluation, presets, the JSON format and its error messages.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fsw/error.hpp"
+#include "fsw/transfer_function.hpp"
+
+using namespace fsw;
+namespace fs = std::filesystem;
+
+namespace {
+
+class TransferFunctionFiles : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("fsw_tf_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string write(const std::string& name, const std::string& text) {
+        const std::string p = (dir_ / name).string();
+        std::ofstream(p) << text;
+        return p;
+    }
+    fs::path dir_;
+};
+
+// Expects an InputError whose message contains every fragment.
+template <typename F>
+void expectInputError(F&& f, std::initializer_list<std::string> fragments) {
+    try {
+        f();
+        ADD_FAILURE() << "no InputError thrown";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        for (const auto& s : fragments)
+            EXPECT_NE(m.find(s), std::string::npos) << "'" << s << "' not in: " << m;
+    }
+}
+
+}  // namespace
+
+TEST(TransferFunction, EvaluatesControlPointsMidpointsAndClamps) {
+    TransferFunction tf({{0.2, 1.0, 0.0, 0.0, 0.1}, {0.6, 0.0, 1.0, 0.5, 0.9}});
+    auto at = tf.evaluate(0.2);
+    EXPECT_DOUBLE_EQ(at[0], 1.0);
+    EXPECT_DOUBLE_EQ(at[3], 0.1);
+    at = tf.evaluate(0.6);
+    EXPECT_DOUBLE_EQ(at[1], 1.0);
+    EXPECT_DOUBLE_EQ(at[2], 0.5);
+    EXPECT_DOUBLE_EQ(at[3], 0.9);
+    at = tf.evaluate(0.4);
+    EXPECT_DOUBLE_EQ(at[0], 0.5);
+    EXPECT_DOUBLE_EQ(at[1], 0.5);
+    EXPECT_DOUBLE_EQ(at[2], 0.25);
+    EXPECT_DOUBLE_EQ(at[3], 0.5);
+    // Clamped ends.
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.0)[3], 0.1);
+    EXPECT_DOUBLE_EQ(tf.evaluate(-3.0)[0], 1.0);
+    EXPECT_DOUBLE_EQ(tf.evaluate(1.0)[3], 0.9);
+    EXPECT_DOUBLE_EQ(tf.evaluate(7.0)[1], 1.0);
+    // A single point is a constant.
+    TransferFunction one({{0.5, 0.1, 0.2, 0.3, 0.4}});
+    EXPECT_DOUBLE_EQ(one.evaluate(0.0)[3], 0.4);
+    EXPECT_DOUBLE_EQ(one.evaluate(1.0)[2], 0.3);
+}
+
+TEST(TransferFunction, StepAtEqualPositions) {
+    TransferFunction tf({{0.0, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}, {0.5, 1, 1, 1, 1}, {1.0, 1, 1, 1, 1}});
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.49)[3], 0.0);
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.51)[3], 1.0);
+}
+
+TEST(TransferFunction, ConstructorValidatesNamingPointAndField) {
+    expectInputError([] { TransferFunction(std::vector<TFPoint>{}); }, {"at least one"});
+    expectInputError([] { TransferFunction({{0.0, 0, 0, 0, 0}, {1.2, 0, 0, 0, 0}}); },
+                     {"point 1", "position", "1.2"});
+    expectInputError([] { TransferFunction({{0.0, 0, 0, 0, 0}, {0.5, 0, 2, 0, 0}}); },
+                     {"point 1", "g", "[0, 1]"});
+    expectInputError([] { TransferFunction({{0.0, 0, 0, 0, -0.1}}); }, {"point 0", "alpha"});
+    expectInputError([] { TransferFunction({{0.6, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}}); },
+                     {"point 1", "position", "sorted"});
+}
+
+TEST(TransferFunction, PresetsAreValid) {
+    const auto names = TransferFunction::presetNames();
+    ASSERT_EQ(names.size(), 4u);
+    for (const auto& n : names) {
+        const TransferFunction tf = TransferFunction::preset(n);
+        ASSERT_FALSE(tf.points().empty()) << n;
+        // Re-validate through the constructor.
+        EXPECT_NO_THROW(TransferFunction(tf.points())) << n;
+        EXPECT_DOUBLE_EQ(tf.points().front().position, 0.0) << n;
+        EXPECT_DOUBLE_EQ(tf.points().back().position, 1.0) << n;
+    }
+    // Shape checks.
+    EXPECT_DOUBLE_EQ(TransferFunction::preset("iso-peak").evaluate(0.5)[3], 1.0);
+    EXPECT_DOUBLE_EQ(TransferFunction::preset("iso-peak").evaluate(0.47)[3], 0.0);
+    EXPECT_DOUBLE_EQ(TransferFunction::preset("ml-iso").evaluate(0.5)[3], 1.0);
+    EXPECT_DOUBLE_EQ(TransferFunction::preset("ml-iso").evaluate(0.45)[3], 0.0);
+    EXPECT_NEAR(TransferFunction::preset("ml-iso").evaluate(0.5125)[3], 0.5, 1e-12);
+    const auto bone = TransferFunction::preset("ct-bone");
+    EXPECT_DOUBLE_EQ(bone.evaluate(0.1)[3], 0.0);
+    EXPECT_GT(bone.evaluate(0.38)[3], 0.0);
+    EXPECT_LT(bone.evaluate(0.38)[3], 0.1);
+    EXPECT_GT(bone.evaluate(0.7)[3], 0.8);
+    EXPECT_GT(bone.evaluate(0.7)[2], 0.9);
+    EXPECT_NEAR(TransferFunction::preset("grey-ramp").evaluate(0.5)[0], 0.5, 1e-12);
+    expectInputError([] { TransferFunction::preset("nope"); }, {"nope", "grey-ramp", "ml-iso"});
+}
+
+TEST_F(TransferFunctionFiles, JsonRoundTrip) {
+    const TransferFunction ref = TransferFunction::preset("ct-bone");
+    std::string text = "{\"name\": \"test\", \"points\": [\n";
+    for (std::size_t i = 0; i < ref.points().size(); ++i) {
+        const TFPoint& p = ref.points()[i];
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "  {\"x\": %.17g, \"rgb\": [%.17g, %.17g, %.17g], \"alpha\": %.17g}%s\n",
+                      p.position, p.r, p.g, p.b, p.alpha, i + 1 < ref.points().size() ? "," : "");
+        text += buf;
+    }
+    text += "]}\n";
+    const std::string path = write("bone.json", text);
+    const TransferFunction tf = TransferFunction::fromJsonFile(path);
+    ASSERT_EQ(tf.points().size(), ref.points().size());
+    for (std::size_t i = 0; i < ref.points().size(); ++i) {
+        EXPECT_DOUBLE_EQ(tf.points()[i].position, ref.points()[i].position);
+        EXPECT_DOUBLE_EQ(tf.points()[i].r, ref.points()[i].r);
+        EXPECT_DOUBLE_EQ(tf.points()[i].g, ref.points()[i].g);
+        EXPECT_DOUBLE_EQ(tf.points()[i].b, ref.points()[i].b);
+        EXPECT_DOUBLE_EQ(tf.points()[i].alpha, ref.points()[i].alpha);
+    }
+    // fromSpec takes the path, and a preset name; "preset" files work too.
+    EXPECT_EQ(TransferFunction::fromSpec(path).points().size(), ref.points().size());
+    EXPECT_EQ(TransferFunction::fromSpec("iso-peak").points().size(),
+              TransferFunction::preset("iso-peak").points().size());
+    const std::string pp = write("p.json", "{\"preset\": \"ml-iso\"}");
+    EXPECT_DOUBLE_EQ(TransferFunction::fromJsonFile(pp).evaluate(0.5)[3], 1.0);
+}
+
+TEST_F(TransferFunctionFiles, DataUnitsAreMappedWithTheVolumeRange) {
+    const std::string path = write("ct.json", R"({"units": "data", "points": [
+        {"x": 100,  "rgb": [0, 0, 0], "alpha": 0},
+        {"x": 300,  "rgb": [1, 1, 1], "alpha": 1}]})");
+    // Volume range [100, 500]: 100 -> 0, 300 -> 0.5.
+    const TransferFunction tf = TransferFunction::fromJsonFile(path, 100, 500);
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.0)[3], 0.0);
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.25)[3], 0.5);
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.5)[3], 1.0);
+    EXPECT_DOUBLE_EQ(tf.evaluate(0.9)[3], 1.0);
+    for (const auto& p : tf.points()) {
+        EXPECT_GE(p.position, 0.0);
+        EXPECT_LE(p.position, 1.0);
+    }
+    // Points beyond the volume's range are cut at its ends: range [200, 250] -> 200 is 0,
+    // 250 is 1; the function there is 0.5 .. 0.75.
+    const TransferFunction cut = TransferFunction::fromJsonFile(path, 200, 250);
+    EXPECT_DOUBLE_EQ(cut.points().front().position, 0.0);
+    EXPECT_DOUBLE_EQ(cut.points().back().position, 1.0);
+    EXPECT_NEAR(cut.evaluate(0.0)[3], 0.5, 1e-12);
+    EXPECT_NEAR(cut.evaluate(1.0)[3], 0.75, 1e-12);
+    EXPECT_NEAR(cut.evaluate(0.5)[3], 0.625, 1e-12);
+    // "range" implies data units.
+    const TransferFunction r = TransferFunction::fromJsonText(
+        R"({"range": [0, 1000], "points": [{"x": 0, "rgb": [0,0,0], "alpha": 0},
+                                           {"x": 1000, "rgb": [1,1,1], "alpha": 1}]})",
+        "r.json", 0, 2000);
+    EXPECT_NEAR(r.evaluate(0.25)[3], 0.5, 1e-12);
+    EXPECT_NEAR(r.evaluate(0.75)[3], 1.0, 1e-12);
+    // Data units with an empty volume range are refused.
+    expectInputError([&] { TransferFunction::fromJsonFile(path, 5, 5); }, {"ct.json", "range"});
+}
+
+TEST_F(TransferFunctionFiles, ErrorsNameTheFileAndField) {
+    const std::string missing = (dir_ / "missing.json").string();
+    expectInputError([&] { TransferFunction::fromJsonFile(missing); }, {"missing.json", "not found"});
+
+    const std::string bad = write("bad.json", "{\"points\": [\n  {\"x\": 0.1,, }\n]}");
+    expectInputError([&] { TransferFunction::fromJsonFile(bad); },
+                     {"bad.json", "malformed JSON", "line 2"});
+
+    const std::string alpha = write("alpha.json", R"({"points": [
+        {"x": 0.0, "rgb": [0, 0, 0], "alpha": 0},
+        {"x": 0.5, "rgb": [0, 0, 0], "alpha": 0.5},
+        {"x": 0.7, "rgb": [1, 1, 1], "alpha": 1.5}]})");
+    expectInputError([&] { TransferFunction::fromJsonFile(alpha); },
+                     {"alpha.json", "points[2].alpha is 1.5", "[0, 1]"});
+
+    const std::string unsorted = write("unsorted.json", R"({"points": [
+        {"x": 0.5, "rgb": [0, 0, 0], "alpha": 0},
+        {"x": 0.3, "rgb": [1, 1, 1], "alpha": 1}]})");
+    expectInputError([&] { TransferFunction::fromJsonFile(unsorted); },
+                     {"unsorted.json", "points[1].x", "sorted"});
+
+    const std::string rgb = write("rgb.json", R"({"points": [{"x": 0.5, "rgb": [0, 0], "alpha": 0}]})");
+    expectInputError([&] { TransferFunction::fromJsonFile(rgb); }, {"rgb.json", "points[0].rgb"});
+
+    const std::string noAlpha = write("noalpha.json", R"({"points": [{"x": 0.5, "rgb": [0, 0, 0]}]})");
+    expectInputError([&] { TransferFunction::fromJsonFile(noAlpha); },
+                     {"noalpha.json", "points[0].alpha", "missing"});
+
+    const std::string typo = write("typo.json", R"({"point": []})");
+    expectInputError([&] { TransferFunction::fromJsonFile(typo); }, {"typo.json", "point"});
+
+    const std::string units = write("units.json", R"({"units": "hu", "points": []})");
+    expectInputError([&] { TransferFunction::fromJsonFile(units); }, {"units.json", "units"});
+
+    const std::string empty = write("empty.json", R"({"points": []})");
+    expectInputError([&] { TransferFunction::fromJsonFile(empty); }, {"empty.json", "points"});
+
+    const std::string preset = write("preset.json", R"({"preset": "bone"})");
+    expectInputError([&] { TransferFunction::fromJsonFile(preset); },
+                     {"preset.json", "bone", "ct-bone"});
+
+    expectInputError([] { TransferFunction::fromSpec("no-such-preset"); },
+                     {"no-such-preset", "grey-ramp", "ct-bone", "iso-peak", "ml-iso"});
+}
