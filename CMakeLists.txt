@@ -102,5 +102,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fswConfigVersion.cm
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fswConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/fswConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fsw)
+file(RELATIVE_PATH FSW_PC_REL_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(cmake/fsw.pc.in ${CMAKE_CURRENT_BINARY_DIR}/fsw.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fsw.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -49,7 +49,7 @@ std::function<int()> addClassicBench(CLI::App& app) {
         RenderOptions o;
         o.threads = a->threads;
         o.shading.enabled = a->shading;
-        std::vector<double> ms;
+        std::vector<double> ms, compMs, warpMs;
         RenderStats st;
         for (int f = 0; f < a->frames; ++f) {
             View view;
@@ -57,20 +57,26 @@ std::function<int()> addClassicBench(CLI::App& app) {
             view.width = view.height = a->size;
             Timer t;
             r.render(tf, view, o, &st);
-            if (f > 0) ms.push_back(t.ms());
+            if (f > 0) {
+                ms.push_back(t.ms());
+                compMs.push_back(st.compositeMs);
+                warpMs.push_back(st.warpMs);
+            }
         }
         const auto& d = vol.dims();
         const std::string name = path.empty() ? "marschner-lobb-41" : std::filesystem::path(path).filename().string();
-        std::printf("bench,volume,dims,frames,threads,mean_ms,median_ms,setup_ms\n");
-        std::printf("classic,%s,%lldx%lldx%lld,%zu,%d,%.3f,%.3f,%.1f\n", name.c_str(),
+        std::printf("bench,volume,dims,frames,threads,mean_ms,median_ms,composite_ms,warp_ms,setup_ms\n");
+        std::printf("classic,%s,%lldx%lldx%lld,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.1f\n", name.c_str(),
                     (long long)d[0], (long long)d[1], (long long)d[2], ms.size(),
-                    resolveThreads(a->threads), mean(ms), median(ms), setupMs);
+                    resolveThreads(a->threads), mean(ms), median(ms), median(compMs),
+                    median(warpMs), setupMs);
         nlohmann::json j = {{"bench", "classic"},   {"volume", name},
                             {"dims", {d[0], d[1], d[2]}},
                             {"frames", ms.size()}, {"mean_ms", mean(ms)},
                             {"median_ms", median(ms)}, {"threads", resolveThreads(a->threads)},
                             {"size", a->size},       {"shading", a->shading},
-                            {"setup_ms", setupMs},   {"peak_rss_mb", peakRssMb()}};
+                            {"setup_ms", setupMs},   {"composite_median_ms", median(compMs)},
+                            {"warp_median_ms", median(warpMs)},   {"peak_rss_mb", peakRssMb()}};
         writeJson(a->json, j);
         return 0;
     };
