@@ -2,7 +2,8 @@
 //
 // ## Transfer function files (JSON)
 //
-// `--tf` takes either a preset name (`grey-ramp`, `ct-bone`, `iso-peak`, `ml-iso`) or the
+// `--tf` takes either a preset name (`grey-ramp`, `ct-bone`, `iso-peak`, `ml-iso`,
+// `iso-solid`) or the
 // path of a JSON file like this one:
 //
 // ```json
@@ -193,7 +194,7 @@ std::array<double, 4> TransferFunction::evaluate(double s) const {
 }
 
 std::vector<std::string> TransferFunction::presetNames() {
-    return {"grey-ramp", "ct-bone", "iso-peak", "ml-iso"};
+    return {"grey-ramp", "ct-bone", "iso-peak", "ml-iso", "iso-solid"};
 }
 
 TransferFunction TransferFunction::preset(const std::string& name) {
@@ -229,6 +230,14 @@ TransferFunction TransferFunction::preset(const std::string& name) {
                                  {0.500, 0.90, 0.85, 0.70, 1.0},
                                  {0.525, 0.90, 0.85, 0.70, 0.0},
                                  {1.000, 0.90, 0.85, 0.70, 0.0}});
+    }
+    if (name == "iso-solid") {
+        // Transparent below 0.46, opaque from 0.5 up: the region inside the 0.5 iso-surface
+        // as a solid, which renders as a closed surface at any sampling rate.
+        return TransferFunction({{0.00, 0.90, 0.85, 0.70, 0.0},
+                                 {0.46, 0.90, 0.85, 0.70, 0.0},
+                                 {0.50, 0.90, 0.85, 0.70, 1.0},
+                                 {1.00, 0.90, 0.85, 0.70, 1.0}});
     }
     throw InputError("transfer function preset '" + name + "' is unknown (expected one of " +
                      presetList() + ")");

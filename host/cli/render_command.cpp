@@ -70,7 +70,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--tf", a->tf,
                     "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
-                    "ml-iso); default ml-iso for the built-in volume, grey-ramp otherwise");
+                    "ml-iso, iso-solid); default iso-solid for the built-in volume, grey-ramp otherwise");
     sub->add_flag("--shading", a->shading, "Blinn-Phong shading (headlight) from gradients");
     sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
     sub->add_option("--warp", a->warp, "Warp filter: bilinear or catmull-rom")->capture_default_str();
@@ -101,7 +101,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         const bool opaque = parseBackground(a->background, bg);
         const Volume vol = a->volume.load();
         const std::string tfSpec =
-            !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "ml-iso" : "grey-ramp");
+            !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "iso-solid" : "grey-ramp");
         const TransferFunction tf = TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
         RenderStats stats;
         Image img = render(vol, tf, view, o, &stats);

@@ -165,7 +165,8 @@ Volume readMetaImage(const std::string& path) {
     const std::string* et = h.find("ElementType");
     if (!et) io::fail(path, "MetaImage header has no ElementType field");
     ScalarType type = ScalarType::UInt8;
-    const std::string etu = *et;
+    std::string etu = *et;
+    for (char& c : etu) c = char(std::toupper(static_cast<unsigned char>(c)));
     if (etu == "MET_UCHAR") type = ScalarType::UInt8;
     else if (etu == "MET_USHORT") type = ScalarType::UInt16;
     else if (etu == "MET_SHORT") type = ScalarType::Int16;

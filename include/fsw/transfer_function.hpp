@@ -26,7 +26,8 @@ public:
     std::array<double, 4> evaluate(double s) const;
 
     // Named presets: "grey-ramp", "ct-bone", "iso-peak" (a narrow opacity peak at 0.5),
-    // "ml-iso" (the Marschner-Lobb iso-surface at 0.5). Throws InputError for unknown names.
+    // "ml-iso" (the Marschner-Lobb iso-surface at 0.5), "iso-solid" (opaque from 0.5 up).
+    // Throws InputError for unknown names.
     static TransferFunction preset(const std::string& name);
     static std::vector<std::string> presetNames();
 
