@@ -25,9 +25,11 @@ std::function<int()> addClassicBench(CLI::App& app) {
         bool shading = false;
     };
     auto a = std::make_shared<Args>();
-    CLI::App* sub = app.add_subcommand("classic", "Classic shear-warp: ms/frame over a 180-degree turn");
-    sub->add_option("volume", a->volume,
-                    "Volume file (default: brainsmall.den from libvolpack1-dev, else Marschner-Lobb)");
+    CLI::App* sub =
+        app.add_subcommand("classic", "Classic shear-warp: ms/frame over a 180-degree turn");
+    sub->add_option(
+        "volume", a->volume,
+        "Volume file (default: brainsmall.den from libvolpack1-dev, else Marschner-Lobb)");
     sub->add_option("--json", a->json, "Write the figures as JSON");
     sub->add_option("--frames", a->frames, "Frames (2-degree steps)")->capture_default_str();
     sub->add_option("--size", a->size, "Output width and height")->capture_default_str();
@@ -38,7 +40,8 @@ std::function<int()> addClassicBench(CLI::App& app) {
     return [a]() {
         std::string path = a->volume;
         if (path.empty() && std::filesystem::exists(kBrainsmall)) path = kBrainsmall;
-        const Volume vol = path.empty() ? MarschnerLobbField::standard(41).sample() : readVolume(path);
+        const Volume vol =
+            path.empty() ? MarschnerLobbField::standard(41).sample() : readVolume(path);
         const TransferFunction tf =
             a->tf == "linear-ramp"
                 ? TransferFunction({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}})
@@ -64,19 +67,27 @@ std::function<int()> addClassicBench(CLI::App& app) {
             }
         }
         const auto& d = vol.dims();
-        const std::string name = path.empty() ? "marschner-lobb-41" : std::filesystem::path(path).filename().string();
-        std::printf("bench,volume,dims,frames,threads,mean_ms,median_ms,composite_ms,warp_ms,setup_ms\n");
+        const std::string name =
+            path.empty() ? "marschner-lobb-41" : std::filesystem::path(path).filename().string();
+        std::printf(
+            "bench,volume,dims,frames,threads,mean_ms,median_ms,composite_ms,warp_ms,setup_ms\n");
         std::printf("classic,%s,%lldx%lldx%lld,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.1f\n", name.c_str(),
                     (long long)d[0], (long long)d[1], (long long)d[2], ms.size(),
                     resolveThreads(a->threads), mean(ms), median(ms), median(compMs),
                     median(warpMs), setupMs);
-        nlohmann::json j = {{"bench", "classic"},   {"volume", name},
+        nlohmann::json j = {{"bench", "classic"},
+                            {"volume", name},
                             {"dims", {d[0], d[1], d[2]}},
-                            {"frames", ms.size()}, {"mean_ms", mean(ms)},
-                            {"median_ms", median(ms)}, {"threads", resolveThreads(a->threads)},
-                            {"size", a->size},       {"shading", a->shading},
-                            {"setup_ms", setupMs},   {"composite_median_ms", median(compMs)},
-                            {"warp_median_ms", median(warpMs)},   {"peak_rss_mb", peakRssMb()}};
+                            {"frames", ms.size()},
+                            {"mean_ms", mean(ms)},
+                            {"median_ms", median(ms)},
+                            {"threads", resolveThreads(a->threads)},
+                            {"size", a->size},
+                            {"shading", a->shading},
+                            {"setup_ms", setupMs},
+                            {"composite_median_ms", median(compMs)},
+                            {"warp_median_ms", median(warpMs)},
+                            {"peak_rss_mb", peakRssMb()}};
         writeJson(a->json, j);
         return 0;
     };

@@ -41,8 +41,14 @@ TEST(Classic, HomogeneousBoxOpacityIsAnalyticForManyViews) {
         const Volume vol = constantVolume(n, sp);
         ClassicRenderer r(vol);
         const double dref = std::min({sp[0], sp[1], sp[2]});
-        for (const auto& ae : {std::pair{0.0, 0.0}, {30.0, 10.0}, {-65.0, 20.0}, {120.0, -35.0},
-                               {95.0, 50.0}, {10.0, 80.0}, {200.0, -70.0}, {45.0, 35.26}}) {
+        for (const auto& ae : {std::pair{0.0, 0.0},
+                               {30.0, 10.0},
+                               {-65.0, 20.0},
+                               {120.0, -35.0},
+                               {95.0, 50.0},
+                               {10.0, 80.0},
+                               {200.0, -70.0},
+                               {45.0, 35.26}}) {
             View view;
             view.azimuth = ae.first;
             view.elevation = ae.second;
@@ -65,8 +71,10 @@ TEST(Classic, HomogeneousBoxOpacityIsAnalyticForManyViews) {
 TEST(Classic, ConstantColourSurvivesCompositingAndWarp) {
     const Volume vol = MarschnerLobbField::standard(41).sample();
     ClassicRenderer r(vol);
-    const TransferFunction tf({{0.0, 0.2, 0.6, 0.9, 0.0}, {0.4, 0.2, 0.6, 0.9, 0.0},
-                               {0.7, 0.2, 0.6, 0.9, 0.3}, {1.0, 0.2, 0.6, 0.9, 0.3}});
+    const TransferFunction tf({{0.0, 0.2, 0.6, 0.9, 0.0},
+                               {0.4, 0.2, 0.6, 0.9, 0.0},
+                               {0.7, 0.2, 0.6, 0.9, 0.3},
+                               {1.0, 0.2, 0.6, 0.9, 0.3}});
     for (WarpFilter wf : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
         View view;
         view.azimuth = 25;
@@ -105,9 +113,9 @@ TEST(Classic, FrontSlabOccludesBackSlabOnEveryAxisAndSide) {
         int axis;
         double az, el;
     };
-    const Case cases[] = {{2, 0, 0},    {2, 180, 0},   {2, 20, 15},  {2, 160, -25},
-                          {0, 90, 0},   {0, -90, 0},   {0, 70, 20},  {0, -110, -30},
-                          {1, 0, 90},   {1, 0, -90},   {1, 30, 70},  {1, 200, -65}};
+    const Case cases[] = {{2, 0, 0},  {2, 180, 0}, {2, 20, 15}, {2, 160, -25},
+                          {0, 90, 0}, {0, -90, 0}, {0, 70, 20}, {0, -110, -30},
+                          {1, 0, 90}, {1, 0, -90}, {1, 30, 70}, {1, 200, -65}};
     for (const Case& c : cases) {
         Volume vol({n, n, n}, ScalarType::Float32);
         for (int z = 0; z < n; ++z)
@@ -182,8 +190,10 @@ TEST(Classic, EarlyTerminationChangesOpacityByLessThanItsThreshold) {
 TEST(Classic, HeadlightShadingBrightestWhereTheSurfaceFacesTheViewer) {
     const Volume vol = SphereField({48, 48, 48}, 16, 1.0).sample();
     ClassicRenderer r(vol);
-    const TransferFunction tf({{0.0, 0.5, 0.5, 0.5, 0}, {0.45, 0.5, 0.5, 0.5, 0},
-                               {0.5, 0.5, 0.5, 0.5, 1}, {1.0, 0.5, 0.5, 0.5, 1}});
+    const TransferFunction tf({{0.0, 0.5, 0.5, 0.5, 0},
+                               {0.45, 0.5, 0.5, 0.5, 0},
+                               {0.5, 0.5, 0.5, 0.5, 1},
+                               {1.0, 0.5, 0.5, 0.5, 1}});
     View view;
     view.azimuth = 15;
     view.width = view.height = 95;

@@ -48,7 +48,8 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
     EXPECT_EQ(img.height(), 64);
     double sum = 0;
     for (float v : img.pixels()) sum += v;
-    EXPECT_GT(sum, 96 * 64 * 1.0 + 10) << "image is only background";  // alpha 1 everywhere + colour
+    EXPECT_GT(sum, 96 * 64 * 1.0 + 10)
+        << "image is only background";  // alpha 1 everywhere + colour
 }
 
 TEST(Cli, HelpExitsZero) {

@@ -103,9 +103,7 @@ TEST(Factorization, RaysAreSlicePointsWithEqualShearedPosition) {
         const Mat4 M = viewMatrix(rv.view, rv.dims, rv.spacing);
         const ShearWarp f = factorize(M, rv.dims, rv.spacing);
         const double u = 0.3 * f.interWidth, v = 0.6 * f.interHeight;
-        auto onSlice = [&](double k) {
-            return Vec3{u - f.offsetI(k), v - f.offsetJ(k), k};
-        };
+        auto onSlice = [&](double k) { return Vec3{u - f.offsetI(k), v - f.offsetJ(k), k}; };
         const double K1 = double(f.permDims[2] - 1);
         const Vec3 p0 = f.mPrime.apply(onSlice(0)), p1 = f.mPrime.apply(onSlice(K1));
         EXPECT_NEAR(p0[0], p1[0], 1e-8);
@@ -124,7 +122,8 @@ TEST(Factorization, IntermediateImageHoldsEverySlice) {
     std::mt19937 rng(42);
     for (int t = 0; t < 500; ++t) {
         const RandomView rv = randomView(rng, t % 2 == 0);
-        const ShearWarp f = factorize(viewMatrix(rv.view, rv.dims, rv.spacing), rv.dims, rv.spacing);
+        const ShearWarp f =
+            factorize(viewMatrix(rv.view, rv.dims, rv.spacing), rv.dims, rv.spacing);
         for (int64_t k : {int64_t(0), f.permDims[2] - 1}) {
             for (double i : {0.0, double(f.permDims[0] - 1)})
                 for (double j : {0.0, double(f.permDims[1] - 1)}) {

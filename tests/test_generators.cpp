@@ -85,7 +85,8 @@ TEST(Generators, MarschnerLobbExtendedIsMirroredAboutZ1) {
     EXPECT_EQ(v.dims(), (Dims{41, 41, 80}));
     for (int m = 1; m < 40; ++m)
         for (int j : {0, 13, 20})
-            for (int i : {3, 20, 40}) EXPECT_FLOAT_EQ(float(v.value(i, j, 40 + m)), float(v.value(i, j, 40 - m)));
+            for (int i : {3, 20, 40})
+                EXPECT_FLOAT_EQ(float(v.value(i, j, 40 + m)), float(v.value(i, j, 40 - m)));
     // Periodic: k = 0 (z = -1) and k = 80 (z = 3) coincide.
     EXPECT_NEAR(ml.value({11, 29, 0}), ml.value({11, 29, 80}), 1e-12);
 }

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 class ImageIOFiles : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
                ("fsw_img_" + std::to_string(::getpid()) + "_" +
@@ -54,7 +54,8 @@ double maxErrorOpaque(const Image& a, const Image& b) {
     double m = 0;
     for (int y = 0; y < a.height() / 2; ++y)
         for (int x = 0; x < a.width(); ++x)
-            for (int c = 0; c < 4; ++c) m = std::max(m, double(std::fabs(a.at(x, y)[c] - b.at(x, y)[c])));
+            for (int c = 0; c < 4; ++c)
+                m = std::max(m, double(std::fabs(a.at(x, y)[c] - b.at(x, y)[c])));
     return m;
 }
 

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 class TransferFunctionFiles : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
                ("fsw_tf_" + std::to_string(::getpid()) + "_" +
@@ -73,20 +73,30 @@ TEST(TransferFunction, EvaluatesControlPointsMidpointsAndClamps) {
 }
 
 TEST(TransferFunction, StepAtEqualPositions) {
-    TransferFunction tf({{0.0, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}, {0.5, 1, 1, 1, 1}, {1.0, 1, 1, 1, 1}});
+    TransferFunction tf(
+        {{0.0, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}, {0.5, 1, 1, 1, 1}, {1.0, 1, 1, 1, 1}});
     EXPECT_DOUBLE_EQ(tf.evaluate(0.49)[3], 0.0);
     EXPECT_DOUBLE_EQ(tf.evaluate(0.51)[3], 1.0);
 }
 
 TEST(TransferFunction, ConstructorValidatesNamingPointAndField) {
     expectInputError([] { TransferFunction(std::vector<TFPoint>{}); }, {"at least one"});
-    expectInputError([] { TransferFunction({{0.0, 0, 0, 0, 0}, {1.2, 0, 0, 0, 0}}); },
-                     {"point 1", "position", "1.2"});
-    expectInputError([] { TransferFunction({{0.0, 0, 0, 0, 0}, {0.5, 0, 2, 0, 0}}); },
-                     {"point 1", "g", "[0, 1]"});
+    expectInputError(
+        [] {
+            TransferFunction({{0.0, 0, 0, 0, 0}, {1.2, 0, 0, 0, 0}});
+        },
+        {"point 1", "position", "1.2"});
+    expectInputError(
+        [] {
+            TransferFunction({{0.0, 0, 0, 0, 0}, {0.5, 0, 2, 0, 0}});
+        },
+        {"point 1", "g", "[0, 1]"});
     expectInputError([] { TransferFunction({{0.0, 0, 0, 0, -0.1}}); }, {"point 0", "alpha"});
-    expectInputError([] { TransferFunction({{0.6, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}}); },
-                     {"point 1", "position", "sorted"});
+    expectInputError(
+        [] {
+            TransferFunction({{0.6, 0, 0, 0, 0}, {0.5, 0, 0, 0, 0}});
+        },
+        {"point 1", "position", "sorted"});
 }
 
 TEST(TransferFunction, PresetsAreValid) {
@@ -122,7 +132,8 @@ TEST_F(TransferFunctionFiles, JsonRoundTrip) {
     for (std::size_t i = 0; i < ref.points().size(); ++i) {
         const TFPoint& p = ref.points()[i];
         char buf[256];
-        std::snprintf(buf, sizeof buf, "  {\"x\": %.17g, \"rgb\": [%.17g, %.17g, %.17g], \"alpha\": %.17g}%s\n",
+        std::snprintf(buf, sizeof buf,
+                      "  {\"x\": %.17g, \"rgb\": [%.17g, %.17g, %.17g], \"alpha\": %.17g}%s\n",
                       p.position, p.r, p.g, p.b, p.alpha, i + 1 < ref.points().size() ? "," : "");
         text += buf;
     }
@@ -180,7 +191,8 @@ TEST_F(TransferFunctionFiles, DataUnitsAreMappedWithTheVolumeRange) {
 
 TEST_F(TransferFunctionFiles, ErrorsNameTheFileAndField) {
     const std::string missing = (dir_ / "missing.json").string();
-    expectInputError([&] { TransferFunction::fromJsonFile(missing); }, {"missing.json", "not found"});
+    expectInputError([&] { TransferFunction::fromJsonFile(missing); },
+                     {"missing.json", "not found"});
 
     const std::string bad = write("bad.json", "{\"points\": [\n  {\"x\": 0.1,, }\n]}");
     expectInputError([&] { TransferFunction::fromJsonFile(bad); },
@@ -199,10 +211,12 @@ TEST_F(TransferFunctionFiles, ErrorsNameTheFileAndField) {
     expectInputError([&] { TransferFunction::fromJsonFile(unsorted); },
                      {"unsorted.json", "points[1].x", "sorted"});
 
-    const std::string rgb = write("rgb.json", R"({"points": [{"x": 0.5, "rgb": [0, 0], "alpha": 0}]})");
+    const std::string rgb =
+        write("rgb.json", R"({"points": [{"x": 0.5, "rgb": [0, 0], "alpha": 0}]})");
     expectInputError([&] { TransferFunction::fromJsonFile(rgb); }, {"rgb.json", "points[0].rgb"});
 
-    const std::string noAlpha = write("noalpha.json", R"({"points": [{"x": 0.5, "rgb": [0, 0, 0]}]})");
+    const std::string noAlpha =
+        write("noalpha.json", R"({"points": [{"x": 0.5, "rgb": [0, 0, 0]}]})");
     expectInputError([&] { TransferFunction::fromJsonFile(noAlpha); },
                      {"noalpha.json", "points[0].alpha", "missing"});
 

@@ -29,13 +29,12 @@ namespace {
 
 // A fresh folder per test, removed afterwards.
 class VolumeIOTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         static std::atomic<int> counter{0};
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("fsw_volume_io_" + std::to_string(::getpid()) + "_" +
-                std::to_string(counter++) + "_" + info->name());
+        dir_ = fs::temp_directory_path() / ("fsw_volume_io_" + std::to_string(::getpid()) + "_" +
+                                            std::to_string(counter++) + "_" + info->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -57,11 +56,19 @@ void writeFile(const std::string& path, const std::string& bytes) {
 std::string bytesOf(const void* p, std::size_t n) {
     return std::string(static_cast<const char*>(p), n);
 }
-std::string bytesOf(const std::vector<uint8_t>& v) { return bytesOf(v.data(), v.size()); }
-std::string bytesOf(const Volume& v) { return bytesOf(v.bytes(), v.byteSize()); }
+std::string bytesOf(const std::vector<uint8_t>& v) {
+    return bytesOf(v.data(), v.size());
+}
+std::string bytesOf(const Volume& v) {
+    return bytesOf(v.bytes(), v.byteSize());
+}
 
-std::string gzip(const std::string& s) { return bytesOf(io::gzipCompress(s.data(), s.size())); }
-std::string zlib(const std::string& s) { return bytesOf(io::zlibCompress(s.data(), s.size())); }
+std::string gzip(const std::string& s) {
+    return bytesOf(io::gzipCompress(s.data(), s.size()));
+}
+std::string zlib(const std::string& s) {
+    return bytesOf(io::zlibCompress(s.data(), s.size()));
+}
 
 // Samples in the byte order opposite to the native one.
 std::string swapped(const Volume& v) {
@@ -76,10 +83,18 @@ Volume pattern(ScalarType t, const Dims& d = {5, 4, 3}, const Vec3d& sp = {1, 1,
     for (int64_t i = 0; i < v.voxelCount(); ++i) {
         double x = 0;
         switch (t) {
-            case ScalarType::UInt8: x = double((i * 37) % 256); break;
-            case ScalarType::UInt16: x = double((i * 4099) % 65536); break;
-            case ScalarType::Int16: x = double((i * 2731) % 65536) - 32768; break;
-            case ScalarType::Float32: x = double(i) * 0.37 - 9.5; break;
+            case ScalarType::UInt8:
+                x = double((i * 37) % 256);
+                break;
+            case ScalarType::UInt16:
+                x = double((i * 4099) % 65536);
+                break;
+            case ScalarType::Int16:
+                x = double((i * 2731) % 65536) - 32768;
+                break;
+            case ScalarType::Float32:
+                x = double(i) * 0.37 - 9.5;
+                break;
         }
         v.setValueAt(i, x);
     }
@@ -112,10 +127,14 @@ void expectInputError(const std::function<void()>& fn, const std::vector<std::st
 
 const char* nrrdType(ScalarType t) {
     switch (t) {
-        case ScalarType::UInt8: return "uint8";
-        case ScalarType::UInt16: return "uint16";
-        case ScalarType::Int16: return "int16";
-        case ScalarType::Float32: return "float";
+        case ScalarType::UInt8:
+            return "uint8";
+        case ScalarType::UInt16:
+            return "uint16";
+        case ScalarType::Int16:
+            return "int16";
+        case ScalarType::Float32:
+            return "float";
     }
     return "?";
 }
@@ -123,9 +142,9 @@ const char* nrrdType(ScalarType t) {
 std::string nrrdHeader(const Volume& v, const std::string& encoding, const std::string& extra,
                        const std::string& endian = "little") {
     std::ostringstream h;
-    h << "NRRD0004\n# test\ntype: " << nrrdType(v.type()) << "\ndimension: 3\nsizes: "
-      << v.dims()[0] << " " << v.dims()[1] << " " << v.dims()[2] << "\nendian: " << endian
-      << "\nencoding: " << encoding << "\n"
+    h << "NRRD0004\n# test\ntype: " << nrrdType(v.type())
+      << "\ndimension: 3\nsizes: " << v.dims()[0] << " " << v.dims()[1] << " " << v.dims()[2]
+      << "\nendian: " << endian << "\nencoding: " << encoding << "\n"
       << extra;
     return h.str();
 }
@@ -166,20 +185,28 @@ std::string niftiFile(const Volume& v, int datatype, int bitpix, const std::stri
 
 std::string niftiFile(const Volume& v) {
     switch (v.type()) {
-        case ScalarType::UInt8: return niftiFile(v, DT_UINT8, 8, bytesOf(v));
-        case ScalarType::UInt16: return niftiFile(v, DT_UINT16, 16, bytesOf(v));
-        case ScalarType::Int16: return niftiFile(v, DT_INT16, 16, bytesOf(v));
-        case ScalarType::Float32: return niftiFile(v, DT_FLOAT32, 32, bytesOf(v));
+        case ScalarType::UInt8:
+            return niftiFile(v, DT_UINT8, 8, bytesOf(v));
+        case ScalarType::UInt16:
+            return niftiFile(v, DT_UINT16, 16, bytesOf(v));
+        case ScalarType::Int16:
+            return niftiFile(v, DT_INT16, 16, bytesOf(v));
+        case ScalarType::Float32:
+            return niftiFile(v, DT_FLOAT32, 32, bytesOf(v));
     }
     return "";
 }
 
 const char* metType(ScalarType t) {
     switch (t) {
-        case ScalarType::UInt8: return "MET_UCHAR";
-        case ScalarType::UInt16: return "MET_USHORT";
-        case ScalarType::Int16: return "MET_SHORT";
-        case ScalarType::Float32: return "MET_FLOAT";
+        case ScalarType::UInt8:
+            return "MET_UCHAR";
+        case ScalarType::UInt16:
+            return "MET_USHORT";
+        case ScalarType::Int16:
+            return "MET_SHORT";
+        case ScalarType::Float32:
+            return "MET_FLOAT";
     }
     return "?";
 }
@@ -367,8 +394,9 @@ TEST_F(VolumeIONrrd, ConvertsSignedCharAndDouble) {
     EXPECT_EQ(c.valueAt(3), 127);
 
     const double d[4] = {1.5, -2.25, 1e30, 0};
-    hdr = "NRRD0005\ntype: double\ndimension: 3\nsizes: 1 2 2\nspacings: 2 2 2\nendian: little\n"
-          "encoding: raw\n\n";
+    hdr =
+        "NRRD0005\ntype: double\ndimension: 3\nsizes: 1 2 2\nspacings: 2 2 2\nendian: little\n"
+        "encoding: raw\n\n";
     writeFile(path("d.nrrd"), hdr + bytesOf(d, sizeof d));
     Volume f = readNrrd(path("d.nrrd"));
     EXPECT_EQ(f.type(), ScalarType::Float32);
@@ -388,14 +416,16 @@ TEST_F(VolumeIONrrd, RefusesBadHeaders) {
         expectInputError([&] { readVolume(p); }, all);
     };
     check("garbage\n" + body, {"magic", "NRRD000"});
-    check("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4000000000 4000000000 4000000000\n"
-          "encoding: raw\n\n",
-          {"exceed"});
+    check(
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4000000000 4000000000 4000000000\n"
+        "encoding: raw\n\n",
+        {"exceed"});
     check("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 1000\nencoding: raw\n\n",
           {"limit"});
-    check("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 99999999999999999999999 2 2\n"
-          "encoding: raw\n\n",
-          {"sizes"});
+    check(
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 99999999999999999999999 2 2\n"
+        "encoding: raw\n\n",
+        {"sizes"});
     check("NRRD0004\ntype: int64\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n" +
               std::string(64, '\0'),
           {"unsupported type", "int64", "uchar"});
@@ -416,11 +446,13 @@ TEST_F(VolumeIONrrd, RefusesTruncatedData) {
     expectInputError([&] { readVolume(path("trunc.nrrd")); }, {"trunc.nrrd: ", "Teem", "expected"});
     const std::string gz = gzip(b);
     writeFile(path("trunc_gz.nrrd"), nrrdHeader(v, "gzip", "\n") + gz.substr(0, gz.size() / 2));
-    expectInputError([&] { readVolume(path("trunc_gz.nrrd")); }, {"trunc_gz.nrrd: ", "gzip", "truncated", "expected 1024", "got"});
+    expectInputError([&] { readVolume(path("trunc_gz.nrrd")); },
+                     {"trunc_gz.nrrd: ", "gzip", "truncated", "expected 1024", "got"});
     // Dims that disagree with the data (more samples claimed than present).
     writeFile(path("dims.nrrd"),
               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 8 8 9\nendian: little\n"
-              "encoding: raw\n\n" + b);
+              "encoding: raw\n\n" +
+                  b);
     expectInputError([&] { readVolume(path("dims.nrrd")); }, {"dims.nrrd: "});
 }
 
@@ -549,18 +581,17 @@ TEST_F(VolumeIOMetaImage, LocalMhaAndHeaderSize) {
 TEST_F(VolumeIOMetaImage, CompressedData) {
     const Volume v = pattern(ScalarType::Int16, {10, 9, 8}, {1, 1, 2});
     const std::string z = zlib(bytesOf(v));
-    writeFile(path("c.mha"),
-              mhdHeader(v, "LOCAL",
-                        "CompressedData = True\nCompressedDataSize = " + std::to_string(z.size()) +
-                            "\n") +
-                  z);
+    writeFile(path("c.mha"), mhdHeader(v, "LOCAL",
+                                       "CompressedData = True\nCompressedDataSize = " +
+                                           std::to_string(z.size()) + "\n") +
+                                 z);
     expectSameVolume(readVolume(path("c.mha")), v);
     writeFile(path("c.zraw"), z);
     writeFile(path("c.mhd"), mhdHeader(v, "c.zraw", "CompressedData = True\n"));
     expectSameVolume(readVolume(path("c.mhd")), v);
     // Truncated stream; stream with more samples than DimSize says.
-    writeFile(path("t.mha"), mhdHeader(v, "LOCAL", "CompressedData = True\n") +
-                                 z.substr(0, z.size() / 2));
+    writeFile(path("t.mha"),
+              mhdHeader(v, "LOCAL", "CompressedData = True\n") + z.substr(0, z.size() / 2));
     expectInputError([&] { readVolume(path("t.mha")); }, {"t.mha: ", "truncated"});
     const std::string big = zlib(bytesOf(v) + "xxxx");
     writeFile(path("big.mha"), mhdHeader(v, "LOCAL", "CompressedData = True\n") + big);

@@ -12,7 +12,7 @@
 namespace fsw {
 
 class ClassificationLut {
-public:
+  public:
     static constexpr int kEntries = 4096;
 
     // `distance`: the sample distance in units of the TF's reference length (opacity is
@@ -35,7 +35,7 @@ public:
         return prefix_[std::size_t(b) + 1] - prefix_[std::size_t(a)] == 0;
     }
 
-private:
+  private:
     std::vector<float> rgba_;  // kEntries x 4, premultiplied, corrected
     std::vector<int> prefix_;  // prefix_[n] = entries < n with alpha > 0
 };

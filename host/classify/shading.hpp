@@ -9,7 +9,7 @@
 namespace fsw {
 
 class HeadlightShader {
-public:
+  public:
     // `normalMatrix` maps a gradient in the renderer's index coordinates to image
     // coordinates (the inverse transpose of the linear part of the map to the image).
     HeadlightShader(const Shading& s, const Mat4& normalMatrix) : s_(s), n_(normalMatrix) {}
@@ -30,7 +30,7 @@ public:
         for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c], rgba[3]);
     }
 
-private:
+  private:
     Shading s_;
     Mat4 n_;
 };

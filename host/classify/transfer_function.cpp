@@ -47,9 +47,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "fsw/error.hpp"
 
@@ -75,7 +74,9 @@ std::string presetList() {
     return s;
 }
 
-bool in01(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; }
+bool in01(double v) {
+    return std::isfinite(v) && v >= 0.0 && v <= 1.0;
+}
 
 TFPoint lerp(const TFPoint& a, const TFPoint& b, double t, double position) {
     return {position, a.r + t * (b.r - a.r), a.g + t * (b.g - a.g), a.b + t * (b.b - a.b),
@@ -117,12 +118,13 @@ std::vector<TFPoint> clipToUnit(const std::vector<TFPoint>& p) {
 const json& requireKey(const json& obj, const char* key, const std::string& where,
                        const std::string& what) {
     auto it = obj.find(key);
-    if (it == obj.end())
-        throw InputError(what + ": " + where + "." + key + " is missing");
+    if (it == obj.end()) throw InputError(what + ": " + where + "." + key + " is missing");
     return *it;
 }
 
-std::string typeName(const json& j) { return j.type_name(); }
+std::string typeName(const json& j) {
+    return j.type_name();
+}
 
 double numberIn01(const json& j, const std::string& field, const std::string& what,
                   bool restrict01) {
@@ -132,8 +134,7 @@ double numberIn01(const json& j, const std::string& field, const std::string& wh
     }
     const double v = j.get<double>();
     if (restrict01 && !in01(v))
-        throw InputError(what + ": " + field + " is " + num(v) +
-                         " (expected a number in [0, 1])");
+        throw InputError(what + ": " + field + " is " + num(v) + " (expected a number in [0, 1])");
     if (!std::isfinite(v))
         throw InputError(what + ": " + field + " is " + num(v) + " (expected a finite number)");
     return v;
@@ -149,8 +150,8 @@ TransferFunction presetFromJson(const json& doc, const std::string& what) {
     }
     const json& p = doc["preset"];
     if (!p.is_string())
-        throw InputError(what + ": preset is " + p.dump() + " (expected a preset name: " +
-                         presetList() + ")");
+        throw InputError(what + ": preset is " + p.dump() +
+                         " (expected a preset name: " + presetList() + ")");
     const std::string name = p.get<std::string>();
     const auto names = TransferFunction::presetNames();
     if (std::find(names.begin(), names.end(), name) == names.end())
@@ -171,7 +172,8 @@ TransferFunction::TransferFunction(std::vector<TFPoint> points) : points_(std::m
         const std::string where = "transfer function point " + std::to_string(i) + ": ";
         auto check = [&](double v, const char* field) {
             if (!in01(v))
-                throw InputError(where + field + " is " + num(v) + " (expected a number in [0, 1])");
+                throw InputError(where + field + " is " + num(v) +
+                                 " (expected a number in [0, 1])");
         };
         check(p.position, "position");
         check(p.r, "r");
@@ -180,8 +182,7 @@ TransferFunction::TransferFunction(std::vector<TFPoint> points) : points_(std::m
         check(p.alpha, "alpha");
         if (i > 0 && p.position < points_[i - 1].position)
             throw InputError(where + "position " + num(p.position) + " is below point " +
-                             std::to_string(i - 1) + "'s position " +
-                             num(points_[i - 1].position) +
+                             std::to_string(i - 1) + "'s position " + num(points_[i - 1].position) +
                              " (expected positions sorted in increasing order)");
     }
 }
@@ -253,8 +254,8 @@ TransferFunction TransferFunction::fromJsonText(const std::string& text, const s
         std::string msg = e.what();
         const auto pos = msg.find("] ");
         if (pos != std::string::npos) msg = msg.substr(pos + 2);
-        throw InputError(what + ": malformed JSON: " + msg + " (byte " +
-                         std::to_string(e.byte) + ")");
+        throw InputError(what + ": malformed JSON: " + msg + " (byte " + std::to_string(e.byte) +
+                         ")");
     }
     if (!doc.is_object())
         throw InputError(what + ": top level is a " + typeName(doc) +
@@ -264,8 +265,8 @@ TransferFunction TransferFunction::fromJsonText(const std::string& text, const s
     bool dataUnits = false;
     for (auto it = doc.begin(); it != doc.end(); ++it) {
         const std::string& k = it.key();
-        if (k != "points" && k != "units" && k != "range" && k != "name" &&
-            k != "description" && k != "comment")
+        if (k != "points" && k != "units" && k != "range" && k != "name" && k != "description" &&
+            k != "comment")
             throw InputError(what + ": unknown key '" + k +
                              "' (expected points, units, range, preset, name, description, "
                              "comment)");
@@ -283,8 +284,9 @@ TransferFunction TransferFunction::fromJsonText(const std::string& text, const s
         const std::string s = u.is_string() ? u.get<std::string>() : std::string();
         if (s == "normalized") {
             if (doc.contains("range"))
-                throw InputError(what + ": units is \"normalized\" but range is given (range "
-                                        "implies \"data\" units)");
+                throw InputError(what +
+                                 ": units is \"normalized\" but range is given (range "
+                                 "implies \"data\" units)");
             dataUnits = false;
         } else if (s == "data") {
             dataUnits = true;
@@ -330,9 +332,8 @@ TransferFunction TransferFunction::fromJsonText(const std::string& text, const s
         q.b = numberIn01(rgb[2], where + ".rgb[2]", what, true);
         q.alpha = numberIn01(requireKey(p, "alpha", where, what), where + ".alpha", what, true);
         if (i > 0 && q.position < points.back().position)
-            throw InputError(what + ": " + where + ".x is " + num(q.position) +
-                             ", below points[" + std::to_string(i - 1) + "].x = " +
-                             num(points.back().position) +
+            throw InputError(what + ": " + where + ".x is " + num(q.position) + ", below points[" +
+                             std::to_string(i - 1) + "].x = " + num(points.back().position) +
                              " (expected points sorted by x in increasing order)");
         points.push_back(q);
     }
@@ -358,8 +359,8 @@ TransferFunction TransferFunction::fromJsonFile(const std::string& path, double 
     std::ifstream f(path, std::ios::binary);
     if (!f) {
         const int err = errno;
-        throw InputError(path + ": cannot open transfer function file (" +
-                         std::strerror(err) + ")");
+        throw InputError(path + ": cannot open transfer function file (" + std::strerror(err) +
+                         ")");
     }
     std::ostringstream ss;
     ss << f.rdbuf();
@@ -375,9 +376,8 @@ TransferFunction TransferFunction::fromSpec(const std::string& presetOrPath, dou
     std::error_code ec;
     if (std::filesystem::exists(presetOrPath, ec))
         return fromJsonFile(presetOrPath, volumeMin, volumeMax);
-    throw InputError("transfer function '" + presetOrPath +
-                     "' is neither a preset (" + presetList() +
-                     ") nor an existing JSON file");
+    throw InputError("transfer function '" + presetOrPath + "' is neither a preset (" +
+                     presetList() + ") nor an existing JSON file");
 }
 
 }  // namespace fsw

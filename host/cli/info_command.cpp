@@ -12,7 +12,8 @@ namespace fsw::cli {
 
 std::function<int()> addInfoCommand(CLI::App& app) {
     auto opts = std::make_shared<VolumeOptions>();
-    CLI::App* sub = app.add_subcommand("info", "Print a volume's dims, type, spacing, range and histogram");
+    CLI::App* sub =
+        app.add_subcommand("info", "Print a volume's dims, type, spacing, range and histogram");
     opts->add(*sub, true);
     return [opts]() {
         const Volume v = opts->load();
@@ -41,7 +42,8 @@ std::function<int()> addInfoCommand(CLI::App& app) {
                                 ? 0
                                 : 1 + int(39.0 * std::log1p(double(hist[std::size_t(b)])) /
                                           std::log1p(double(peak)));
-            std::printf("  %12.4g %6.2f%% %s\n", from, 100.0 * hist[std::size_t(b)] / v.voxelCount(),
+            std::printf("  %12.4g %6.2f%% %s\n", from,
+                        100.0 * hist[std::size_t(b)] / v.voxelCount(),
                         std::string(std::size_t(bar), '#').c_str());
         }
         return 0;

@@ -35,7 +35,8 @@ std::pair<int, int> parseSize(const std::string& s) {
     std::istringstream in(s);
     if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w <= 0 || h <= 0 ||
         w > 16384 || h > 16384)
-        throw InputError("--size: '" + s + "' (expected WIDTHxHEIGHT, each 1..16384, e.g. 512x512)");
+        throw InputError("--size: '" + s +
+                         "' (expected WIDTHxHEIGHT, each 1..16384, e.g. 512x512)");
     return {w, h};
 }
 
@@ -57,7 +58,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     auto a = std::make_shared<RenderArgs>();
     CLI::App* sub = app.add_subcommand("render", "Render a volume to an image (PNG, EXR, TIFF)");
     a->volume.add(*sub, true);
-    sub->add_option("-o,--output", a->output, "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
+    sub->add_option("-o,--output", a->output,
+                    "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
     sub->add_option("--method", a->method, "Renderer: classic")->capture_default_str();
     sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
@@ -65,19 +67,24 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--elevation", a->elevation, "Rotation about the horizontal axis, degrees")
         ->capture_default_str();
-    sub->add_option("--roll", a->roll, "Rotation about the viewing axis, degrees")->capture_default_str();
+    sub->add_option("--roll", a->roll, "Rotation about the viewing axis, degrees")
+        ->capture_default_str();
     sub->add_option("--zoom", a->zoom, "1: the volume's bounding sphere fits the image")
         ->capture_default_str();
-    sub->add_option("--tf", a->tf,
-                    "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
-                    "ml-iso, iso-solid); default iso-solid for the built-in volume, grey-ramp otherwise");
+    sub->add_option(
+        "--tf", a->tf,
+        "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
+        "ml-iso, iso-solid); default iso-solid for the built-in volume, grey-ramp otherwise");
     sub->add_flag("--shading", a->shading, "Blinn-Phong shading (headlight) from gradients");
-    sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
-    sub->add_option("--warp", a->warp, "Warp filter: bilinear or catmull-rom")->capture_default_str();
+    sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")
+        ->capture_default_str();
+    sub->add_option("--warp", a->warp, "Warp filter: bilinear or catmull-rom")
+        ->capture_default_str();
     sub->add_option("--ert", a->ert, "Early ray termination opacity (1 = off)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    sub->add_option("--background", a->background, "Background R,G,B in [0,1], or none (keep alpha)")
+    sub->add_option("--background", a->background,
+                    "Background R,G,B in [0,1], or none (keep alpha)")
         ->capture_default_str();
     sub->add_flag("--no-skip", a->noSkip, "Disable empty-space skipping (same image, slower)");
     sub->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
@@ -96,13 +103,15 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         view.roll = a->roll;
         view.zoom = a->zoom;
         if (!(a->zoom > 0 && a->zoom <= 1000))
-            throw InputError("--zoom: " + std::to_string(a->zoom) + " (expected a number in (0, 1000])");
+            throw InputError("--zoom: " + std::to_string(a->zoom) +
+                             " (expected a number in (0, 1000])");
         std::array<float, 3> bg{0, 0, 0};
         const bool opaque = parseBackground(a->background, bg);
         const Volume vol = a->volume.load();
         const std::string tfSpec =
             !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "iso-solid" : "grey-ramp");
-        const TransferFunction tf = TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
+        const TransferFunction tf =
+            TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
         RenderStats stats;
         Image img = render(vol, tf, view, o, &stats);
         if (opaque) img = overBackground(img, bg);

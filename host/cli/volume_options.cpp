@@ -8,12 +8,11 @@
 namespace fsw::cli {
 
 void VolumeOptions::add(CLI::App& app, bool optionalPath) {
-    auto* p = app.add_option("volume", path,
-                             "Volume file: .nrrd .nhdr .nii .nii.gz .mhd .mha .den, or raw with "
-                             "--dims/--type" +
-                                 std::string(optionalPath
-                                                 ? " (default: built-in Marschner-Lobb 41^3)"
-                                                 : ""));
+    auto* p = app.add_option(
+        "volume", path,
+        "Volume file: .nrrd .nhdr .nii .nii.gz .mhd .mha .den, or raw with "
+        "--dims/--type" +
+            std::string(optionalPath ? " (default: built-in Marschner-Lobb 41^3)" : ""));
     if (!optionalPath) p->required();
     app.add_option("--dims", dims, "Raw volumes: dimensions X Y Z")->expected(3);
     app.add_option("--type", type, "Raw volumes: uint8, uint16, int16 or float32")

@@ -1,4 +1,6 @@
 // Image output and input with OpenImageIO, compositing and comparison metrics.
+#include <OpenImageIO/imageio.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <sstream>
 #include <system_error>
 #include <vector>
-
-#include <OpenImageIO/imageio.h>
 
 #include "fsw/error.hpp"
 #include "fsw/image.hpp"
@@ -26,12 +26,18 @@ std::string lowerExtension(const std::string& path) {
 }
 
 bool formatFor(const std::string& ext, Format& f) {
-    if (ext == ".png") f = Format::Png;
-    else if (ext == ".exr") f = Format::Exr;
-    else if (ext == ".tif" || ext == ".tiff") f = Format::Tiff;
-    else if (ext == ".jpg" || ext == ".jpeg") f = Format::Jpeg;
-    else if (ext == ".ppm") f = Format::Ppm;
-    else return false;
+    if (ext == ".png")
+        f = Format::Png;
+    else if (ext == ".exr")
+        f = Format::Exr;
+    else if (ext == ".tif" || ext == ".tiff")
+        f = Format::Tiff;
+    else if (ext == ".jpg" || ext == ".jpeg")
+        f = Format::Jpeg;
+    else if (ext == ".ppm")
+        f = Format::Ppm;
+    else
+        return false;
     return true;
 }
 
@@ -96,8 +102,7 @@ void writeImage(const std::string& path, const Image& img) {
                          "' (expected .png, .exr, .tif, .tiff, .jpg, .jpeg or .ppm)");
     if (img.width() <= 0 || img.height() <= 0) {
         std::ostringstream s;
-        s << path << ": cannot write an empty image (" << img.width() << "x" << img.height()
-          << ")";
+        s << path << ": cannot write an empty image (" << img.width() << "x" << img.height() << ")";
         throw Error(s.str());
     }
     // Keep the real extension last so that OpenImageIO picks the format from the name.
@@ -176,8 +181,8 @@ Image readImage(const std::string& path) {
     const int w = spec.width, h = spec.height, nch = spec.nchannels;
     if (w <= 0 || h <= 0 || nch <= 0 || spec.depth > 1) {
         std::ostringstream s;
-        s << path << ": unsupported image layout " << w << "x" << h << "x" << spec.depth
-          << " with " << nch << " channels (expected a 2D image)";
+        s << path << ": unsupported image layout " << w << "x" << h << "x" << spec.depth << " with "
+          << nch << " channels (expected a 2D image)";
         throw InputError(s.str());
     }
     std::vector<float> buf(std::size_t(w) * std::size_t(h) * std::size_t(nch));
@@ -236,8 +241,8 @@ ImageDiff compareImages(const Image& a, const Image& b) {
     }
     d.rmse = pa.empty() ? 0.0 : std::sqrt(sum / double(pa.size()));
     d.maxError = mx;
-    d.psnr = d.rmse == 0.0 ? std::numeric_limits<double>::infinity()
-                           : 20.0 * std::log10(1.0 / d.rmse);
+    d.psnr =
+        d.rmse == 0.0 ? std::numeric_limits<double>::infinity() : 20.0 * std::log10(1.0 / d.rmse);
     return d;
 }
 

@@ -44,7 +44,9 @@ std::string resolveRelative(const std::string& headerPath, const std::string& na
     return dir.empty() ? name : (dir / p).string();
 }
 
-uint64_t fileSize(const std::string& path) { return fileSize(path, path); }
+uint64_t fileSize(const std::string& path) {
+    return fileSize(path, path);
+}
 
 uint64_t fileSize(const std::string& path, const std::string& what) {
     std::error_code ec;
@@ -87,8 +89,7 @@ void readExact(const std::string& path, uint64_t offset, void* dst, std::size_t 
     const std::size_t got = std::fread(dst, 1, n, f.get());
     if (got != n) {
         std::ostringstream s;
-        s << "truncated data: expected " << n << " bytes at offset " << offset << ", read "
-          << got;
+        s << "truncated data: expected " << n << " bytes at offset " << offset << ", read " << got;
         fail(path, s.str());
     }
 }
@@ -199,8 +200,8 @@ void inflateExact(const uint8_t* src, std::size_t n, uint8_t* dst, std::size_t e
 static std::vector<uint8_t> deflateWith(const void* src, std::size_t n, int windowBits) {
     z_stream zs;
     std::memset(&zs, 0, sizeof zs);
-    if (deflateInit2(&zs, Z_DEFAULT_COMPRESSION, Z_DEFLATED, windowBits, 8,
-                     Z_DEFAULT_STRATEGY) != Z_OK)
+    if (deflateInit2(&zs, Z_DEFAULT_COMPRESSION, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) !=
+        Z_OK)
         throw Error("zlib deflateInit2 failed");
     std::vector<uint8_t> out(deflateBound(&zs, uLong(n)) + 64);
     zs.next_in = static_cast<Bytef*>(const_cast<void*>(src));

@@ -32,8 +32,8 @@ Volume readDen(const std::string& path) {
         endian = Endian::Big;
     else {
         std::ostringstream s;
-        s << "not a VolPack .den file: bad magic (map_version) bytes 0x" << std::hex
-          << int(hdr[0]) << " 0x" << int(hdr[1]) << " (expected version 1: 01 00 or 00 01)";
+        s << "not a VolPack .den file: bad magic (map_version) bytes 0x" << std::hex << int(hdr[0])
+          << " 0x" << int(hdr[1]) << " (expected version 1: 01 00 or 00 01)";
         io::fail(path, s.str());
     }
     if (fsize < kDenHeaderBytes) {
@@ -62,7 +62,8 @@ Volume readDen(const std::string& path) {
     }
     if (fsize != kDenHeaderBytes + n) {
         std::ostringstream s;
-        s << (fsize < kDenHeaderBytes + n ? "truncated data" : "file size disagrees with the header")
+        s << (fsize < kDenHeaderBytes + n ? "truncated data"
+                                          : "file size disagrees with the header")
           << ": dims " << io::dimsString(dims) << " need " << kDenHeaderBytes + n
           << " bytes (62-byte header + " << n << " uint8 samples), actual " << fsize << " bytes";
         io::fail(path, s.str());

@@ -96,10 +96,12 @@ Header parseHeader(const std::string& path, uint64_t fsize) {
     }
     if (!done) {
         if (fsize > text.size())
-            io::fail(path, "no ElementDataFile field in the first 1 MiB (expected a MetaImage "
-                           "header ending with 'ElementDataFile = LOCAL' or a file name)");
-        io::fail(path, "MetaImage header has no ElementDataFile field (expected LOCAL or the "
-                       "name of the data file)");
+            io::fail(path,
+                     "no ElementDataFile field in the first 1 MiB (expected a MetaImage "
+                     "header ending with 'ElementDataFile = LOCAL' or a file name)");
+        io::fail(path,
+                 "MetaImage header has no ElementDataFile field (expected LOCAL or the "
+                 "name of the data file)");
     }
     return h;
 }
@@ -124,8 +126,7 @@ std::vector<double> parseNumbers(const std::string& path, const std::string& key
     }
     if (out.size() != count) {
         std::ostringstream s;
-        s << key << " = '" << v << "' has " << out.size() << " values (expected " << count
-          << ")";
+        s << key << " = '" << v << "' has " << out.size() << " values (expected " << count << ")";
         io::fail(path, s.str());
     }
     return out;
@@ -167,10 +168,14 @@ Volume readMetaImage(const std::string& path) {
     ScalarType type = ScalarType::UInt8;
     std::string etu = *et;
     for (char& c : etu) c = char(std::toupper(static_cast<unsigned char>(c)));
-    if (etu == "MET_UCHAR") type = ScalarType::UInt8;
-    else if (etu == "MET_USHORT") type = ScalarType::UInt16;
-    else if (etu == "MET_SHORT") type = ScalarType::Int16;
-    else if (etu == "MET_FLOAT") type = ScalarType::Float32;
+    if (etu == "MET_UCHAR")
+        type = ScalarType::UInt8;
+    else if (etu == "MET_USHORT")
+        type = ScalarType::UInt16;
+    else if (etu == "MET_SHORT")
+        type = ScalarType::Int16;
+    else if (etu == "MET_FLOAT")
+        type = ScalarType::Float32;
     else
         io::fail(path, "unsupported ElementType '" + etu +
                            "' (expected MET_UCHAR, MET_USHORT, MET_SHORT or MET_FLOAT)");
@@ -208,8 +213,9 @@ Volume readMetaImage(const std::string& path) {
         if (headerSize < -1)
             io::fail(path, "HeaderSize = " + *c + " (expected -1 or a byte count >= 0)");
         if (headerSize == -1 && compressed)
-            io::fail(path, "HeaderSize = -1 with CompressedData = True (expected HeaderSize "
-                           ">= 0 for compressed data)");
+            io::fail(path,
+                     "HeaderSize = -1 with CompressedData = True (expected HeaderSize "
+                     ">= 0 for compressed data)");
     }
 
     const std::size_t elem = scalarSize(type);
@@ -258,8 +264,8 @@ Volume readMetaImage(const std::string& path) {
     }
     if (offset > dsize) {
         std::ostringstream s;
-        s << "truncated data: the samples should start at byte " << offset
-          << " but the file has " << dsize << " bytes";
+        s << "truncated data: the samples should start at byte " << offset << " but the file has "
+          << dsize << " bytes";
         io::fail(path, where + s.str());
     }
 
@@ -268,8 +274,8 @@ Volume readMetaImage(const std::string& path) {
         if (avail != dataBytes) {
             std::ostringstream s;
             s << (avail < dataBytes ? "truncated data" : "data size disagrees with the header")
-              << ": DimSize " << io::dimsString(dims) << " of " << etu << " needs "
-              << dataBytes << " bytes, the file holds " << avail << " bytes of samples";
+              << ": DimSize " << io::dimsString(dims) << " of " << etu << " needs " << dataBytes
+              << " bytes, the file holds " << avail << " bytes of samples";
             io::fail(path, where + s.str());
         }
     }

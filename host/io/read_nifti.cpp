@@ -56,11 +56,16 @@ std::string datatypeName(int dt) {
 
 ScalarType supportedType(const std::string& path, int dt) {
     switch (dt) {
-        case DT_UINT8: return ScalarType::UInt8;
-        case DT_UINT16: return ScalarType::UInt16;
-        case DT_INT16: return ScalarType::Int16;
-        case DT_FLOAT32: return ScalarType::Float32;
-        default: break;
+        case DT_UINT8:
+            return ScalarType::UInt8;
+        case DT_UINT16:
+            return ScalarType::UInt16;
+        case DT_INT16:
+            return ScalarType::Int16;
+        case DT_FLOAT32:
+            return ScalarType::Float32;
+        default:
+            break;
     }
     io::fail(path, "unsupported NIfTI datatype " + datatypeName(dt) +
                        " (expected DT_UINT8, DT_UINT16, DT_INT16 or DT_FLOAT32)");
@@ -93,8 +98,9 @@ RawHeader checkHeader(const std::string& path) {
     const char* magic = reinterpret_cast<const char*>(b.data() + 344);
     if (std::memcmp(magic, "n+1\0", 4) != 0) {
         if (std::memcmp(magic, "ni1\0", 4) == 0)
-            io::fail(path, "magic 'ni1' marks a two-file (.hdr/.img) NIfTI pair (expected "
-                           "'n+1' for a single .nii file)");
+            io::fail(path,
+                     "magic 'ni1' marks a two-file (.hdr/.img) NIfTI pair (expected "
+                     "'n+1' for a single .nii file)");
         std::string got(magic, 3);
         for (char& c : got)
             if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
@@ -150,8 +156,8 @@ Volume readNifti(const std::string& path) {
     const uint64_t offset = uint64_t(h.voxOffset);
     if (!gz && fsize < offset + dataBytes) {
         std::ostringstream s;
-        s << "truncated data: expected " << offset + dataBytes << " bytes (vox_offset "
-          << offset << " + " << io::dimsString(dims) << " " << scalarName(stored)
+        s << "truncated data: expected " << offset + dataBytes << " bytes (vox_offset " << offset
+          << " + " << io::dimsString(dims) << " " << scalarName(stored)
           << " samples), actual file size " << fsize << " bytes";
         io::fail(path, s.str());
     }
@@ -167,8 +173,7 @@ Volume readNifti(const std::string& path) {
     if (nim.p->nx != dims[0] || nim.p->ny != dims[1] || nim.p->nz != dims[2] ||
         nim.p->datatype != h.datatype || std::size_t(nim.p->nbyper) != scalarSize(stored))
         io::fail(path, "nifticlib's view of the header disagrees with the file (dims " +
-                           io::dimsString(dims) + ", datatype " + datatypeName(h.datatype) +
-                           ")");
+                           io::dimsString(dims) + ", datatype " + datatypeName(h.datatype) + ")");
 
     const Vec3d spacing = io::sanitizeSpacing(
         {double(nim.p->pixdim[1]), double(nim.p->pixdim[2]), double(nim.p->pixdim[3])});
@@ -186,9 +191,9 @@ Volume readNifti(const std::string& path) {
         const std::size_t got = io::readMaybeGzip(path, offset, dst, std::size_t(dataBytes));
         if (got != std::size_t(dataBytes)) {
             std::ostringstream s;
-            s << "truncated data: expected " << dataBytes << " bytes of "
-              << io::dimsString(dims) << " " << scalarName(stored) << " samples at vox_offset "
-              << offset << ", got " << got << (gz ? " (gzip stream ended early)" : "");
+            s << "truncated data: expected " << dataBytes << " bytes of " << io::dimsString(dims)
+              << " " << scalarName(stored) << " samples at vox_offset " << offset << ", got " << got
+              << (gz ? " (gzip stream ended early)" : "");
             io::fail(path, s.str());
         }
         if (h.swap) io::swapBytes(dst, n, scalarSize(stored));
@@ -209,7 +214,9 @@ Volume readNifti(const std::string& path) {
     for (std::size_t i = 0; i < n; ++i) {
         double x = 0;
         switch (stored) {
-            case ScalarType::UInt8: x = src[i]; break;
+            case ScalarType::UInt8:
+                x = src[i];
+                break;
             case ScalarType::UInt16: {
                 uint16_t t;
                 std::memcpy(&t, src + 2 * i, 2);

@@ -39,7 +39,7 @@ struct NrrdHeader {
     std::string typeText;
     std::vector<int64_t> sizes;
     int encoding = nrrdEncodingTypeRaw;
-    std::string dataFile;  // as written; empty when attached
+    std::string dataFile;        // as written; empty when attached
     std::string singleDataPath;  // the one data file (resolved), or the header when attached
     uint64_t headerEnd = 0;      // byte after the blank line that ends an attached header
 };
@@ -94,14 +94,15 @@ NrrdHeader preParse(const std::string& path) {
     const uint64_t fsize = io::fileSize(path);
     const std::vector<uint8_t> buf = io::readUpTo(path, 0, kMaxHeaderBytes);
     const std::string text(buf.begin(), buf.end());
-    const bool magicOk = text.size() >= 8 && text.compare(0, 7, "NRRD000") == 0 &&
-                         text[7] >= '1' && text[7] <= '9';
+    const bool magicOk =
+        text.size() >= 8 && text.compare(0, 7, "NRRD000") == 0 && text[7] >= '1' && text[7] <= '9';
     if (!magicOk) {
         std::string got = text.substr(0, 8);
         for (char& c : got)
             if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-        io::fail(path, "not a NRRD file: bad magic '" + got + "' (expected \"NRRD0001\".."
-                                                             "\"NRRD0005\" on the first line)");
+        io::fail(path, "not a NRRD file: bad magic '" + got +
+                           "' (expected \"NRRD0001\".."
+                           "\"NRRD0005\" on the first line)");
     }
     NrrdHeader h;
     std::size_t pos = text.find('\n');
@@ -178,8 +179,7 @@ NrrdHeader preParse(const std::string& path) {
     if (h.dimension < 0) io::fail(path, "NRRD header has no 'dimension' field (expected 3)");
     if (h.dimension != 3) {
         std::ostringstream s;
-        s << "dimension is " << h.dimension
-          << " (expected 3: only 3D scalar volumes are supported"
+        s << "dimension is " << h.dimension << " (expected 3: only 3D scalar volumes are supported"
           << (h.dimension > 3 ? "; 4D, vector or multi-component data is not)" : ")");
         io::fail(path, s.str());
     }
@@ -187,8 +187,13 @@ NrrdHeader preParse(const std::string& path) {
     if (h.type == nrrdTypeUnknown)
         io::fail(path, "unknown type '" + h.typeText + "' (expected " + kSupportedTypes + ")");
     switch (h.type) {
-        case nrrdTypeUChar: case nrrdTypeUShort: case nrrdTypeShort: case nrrdTypeFloat:
-        case nrrdTypeChar: case nrrdTypeDouble: break;
+        case nrrdTypeUChar:
+        case nrrdTypeUShort:
+        case nrrdTypeShort:
+        case nrrdTypeFloat:
+        case nrrdTypeChar:
+        case nrrdTypeDouble:
+            break;
         default:
             io::fail(path,
                      "unsupported type '" + h.typeText + "' (expected " + kSupportedTypes + ")");
@@ -201,8 +206,7 @@ NrrdHeader preParse(const std::string& path) {
     }
     // Memory: the samples in the file's type (Teem's buffer) plus fsw's volume.
     const std::size_t inSize = nrrdTypeSize[h.type];
-    const std::size_t outSize =
-        h.type == nrrdTypeChar ? 2 : h.type == nrrdTypeDouble ? 4 : inSize;
+    const std::size_t outSize = h.type == nrrdTypeChar ? 2 : h.type == nrrdTypeDouble ? 4 : inSize;
     checkVolumeSize({h.sizes[0], h.sizes[1], h.sizes[2]}, inSize + outSize, path);
 
     if (!h.dataFile.empty()) {
@@ -217,14 +221,17 @@ NrrdHeader preParse(const std::string& path) {
                 try {
                     io::fileSize(data);
                 } catch (const InputError&) {
-                    io::fail(path, "detached data file '" + toks[0] + "' (field 'data file') "
-                                   "not found at " + data);
+                    io::fail(path, "detached data file '" + toks[0] +
+                                       "' (field 'data file') "
+                                       "not found at " +
+                                       data);
                 }
             }
         }
     } else if (io::hasSuffix(path, ".nhdr")) {
-        io::fail(path, "detached NRRD header has no 'data file' field (expected the name of "
-                       "the data file)");
+        io::fail(path,
+                 "detached NRRD header has no 'data file' field (expected the name of "
+                 "the data file)");
     } else {
         h.singleDataPath = path;
     }
@@ -287,12 +294,20 @@ Volume readNrrd(const std::string& path) {
                     int64_t(nrrd->axis[2].size)};
     ScalarType out = ScalarType::UInt8;
     switch (nrrd->type) {
-        case nrrdTypeUChar: out = ScalarType::UInt8; break;
-        case nrrdTypeUShort: out = ScalarType::UInt16; break;
+        case nrrdTypeUChar:
+            out = ScalarType::UInt8;
+            break;
+        case nrrdTypeUShort:
+            out = ScalarType::UInt16;
+            break;
         case nrrdTypeShort:
-        case nrrdTypeChar: out = ScalarType::Int16; break;
+        case nrrdTypeChar:
+            out = ScalarType::Int16;
+            break;
         case nrrdTypeFloat:
-        case nrrdTypeDouble: out = ScalarType::Float32; break;
+        case nrrdTypeDouble:
+            out = ScalarType::Float32;
+            break;
         default:
             io::fail(path, std::string("unsupported type '") + airEnumStr(nrrdType, nrrd->type) +
                                "' (expected " + kSupportedTypes + ")");
@@ -322,8 +337,7 @@ Volume readNrrd(const std::string& path) {
         const uint64_t offset = dataPath == path ? h.headerEnd : 0;
         const uint64_t fsize = io::fileSize(dataPath);
         if (offset > fsize) io::fail(path, "truncated file: no data after the header");
-        std::vector<uint8_t> packed =
-            io::readUpTo(dataPath, offset, std::size_t(fsize - offset));
+        std::vector<uint8_t> packed = io::readUpTo(dataPath, offset, std::size_t(fsize - offset));
         const std::string what =
             dataPath == path ? std::string("gzip data") : "data file " + dataPath + ": gzip data";
         uint8_t* dst = v.bytes();
@@ -333,8 +347,7 @@ Volume readNrrd(const std::string& path) {
         }
         io::inflateExact(packed.data(), packed.size(), dst, n * inSize, path, what);
         packed = std::vector<uint8_t>();
-        if (inSize > 1 && t.nio->endian != airMyEndian())
-            io::swapBytes(dst, n, inSize);
+        if (inSize > 1 && t.nio->endian != airMyEndian()) io::swapBytes(dst, n, inSize);
         src = dst;
     }
     if (!src) io::fail(path, "Teem returned no data");

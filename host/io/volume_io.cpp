@@ -49,8 +49,8 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
     for (int a = 0; a < 3; ++a) {
         if (!(layout.spacing[a] > 0) || !std::isfinite(layout.spacing[a])) {
             std::ostringstream s;
-            s << "raw layout spacing " << "xyz"[a] << " is " << layout.spacing[a]
-              << " (expected a positive finite number)";
+            s << "raw layout spacing "
+              << "xyz"[a] << " is " << layout.spacing[a] << " (expected a positive finite number)";
             io::fail(path, s.str());
         }
     }
@@ -59,10 +59,10 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
     const bool sizeOk = layout.headerBytes <= size && size - layout.headerBytes == dataBytes;
     if (!sizeOk) {
         std::ostringstream s;
-        s << "file size does not match the raw layout: expected "
-          << layout.headerBytes + dataBytes << " bytes (" << layout.headerBytes
-          << " header bytes + " << io::dimsString(layout.dims) << " " << scalarName(layout.type)
-          << " samples = " << dataBytes << " bytes), actual " << size << " bytes"
+        s << "file size does not match the raw layout: expected " << layout.headerBytes + dataBytes
+          << " bytes (" << layout.headerBytes << " header bytes + " << io::dimsString(layout.dims)
+          << " " << scalarName(layout.type) << " samples = " << dataBytes << " bytes), actual "
+          << size << " bytes"
           << (size < layout.headerBytes + dataBytes ? " (truncated data or wrong dims/type)"
                                                     : " (wrong dims/type or header bytes)");
         io::fail(path, s.str());
@@ -76,10 +76,14 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
 
 static const char* nrrdTypeName(ScalarType t) {
     switch (t) {
-        case ScalarType::UInt8: return "uchar";
-        case ScalarType::UInt16: return "ushort";
-        case ScalarType::Int16: return "short";
-        case ScalarType::Float32: return "float";
+        case ScalarType::UInt8:
+            return "uchar";
+        case ScalarType::UInt16:
+            return "ushort";
+        case ScalarType::Int16:
+            return "short";
+        case ScalarType::Float32:
+            return "float";
     }
     return "uchar";
 }
@@ -94,8 +98,7 @@ void writeNrrd(const std::string& path, const Volume& v) {
       << "type: " << nrrdTypeName(v.type()) << "\n"
       << "dimension: 3\n"
       << "sizes: " << v.dims()[0] << " " << v.dims()[1] << " " << v.dims()[2] << "\n"
-      << "spacings: " << v.spacing()[0] << " " << v.spacing()[1] << " " << v.spacing()[2]
-      << "\n";
+      << "spacings: " << v.spacing()[0] << " " << v.spacing()[1] << " " << v.spacing()[2] << "\n";
     if (scalarSize(v.type()) > 1)
         h << "endian: " << (io::nativeIsLittleEndian() ? "little" : "big") << "\n";
     h << "encoding: raw\n\n";

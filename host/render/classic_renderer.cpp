@@ -48,7 +48,7 @@ AxisPlacement place(double offset) {
 
 // Skip links over a row: find(u) is the first pixel >= u that is not opaque.
 class OpaqueLinks {
-public:
+  public:
     void reset(int n) {
         next_.resize(std::size_t(n) + 1);
         std::iota(next_.begin(), next_.end(), 0);
@@ -65,7 +65,7 @@ public:
     }
     void markOpaque(int u) { next_[std::size_t(u)] = u + 1; }
 
-private:
+  private:
     std::vector<int> next_;
 };
 
@@ -81,7 +81,8 @@ struct ClassicRenderer::Impl {
 
     SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
         auto& s = stacks[std::size_t(f.principalAxis)];
-        if (!s) s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
+        if (!s)
+            s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
         if (gradients) s->buildGradients(threads);
         return *s;
     }
@@ -95,8 +96,12 @@ ClassicRenderer::ClassicRenderer(const Volume& volume) : impl_(std::make_unique<
 
 ClassicRenderer::~ClassicRenderer() = default;
 
-const Image& ClassicRenderer::intermediate() const { return impl_->inter; }
-const ShearWarp& ClassicRenderer::lastFactorization() const { return impl_->sw; }
+const Image& ClassicRenderer::intermediate() const {
+    return impl_->inter;
+}
+const ShearWarp& ClassicRenderer::lastFactorization() const {
+    return impl_->sw;
+}
 
 Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
                               const RenderOptions& opt, RenderStats* stats) {
@@ -154,7 +159,8 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
                         const int b = i0 / SliceStack::kBlock;
                         if (lut.transparent(S.blockMin[blockRow + std::size_t(b)],
                                             S.blockMax[blockRow + std::size_t(b)])) {
-                            u = links.find(std::min(uEnd + 1, u + ((b + 1) * SliceStack::kBlock - i0)));
+                            u = links.find(
+                                std::min(uEnd + 1, u + ((b + 1) * SliceStack::kBlock - i0)));
                             continue;
                         }
                     }

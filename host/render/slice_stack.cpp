@@ -27,7 +27,8 @@ SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
                 for (int i = 0; i < s.I; ++i) dst[i] = row[di * i];
             }
     });
-    s.blocksPerRow = (std::max(s.I - 1, 1) + kBlock - 1) / kBlock;
+    // Tap index i0 runs over [0, I - 1] (I - 1 when a slice sits on an integer offset).
+    s.blocksPerRow = (s.I + kBlock - 1) / kBlock;
     s.blockMin.assign(std::size_t(s.K) * s.J * s.blocksPerRow, 0.0f);
     s.blockMax.assign(s.blockMin.size(), 0.0f);
     parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {

@@ -27,8 +27,8 @@ inline const float* texel(const Image& img, int x, int y) {
 
 }  // namespace
 
-Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height,
-                WarpFilter filter, int threads, std::array<double, 2> uvScale) {
+Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, WarpFilter filter,
+                int threads, std::array<double, 2> uvScale) {
     Image out(width, height);
     // Inverse warp is affine: (u, v) = A (x, y) + b.
     const auto o = sw.inverseWarp(0, 0), ex = sw.inverseWarp(1, 0), ey = sw.inverseWarp(0, 1);

@@ -5,7 +5,7 @@
 namespace fsw {
 
 class Timer {
-public:
+  public:
     Timer() : t0_(std::chrono::steady_clock::now()) {}
     double ms() const {
         return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
@@ -13,7 +13,7 @@ public:
     }
     void reset() { t0_ = std::chrono::steady_clock::now(); }
 
-private:
+  private:
     std::chrono::steady_clock::time_point t0_;
 };
 

@@ -18,13 +18,18 @@ ShearWarp factorize(const Mat4& mView, const Dims& dims, const Vec3d& spacing) {
     const double av[3] = {std::abs(v[0]), std::abs(v[1]), std::abs(v[2])};
     if (av[0] + av[1] + av[2] < 1e-300) throw Error("factorize: degenerate view matrix");
     int c = 2;
-    if (av[0] > av[1] && av[0] > av[2]) c = 0;
-    else if (av[1] > av[2]) c = 1;
+    if (av[0] > av[1] && av[0] > av[2])
+        c = 0;
+    else if (av[1] > av[2])
+        c = 1;
     f.principalAxis = c;
     // (i,j,k) = (x,y,z) | (y,z,x) | (z,x,y)
-    if (c == 2) f.perm = {0, 1, 2};
-    else if (c == 0) f.perm = {1, 2, 0};
-    else f.perm = {2, 0, 1};
+    if (c == 2)
+        f.perm = {0, 1, 2};
+    else if (c == 0)
+        f.perm = {1, 2, 0};
+    else
+        f.perm = {2, 0, 1};
     for (int a = 0; a < 3; ++a) {
         f.permDims[a] = dims[f.perm[a]];
         f.permSpacing[a] = spacing[f.perm[a]];
@@ -52,7 +57,9 @@ ShearWarp factorize(const Mat4& mView, const Dims& dims, const Vec3d& spacing) {
     return f;
 }
 
-double ShearWarp::sampleDistanceVoxels() const { return std::sqrt(1 + si * si + sj * sj); }
+double ShearWarp::sampleDistanceVoxels() const {
+    return std::sqrt(1 + si * si + sj * sj);
+}
 
 double ShearWarp::sampleDistancePhysical() const {
     const double a = si * permSpacing[0], b = sj * permSpacing[1], c = permSpacing[2];
@@ -64,7 +71,8 @@ std::array<double, 2> ShearWarp::shear(const Vec3& p) const {
 }
 
 std::array<double, 2> ShearWarp::applyWarp(double u, double v) const {
-    return {warp[0][0] * u + warp[0][1] * v + warp[0][2], warp[1][0] * u + warp[1][1] * v + warp[1][2]};
+    return {warp[0][0] * u + warp[0][1] * v + warp[0][2],
+            warp[1][0] * u + warp[1][1] * v + warp[1][2]};
 }
 
 std::array<double, 2> ShearWarp::inverseWarp(double x, double y) const {
@@ -74,7 +82,9 @@ std::array<double, 2> ShearWarp::inverseWarp(double x, double y) const {
     return {(d * px - b * py) / det, (-c * px + a * py) / det};
 }
 
-Vec3 ShearWarp::toIJK(const Vec3& xyz) const { return {xyz[perm[0]], xyz[perm[1]], xyz[perm[2]]}; }
+Vec3 ShearWarp::toIJK(const Vec3& xyz) const {
+    return {xyz[perm[0]], xyz[perm[1]], xyz[perm[2]]};
+}
 
 Vec3 ShearWarp::toXYZ(const Vec3& ijk) const {
     Vec3 r{};

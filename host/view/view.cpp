@@ -22,10 +22,11 @@ Mat4 viewMatrix(const View& view, const Dims& dims, const Vec3d& spacing) {
         throw InputError("view: zoom must be a positive number");
     // Object voxel -> centred physical coordinates.
     double diag2 = 0;
-    for (int a = 0; a < 3; ++a) diag2 += std::pow(double(std::max<int64_t>(dims[a] - 1, 1)) * spacing[a], 2);
-    const Mat4 centre = Mat4::scale(spacing[0], spacing[1], spacing[2]) *
-                        Mat4::translation(-(dims[0] - 1) / 2.0, -(dims[1] - 1) / 2.0,
-                                          -(dims[2] - 1) / 2.0);
+    for (int a = 0; a < 3; ++a)
+        diag2 += std::pow(double(std::max<int64_t>(dims[a] - 1, 1)) * spacing[a], 2);
+    const Mat4 centre =
+        Mat4::scale(spacing[0], spacing[1], spacing[2]) *
+        Mat4::translation(-(dims[0] - 1) / 2.0, -(dims[1] - 1) / 2.0, -(dims[2] - 1) / 2.0);
     // Eye (x right, y up, z toward the viewer) -> image (column, row down, depth away).
     const double s = view.zoom * std::min(view.width, view.height) / std::sqrt(diag2);
     const Mat4 toImage = Mat4::translation((view.width - 1) / 2.0, (view.height - 1) / 2.0, 0) *

@@ -3,11 +3,11 @@
 // respect to those index coordinates.
 #include "fsw/generators.hpp"
 
-#include <cmath>
-#include <sstream>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <sstream>
 
 #include "fsw/error.hpp"
 
@@ -25,8 +25,8 @@ void checkDims(const Dims& n, const char* what) {
     for (int a = 0; a < 3; ++a) {
         if (n[a] <= 0) {
             std::ostringstream s;
-            s << what << ": dimension " << "xyz"[a] << " is " << n[a]
-              << " (expected a positive size)";
+            s << what << ": dimension "
+              << "xyz"[a] << " is " << n[a] << " (expected a positive size)";
             throw InputError(s.str());
         }
     }
@@ -41,7 +41,8 @@ Volume Field::sample() const {
     const Dims n = dims();
     Volume vol(n, ScalarType::Float32, spacing());
     const int64_t nx = n[0], ny = n[1], nz = n[2];
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, nz), [&](const tbb::blocked_range<int64_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, nz), [&](const tbb::blocked_range<int64_t>&
+                                                                  r) {
         for (int64_t k = r.begin(); k != r.end(); ++k)
             for (int64_t j = 0; j < ny; ++j)
                 for (int64_t i = 0; i < nx; ++i)
@@ -121,8 +122,7 @@ Vec3d MarschnerLobbField::gradient(const Vec3d& p) const {
     // x / r and y / r factors, with sin(pi r / 2) / r -> pi / 2 at r = 0.
     const double h = kPi * r / 2.0;
     const double sincTerm = (r < 1e-6) ? (kPi / 2.0) * (1.0 - h * h / 6.0) : std::sin(h) / r;
-    const double drhoOverR =
-        std::sin(2.0 * kPi * fM_ * std::cos(h)) * kPi * kPi * fM_ * sincTerm;
+    const double drhoOverR = std::sin(2.0 * kPi * fM_ * std::cos(h)) * kPi * kPi * fM_ * sincTerm;
     const double gx = norm * a_ * drhoOverR * x;
     const double gy = norm * a_ * drhoOverR * y;
     const double gz = -norm * (kPi / 2.0) * std::cos(kPi * z / 2.0);

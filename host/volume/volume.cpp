@@ -14,20 +14,27 @@ namespace fsw {
 
 std::size_t scalarSize(ScalarType t) {
     switch (t) {
-        case ScalarType::UInt8: return 1;
+        case ScalarType::UInt8:
+            return 1;
         case ScalarType::UInt16:
-        case ScalarType::Int16: return 2;
-        case ScalarType::Float32: return 4;
+        case ScalarType::Int16:
+            return 2;
+        case ScalarType::Float32:
+            return 4;
     }
     return 1;
 }
 
 const char* scalarName(ScalarType t) {
     switch (t) {
-        case ScalarType::UInt8: return "uint8";
-        case ScalarType::UInt16: return "uint16";
-        case ScalarType::Int16: return "int16";
-        case ScalarType::Float32: return "float32";
+        case ScalarType::UInt8:
+            return "uint8";
+        case ScalarType::UInt16:
+            return "uint16";
+        case ScalarType::Int16:
+            return "int16";
+        case ScalarType::Float32:
+            return "float32";
     }
     return "?";
 }
@@ -61,8 +68,8 @@ void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::str
     for (int a = 0; a < 3; ++a) {
         if (dims[a] <= 0) {
             std::ostringstream s;
-            s << what << ": dimension " << "xyz"[a] << " is " << dims[a]
-              << " (expected a positive size)";
+            s << what << ": dimension "
+              << "xyz"[a] << " is " << dims[a] << " (expected a positive size)";
             throw InputError(s.str());
         }
     }
@@ -94,8 +101,7 @@ void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::str
     }
 }
 
-Volume::Volume(const Dims& dims, ScalarType type, const Vec3d& spacing)
-    : dims_(dims), type_(type) {
+Volume::Volume(const Dims& dims, ScalarType type, const Vec3d& spacing) : dims_(dims), type_(type) {
     checkVolumeSize(dims, scalarSize(type), "volume");
     setSpacing(spacing);
     data_.assign(std::size_t(voxelCount()) * scalarSize(type), 0);
@@ -105,8 +111,8 @@ void Volume::setSpacing(const Vec3d& s) {
     for (int a = 0; a < 3; ++a) {
         if (!(s[a] > 0) || !std::isfinite(s[a])) {
             std::ostringstream m;
-            m << "volume spacing " << "xyz"[a] << " is " << s[a]
-              << " (expected a positive finite number)";
+            m << "volume spacing "
+              << "xyz"[a] << " is " << s[a] << " (expected a positive finite number)";
             throw InputError(m.str());
         }
     }
@@ -116,7 +122,8 @@ void Volume::setSpacing(const Vec3d& s) {
 double Volume::valueAt(int64_t i) const {
     const uint8_t* p = data_.data();
     switch (type_) {
-        case ScalarType::UInt8: return p[i];
+        case ScalarType::UInt8:
+            return p[i];
         case ScalarType::UInt16: {
             uint16_t v;
             std::memcpy(&v, p + 2 * i, 2);
@@ -139,7 +146,9 @@ double Volume::valueAt(int64_t i) const {
 void Volume::setValueAt(int64_t i, double v) {
     uint8_t* p = data_.data();
     switch (type_) {
-        case ScalarType::UInt8: p[i] = uint8_t(std::clamp(std::lround(v), 0L, 255L)); break;
+        case ScalarType::UInt8:
+            p[i] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
+            break;
         case ScalarType::UInt16: {
             uint16_t x = uint16_t(std::clamp(std::lround(v), 0L, 65535L));
             std::memcpy(p + 2 * i, &x, 2);

@@ -12,7 +12,7 @@
 namespace fsw {
 
 class ClassicRenderer {
-public:
+  public:
     // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
     // blocks and gradients are built on first use and cached.
     explicit ClassicRenderer(const Volume& volume);
@@ -26,7 +26,7 @@ public:
     const Image& intermediate() const;
     const ShearWarp& lastFactorization() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

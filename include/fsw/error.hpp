@@ -8,14 +8,14 @@ namespace fsw {
 
 // Any failure inside fsw.
 class Error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 // Bad input: a malformed file, an unsupported field value, an absurd size, a bad option.
 // The message names the file (or option), the field and what was expected.
 class InputError : public Error {
-public:
+  public:
     using Error::Error;
 };
 

@@ -12,7 +12,7 @@
 namespace fsw {
 
 class Field {
-public:
+  public:
     virtual ~Field() = default;
     virtual double value(const Vec3d& p) const = 0;
     // Gradient with respect to voxel index coordinates.
@@ -33,7 +33,7 @@ public:
 // Standard: n = 41^3, z in [-1, 1] (endpoints included). Extended (design.md §5):
 // 41x41x80 over z in [-1, 3) (z endpoint excluded, periodic in z).
 class MarschnerLobbField : public Field {
-public:
+  public:
     MarschnerLobbField(const Dims& n, double zMin, double zMax, bool zEndpointIncluded,
                        double fM = 6.0, double alpha = 0.25);
     static MarschnerLobbField standard(int n = 41);
@@ -51,7 +51,7 @@ public:
     // Physical coordinates (x, y, z) of index position p.
     Vec3d physicalPoint(const Vec3d& p) const;
 
-private:
+  private:
     Dims n_;
     double z0_, dz_, dxy_;
     double fM_, a_;
@@ -60,7 +60,7 @@ private:
 // Periodic sum of cosines, every frequency strictly below Nyquist on the n-sample grid:
 // f(p) = offset + sum_c amp_c cos(2 pi (k_c . p) / n + phase_c), k_c integer vectors.
 class BandLimitedField : public Field {
-public:
+  public:
     struct Term {
         std::array<int, 3> k;  // integer frequency per axis, |k[a]| < n[a] / 2
         double amplitude;
@@ -77,7 +77,7 @@ public:
     double knownMin() const override;
     double knownMax() const override;
 
-private:
+  private:
     Dims n_;
     double offset_;
     std::vector<Term> terms_;
@@ -86,27 +86,27 @@ private:
 // Smooth sphere of radius r (voxels) at the centre: value 1 inside, 0 outside, with a
 // smooth (tanh) edge of the given width. And an isotropic Gaussian exp(-|p-c|^2 / 2 sigma^2).
 class SphereField : public Field {
-public:
+  public:
     SphereField(const Dims& n, double radius, double edge = 1.0);
     double value(const Vec3d& p) const override;
     Vec3d gradient(const Vec3d& p) const override;
     Dims dims() const override { return n_; }
     bool hasKnownRange() const override { return true; }
 
-private:
+  private:
     Dims n_;
     double r_, w_;
 };
 
 class GaussianField : public Field {
-public:
+  public:
     GaussianField(const Dims& n, double sigma);
     double value(const Vec3d& p) const override;
     Vec3d gradient(const Vec3d& p) const override;
     Dims dims() const override { return n_; }
     bool hasKnownRange() const override { return true; }
 
-private:
+  private:
     Dims n_;
     double sigma_;
 };

@@ -7,9 +7,10 @@
 namespace fsw {
 
 class Image {
-public:
+  public:
     Image() = default;
-    Image(int width, int height) : w_(width), h_(height), px_(std::size_t(width) * height * 4, 0.f) {}
+    Image(int width, int height)
+        : w_(width), h_(height), px_(std::size_t(width) * height * 4, 0.f) {}
 
     int width() const { return w_; }
     int height() const { return h_; }
@@ -19,7 +20,7 @@ public:
     std::vector<float>& pixels() { return px_; }
     const std::vector<float>& pixels() const { return px_; }
 
-private:
+  private:
     int w_ = 0, h_ = 0;
     std::vector<float> px_;
 };

@@ -30,7 +30,9 @@ struct Mat4 {
 // Inverse of an affine 4x4 (last row 0 0 0 1). Throws Error when singular.
 Mat4 inverseAffine(const Mat4& a);
 
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const Vec3& a, const Vec3& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 Vec3 cross(const Vec3& a, const Vec3& b);
 Vec3 normalize(const Vec3& a);
 

@@ -15,7 +15,7 @@ struct TFPoint {
 };
 
 class TransferFunction {
-public:
+  public:
     TransferFunction() = default;
     // Points must be sorted by position, positions in [0, 1], colours and alpha in [0, 1];
     // throws InputError otherwise. Outside the first/last point the end values hold.
@@ -46,7 +46,7 @@ public:
     static TransferFunction fromSpec(const std::string& presetOrPath, double volumeMin = 0.0,
                                      double volumeMax = 1.0);
 
-private:
+  private:
     std::vector<TFPoint> points_;
 };
 

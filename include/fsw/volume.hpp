@@ -30,7 +30,7 @@ constexpr int64_t kMaxVoxels = int64_t(1) << 32;
 void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what);
 
 class Volume {
-public:
+  public:
     Volume() = default;
     // Allocates a zeroed volume. Throws InputError for absurd sizes.
     Volume(const Dims& dims, ScalarType type, const Vec3d& spacing = {1, 1, 1});
@@ -69,7 +69,7 @@ public:
     // The whole volume normalized to [0, 1] floats, x fastest.
     std::vector<float> normalizedFloats() const;
 
-private:
+  private:
     Dims dims_{0, 0, 0};
     Vec3d spacing_{1, 1, 1};
     ScalarType type_ = ScalarType::UInt8;

@@ -1,8 +1,7 @@
 // Renders the Marschner-Lobb volume through the installed library and checks the image.
+#include <cstdio>
 #include <fsw/classic_renderer.hpp>
 #include <fsw/generators.hpp>
-
-#include <cstdio>
 
 int main() {
     const fsw::Volume vol = fsw::MarschnerLobbField::standard(41).sample();
