@@ -101,7 +101,7 @@ TEST(TransferFunction, ConstructorValidatesNamingPointAndField) {
 
 TEST(TransferFunction, PresetsAreValid) {
     const auto names = TransferFunction::presetNames();
-    ASSERT_EQ(names.size(), 4u);
+    ASSERT_EQ(names.size(), 5u);
     for (const auto& n : names) {
         const TransferFunction tf = TransferFunction::preset(n);
         ASSERT_FALSE(tf.points().empty()) << n;
