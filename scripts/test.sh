@@ -12,6 +12,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF)
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 else
   extra=(-DCMAKE_BUILD_TYPE=Release)
 fi

@@ -1,0 +1,73 @@
+// The analytic reference ray caster: known answers, and the classic renderer converging
+// to it on smooth data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/reference_raycaster.hpp"
+
+using namespace fsw;
+
+namespace {
+
+class ConstantField : public Field {
+  public:
+    explicit ConstantField(int n) : n_{n, n, n} {}
+    double value(const Vec3d&) const override { return 1.0; }
+    Vec3d gradient(const Vec3d&) const override { return {0, 0, 0}; }
+    Dims dims() const override { return n_; }
+    bool hasKnownRange() const override { return true; }
+
+  private:
+    Dims n_;
+};
+
+}  // namespace
+
+TEST(Reference, ConstantFieldOpacityIsAnalyticChordOpacity) {
+    const int n = 21;
+    const ConstantField f(n);
+    const double a = 0.05, tau = -std::log(1 - a);
+    const TransferFunction tf({{0.0, 1, 1, 1, a}, {1.0, 1, 1, 1, a}});
+    for (double az : {0.0, 25.0, 60.0}) {
+        View view;
+        view.azimuth = az;
+        view.elevation = 15;
+        view.width = view.height = 41;
+        ReferenceOptions o;
+        const Image img = renderReference(f, tf, view, o);
+        // Chord of the centre ray through the box [0, n - 1]^3.
+        const Mat4 R = viewRotation(view);
+        const Vec3 d{R.m[2][0], R.m[2][1], R.m[2][2]};
+        double t = 1e300;
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(d[c]) > 1e-12) t = std::min(t, 0.5 * (n - 1) / std::abs(d[c]));
+        EXPECT_NEAR(img.at(20, 20)[3], 1 - std::exp(-tau * 2 * t), 1e-5) << az;
+        EXPECT_EQ(img.at(0, 0)[3], 0.0f);
+    }
+}
+
+TEST(Reference, ClassicConvergesToReferenceOnASmoothBlob) {
+    const GaussianField g({40, 40, 40}, 7.0);
+    const Volume vol = g.sample();
+    const TransferFunction tf(
+        {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.2, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.15}});
+    View view;
+    view.azimuth = 30;
+    view.elevation = 20;
+    view.width = view.height = 64;
+    ReferenceOptions ro;
+    ro.shading.enabled = true;
+    const Image ref = renderReference(g, tf, view, ro);
+    ClassicRenderer r(vol);
+    RenderOptions o;
+    o.shading.enabled = true;
+    o.ertThreshold = 1.0;
+    const ImageDiff d = compareImages(r.render(tf, view, o), ref);
+    // Bilinear slices at one sample per voxel on a smooth field: small but non-zero error.
+    RecordProperty("rmse", std::to_string(d.rmse));
+    RecordProperty("max_error", std::to_string(d.maxError));
+    EXPECT_LT(d.rmse, 0.01) << "psnr " << d.psnr;
+    EXPECT_LT(d.maxError, 0.06);
+}
