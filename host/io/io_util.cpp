@@ -1,6 +1,7 @@
 // Private helpers of the volume readers and writers.
 #include "io/io_util.hpp"
 
+#include <cctype>
 #include <zlib.h>
 
 #include <algorithm>
@@ -284,6 +285,18 @@ void writeFileBytes(const std::string& path, const std::string& prefix, const vo
     ok = ok && (n == 0 || std::fwrite(data, 1, n, f.get()) == n);
     ok = (std::fclose(f.release()) == 0) && ok;
     if (!ok) fail(path, std::string("write failed (") + std::strerror(errno) + ")");
+}
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\n");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r\n");
+    return s.substr(b, e - b + 1);
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
 }
 
 }  // namespace fsw::io

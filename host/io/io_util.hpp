@@ -16,6 +16,9 @@ namespace fsw::io {
 
 // The file name part of `path`, lowercased (for extension matching).
 std::string lowerFileName(const std::string& path);
+// Header text helpers: white space trimmed from both ends; ASCII lower case.
+std::string trim(const std::string& s);
+std::string lower(std::string s);
 // True if `path` ends with `suffix` (ASCII case-insensitive; suffix given lowercase).
 bool hasSuffix(const std::string& path, const std::string& suffix);
 // Folder part of `path` ("" for a bare name); `name` resolved relative to it unless absolute.

@@ -26,19 +26,10 @@ namespace fsw {
 
 namespace {
 
+using io::lower;
+using io::trim;
+
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
 
 struct Header {
     std::map<std::string, std::string> fields;  // lowercase key -> value

@@ -29,6 +29,9 @@ namespace fsw {
 
 namespace {
 
+using io::lower;
+using io::trim;
+
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
 const char* kSupportedTypes =
     "uchar/uint8, ushort/uint16, short/int16 or float (signed char and double are converted)";
@@ -43,18 +46,6 @@ struct NrrdHeader {
     std::string singleDataPath;  // the one data file (resolved), or the header when attached
     uint64_t headerEnd = 0;      // byte after the blank line that ends an attached header
 };
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
 
 // The condensed biff error of Teem's nrrd library: the innermost (last) messages, with the
 // "[nrrd] function:" prefixes removed.
