@@ -28,6 +28,9 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
+# FFTW's thread libraries ship without pkg-config files.
+find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
+find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake requires /usr/include/opencv4: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # Debian 12's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which does not exist:
@@ -41,6 +44,15 @@ find_library(TEEM_LIBRARY teem REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
+# OpenCL: the ICD loader (ocl-icd) and the C/C++ headers; PoCL is the CPU driver used in CI.
+find_package(OpenCL 1.2 REQUIRED)
+# clFFT: Debian's clFFTConfig.cmake works (imported target clFFT); fall back to find_library.
+find_package(clFFT CONFIG QUIET)
+if(TARGET clFFT)
+  set(FSW_CLFFT_LIBRARY clFFT)
+else()
+  find_library(FSW_CLFFT_LIBRARY clFFT REQUIRED)
+endif()
 
 set(FSW_WARNINGS -Wall -Wextra)
 
@@ -59,8 +71,12 @@ target_include_directories(fsw
 target_compile_options(fsw PRIVATE ${FSW_WARNINGS})
 target_link_libraries(fsw
   PUBLIC Threads::Threads
-  PRIVATE PkgConfig::FFTW3 PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
+  PRIVATE PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY} PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
           nlohmann_json::nlohmann_json TBB::tbb)
+# OpenCL backend: the loader and clFFT (private), kernels/*.cl embedded at build time.
+target_link_libraries(fsw PRIVATE OpenCL::OpenCL ${FSW_CLFFT_LIBRARY})
+include(FswEmbedKernels)
+fsw_embed_kernels(fsw ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
 
 # ---- command-line tool ----
 file(GLOB FSW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/cli/*.cpp)
@@ -83,6 +99,8 @@ endif()
 if(FSW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The OpenCL runtime tests use the private OpenCL layer (cl:: types) directly.
+  target_link_libraries(fsw_tests PRIVATE OpenCL::OpenCL)
 endif()
 
 # ---- install: headers, library, CMake package, pkg-config ----

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "fsw/backend.hpp"
 #include "fsw/image.hpp"
 
 namespace fs = std::filesystem;
@@ -18,8 +19,10 @@ struct Result {
     std::string output;  // stdout + stderr
 };
 
-Result run(const std::string& args) {
-    const std::string cmd = std::string(FSW_CLI_PATH) + " " + args + " 2>&1";
+// `env`: "NAME=value ..." assignments for the child only (may be empty).
+Result run(const std::string& args, const std::string& env = "") {
+    const std::string cmd =
+        (env.empty() ? "" : "env " + env + " ") + std::string(FSW_CLI_PATH) + " " + args + " 2>&1";
     Result r{-1, ""};
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
@@ -100,4 +103,66 @@ TEST(Cli, InfoPrintsDimsTypeRangeAndHistogram) {
     // A raw file with the wrong dims is refused with the size mismatch.
     const Result bad = run("info " + nucleon + " --dims 40 41 41");
     EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
+// OCL_ICD_VENDORS pointing nowhere makes the ocl-icd loader find no platform at all.
+TEST(OpenCLCli, WithoutAnyPlatformDevicesSaysSoAndRenderFailsCleanly) {
+    const std::string noPlatform = "OCL_ICD_VENDORS=/nonexistent";
+    const Result d = run("devices", noPlatform);
+    EXPECT_EQ(d.code, 0) << d.output;
+    EXPECT_NE(d.output.find("no OpenCL platform found"), std::string::npos) << d.output;
+
+    const fs::path out = tempDir() / "never-opencl.png";
+    const Result r = run("render --backend opencl --size 16x16 -o " + out.string(), noPlatform);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("no OpenCL platform found"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--backend cpu"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    // Also when the backend comes from the environment.
+    const Result e =
+        run("render --size 16x16 -o " + out.string(), noPlatform + " FSW_BACKEND=opencl");
+    EXPECT_EQ(e.code, 2) << e.output;
+    // The CPU backend is unaffected.
+    const Result c = run("render --backend cpu -q --size 16x16 -o " + out.string(), noPlatform);
+    EXPECT_EQ(c.code, 0) << c.output;
+}
+
+TEST(OpenCLCli, BadBackendOrDeviceExitsTwo) {
+    const fs::path out = tempDir() / "never.png";
+    const Result b = run("render --backend cuda -o " + out.string());
+    EXPECT_EQ(b.code, 2) << b.output;
+    EXPECT_NE(b.output.find("cuda"), std::string::npos) << b.output;
+    const Result e = run("render -o " + out.string(), "FSW_BACKEND=cuda");
+    EXPECT_EQ(e.code, 2) << e.output;
+    EXPECT_NE(e.output.find("FSW_BACKEND"), std::string::npos) << e.output;
+    if (fsw::listOpenCLDevices().empty()) return;  // the rest needs a device
+    const Result d = run("render --backend opencl --device 97 -o " + out.string());
+    EXPECT_EQ(d.code, 2) << d.output;
+    EXPECT_NE(d.output.find("--device 97"), std::string::npos) << d.output;
+    const Result f = run("render --backend opencl -o " + out.string(), "FSW_DEVICE=98");
+    EXPECT_EQ(f.code, 2) << f.output;
+    EXPECT_NE(f.output.find("FSW_DEVICE 98"), std::string::npos) << f.output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(OpenCLCli, ListsDevicesAndRendersOnOpenCL) {
+    if (fsw::listOpenCLDevices().empty())
+        GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
+    const Result d = run("devices");
+    ASSERT_EQ(d.code, 0) << d.output;
+    EXPECT_NE(d.output.find("[0]"), std::string::npos) << d.output;
+    EXPECT_NE(d.output.find(fsw::listOpenCLDevices()[0].name), std::string::npos) << d.output;
+    EXPECT_NE(d.output.find("compute units"), std::string::npos) << d.output;
+    EXPECT_NE(d.output.find("fp64"), std::string::npos) << d.output;
+
+    const fs::path gpu = tempDir() / "ml-opencl.exr", cpu = tempDir() / "ml-cpu.exr";
+    const std::string common = " --size 48x40 --shading --background none -o ";
+    const Result g = run("render --backend opencl --device 0" + common + gpu.string());
+    ASSERT_EQ(g.code, 0) << g.output;
+    EXPECT_NE(g.output.find("opencl device 0"), std::string::npos) << g.output;
+    const Result c = run("render --backend cpu" + common + cpu.string());
+    ASSERT_EQ(c.code, 0) << c.output;
+    const fsw::ImageDiff diff =
+        fsw::compareImages(fsw::readImage(gpu.string()), fsw::readImage(cpu.string()));
+    EXPECT_LE(diff.maxError, 1e-3) << "EXR is half float";
 }

@@ -35,6 +35,9 @@ class ClassificationLut {
         return prefix_[std::size_t(b) + 1] - prefix_[std::size_t(a)] == 0;
     }
 
+    // The table itself (kEntries x 4 floats), e.g. to upload it to a device.
+    const std::vector<float>& table() const { return rgba_; }
+
   private:
     std::vector<float> rgba_;  // kEntries x 4, premultiplied, corrected
     std::vector<int> prefix_;  // prefix_[n] = entries < n with alpha > 0

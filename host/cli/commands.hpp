@@ -8,5 +8,6 @@ namespace fsw::cli {
 // Each adds its subcommand to `app` and returns the action to run when it was chosen.
 std::function<int()> addRenderCommand(CLI::App& app);
 std::function<int()> addInfoCommand(CLI::App& app);
+std::function<int()> addDevicesCommand(CLI::App& app);
 
 }  // namespace fsw::cli

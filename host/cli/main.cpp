@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     const auto render = fsw::cli::addRenderCommand(app);
     const auto info = fsw::cli::addInfoCommand(app);
+    const auto devices = fsw::cli::addDevicesCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("render")) return render();
         if (app.got_subcommand("info")) return info();
+        if (app.got_subcommand("devices")) return devices();
     } catch (const fsw::InputError& e) {
         std::fprintf(stderr, "fsw: error: %s\n", e.what());
         return 2;

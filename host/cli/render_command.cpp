@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/volume_options.hpp"
+#include "fsw/backend.hpp"
 #include "fsw/error.hpp"
 #include "fsw/render.hpp"
 
@@ -27,6 +28,8 @@ struct RenderArgs {
     std::string background = "0,0,0";
     bool noSkip = false;
     bool quiet = false;
+    std::string backend;  // empty: FSW_BACKEND, else cpu
+    int device = -1;      // -1: FSW_DEVICE, else 0
 };
 
 std::pair<int, int> parseSize(const std::string& s) {
@@ -87,6 +90,11 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                     "Background R,G,B in [0,1], or none (keep alpha)")
         ->capture_default_str();
     sub->add_flag("--no-skip", a->noSkip, "Disable empty-space skipping (same image, slower)");
+    sub->add_option("--backend", a->backend,
+                    "Compute backend: cpu or opencl (default: $FSW_BACKEND, else cpu)");
+    sub->add_option("--device", a->device,
+                    "OpenCL device index, see `fsw devices` (default: $FSW_DEVICE, else 0)")
+        ->check(CLI::NonNegativeNumber);
     sub->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
     return [a]() {
         RenderOptions o;
@@ -96,6 +104,14 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         o.threads = a->threads;
         o.ertThreshold = a->ert;
         o.skipEmpty = !a->noSkip;
+        o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
+        std::string where = "cpu";
+        if (o.backend == Backend::OpenCL) {
+            // Fails early (before loading the volume) when there is no such device.
+            o.device = resolveOpenCLDevice(a->device);
+            where = "opencl device " + std::to_string(o.device) + ": " +
+                    listOpenCLDevices()[std::size_t(o.device)].name;
+        }
         View view;
         std::tie(view.width, view.height) = parseSize(a->size);
         view.azimuth = a->azimuth;
@@ -117,9 +133,9 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         if (opaque) img = overBackground(img, bg);
         writeImage(a->output, img);
         if (!a->quiet)
-            std::printf("fsw: rendered %s (%s, %dx%d, %s) in %.1f ms -> wrote %s\n",
+            std::printf("fsw: rendered %s (%s, %dx%d, %s, %s) in %.1f ms -> wrote %s\n",
                         a->volume.describe().c_str(), a->method.c_str(), view.width, view.height,
-                        tfSpec.c_str(), stats.totalMs, a->output.c_str());
+                        tfSpec.c_str(), where.c_str(), stats.totalMs, a->output.c_str());
         return 0;
     };
 }

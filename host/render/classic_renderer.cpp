@@ -11,6 +11,7 @@
 
 #include "classify/classification_lut.hpp"
 #include "classify/shading.hpp"
+#include "render/classic_opencl.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
 #include "util/parallel.hpp"
@@ -78,6 +79,13 @@ struct ClassicRenderer::Impl {
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     Image inter;
     ShearWarp sw;
+    std::unique_ptr<ClassicOpenCL> gpu;  // the OpenCL backend, created on first use
+
+    ClassicOpenCL& openCL(int requestedDevice) {
+        const int device = resolveOpenCLDevice(requestedDevice);
+        if (!gpu || gpu->device() != device) gpu = std::make_unique<ClassicOpenCL>(device);
+        return *gpu;
+    }
 
     SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
         auto& s = stacks[std::size_t(f.principalAxis)];
@@ -110,6 +118,7 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     impl_->sw = sw;
+    ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
     Timer pre;
     const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
     const double preMs = pre.ms();
@@ -130,6 +139,21 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     for (int k = 0; k < K; ++k) {
         pi[std::size_t(k)] = place(sw.offsetI(k));
         pj[std::size_t(k)] = place(sw.offsetJ(k));
+    }
+    if (gpu) {
+        std::vector<SlicePlacement> sp(static_cast<std::size_t>(K));
+        for (std::size_t k = 0; k < sp.size(); ++k) {
+            const AxisPlacement &PI = pi[k], &PJ = pj[k];
+            sp[k] = {PI.first(I), PI.last(I), PJ.first(J), PJ.last(J),
+                     -PI.tap(0),  -PJ.tap(0), PI.w,        PJ.w};
+        }
+        const double dist = sw.sampleDistancePhysical() / dref;
+        Image out = gpu->render(S, sp, sw, tf, dist, view, opt, inter, stats);
+        if (stats) {
+            stats->preprocessMs += preMs;
+            stats->totalMs = total.ms();
+        }
+        return out;
     }
     std::atomic<int64_t> samples{0};
 

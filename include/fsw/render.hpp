@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "fsw/backend.hpp"
 #include "fsw/image.hpp"
 #include "fsw/transfer_function.hpp"
 #include "fsw/view.hpp"
@@ -37,6 +38,10 @@ struct RenderOptions {
     bool skipEmpty = true;
     // Worker threads; 0 = all cores.
     int threads = 0;
+    // Where compositing and warp run. OpenCL: the device of flat index `device` (see
+    // listOpenCLDevices; -1 = the environment variable FSW_DEVICE, else 0).
+    Backend backend = Backend::Cpu;
+    int device = -1;
 };
 
 struct RenderStats {

@@ -1,0 +1,14 @@
+// OpenCL C sources embedded into the library at build time (kernels/*.cl, see
+// cmake/FswEmbedKernels.cmake): no files are read at run time.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace fsw::opencl {
+
+// The text of kernels/<name>.cl (e.g. "classic"); throws Error for an unknown name.
+const std::string& kernelSource(const std::string& name);
+// Names of every embedded kernel file, sorted.
+std::vector<std::string> kernelNames();
+
+}  // namespace fsw::opencl

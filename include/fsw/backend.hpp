@@ -1,0 +1,39 @@
+// Compute backends and OpenCL devices. Devices are numbered by one flat index over all
+// platforms (platform order of the ICD loader, then device order within each platform), the
+// numbering `fsw devices` prints.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fsw {
+
+enum class Backend { Cpu, OpenCL };
+
+// "cpu" or "opencl"; throws InputError (naming --backend) for anything else.
+Backend parseBackend(const std::string& name);
+const char* backendName(Backend b);
+// The backend named by the environment variable FSW_BACKEND (cpu|opencl), Cpu when unset
+// or empty; throws InputError naming FSW_BACKEND for any other value.
+Backend backendFromEnv();
+
+struct DeviceInfo {
+    int index = 0;  // flat index over all platforms
+    std::string platform, name, version;
+    std::string type;  // "CPU", "GPU", "accelerator", "custom" or "default"
+    int computeUnits = 0;
+    uint64_t globalMemBytes = 0;
+    bool fp64 = false;
+};
+
+// Every OpenCL device of every platform. Empty (no exception, no hang) when there is no
+// platform or the ICD loader finds none (CL_PLATFORM_NOT_FOUND_KHR); enumerated once per
+// process. Throws Error for any other OpenCL failure.
+std::vector<DeviceInfo> listOpenCLDevices();
+
+// Resolves a device index: `requested` >= 0 as given, -1 = the environment variable
+// FSW_DEVICE, else 0. Throws InputError when there is no OpenCL platform/device or no such
+// index (the message lists the devices found).
+int resolveOpenCLDevice(int requested = -1);
+
+}  // namespace fsw

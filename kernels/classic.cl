@@ -1,0 +1,171 @@
+// Classic shear-warp on OpenCL: the same arithmetic as host/render/classic_renderer.cpp and
+// host/render/warp.cpp, operation for operation, so the images agree with the CPU backend to
+// float rounding (tests/test_classic_opencl.cpp).
+//
+// composite: one work item per intermediate-image pixel walks the slices front to back:
+//   bilinear taps of the padded slice stack, lookup in the opacity-corrected premultiplied
+//   LUT, optional Blinn-Phong headlight shading from interpolated gradients, front-to-back
+//   "over", early ray termination. (The CPU's empty-space skipping only skips samples whose
+//   LUT entries are all transparent, i.e. that contribute nothing, so it is left out here.)
+// warp: one work item per output pixel, bilinear or Catmull-Rom resampling of the
+//   intermediate image through the inverse warp, colour clamped to [0, alpha].
+//
+// Build-time defines (host/render/classic_opencl.cpp):
+//   FSW_REAL         double or float: warp coordinates and shading (double on fp64 devices,
+//                    as on the CPU)
+//   FSW_FP64         1 when FSW_REAL is double
+//   FSW_LUT_ENTRIES  entries of the classification LUT (4096)
+
+// No fused multiply-adds: the CPU code (x86-64 baseline) rounds every product.
+#pragma OPENCL FP_CONTRACT OFF
+
+#if FSW_FP64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#endif
+typedef FSW_REAL real;
+
+// Placement of slice k on the intermediate image (AxisPlacement on the CPU): pixel (u, v)
+// is covered when firstU <= u <= lastU and firstV <= v <= lastV; its upper-left tap is
+// (u - offU, v - offV), with bilinear weights wi, wj of the taps +1.
+typedef struct {
+    int firstU, lastU, firstV, lastV;
+    int offU, offV;
+    float wi, wj;
+} SlicePlace;
+
+// Shading parameters: the 3x3 normal matrix (row major), ambient, diffuse, specular, shininess.
+#define SHADE_PARAMS 13
+
+inline float4 classify(__global const float4* lut, float s) {
+    const float x = clamp(s, 0.0f, 1.0f) * (float)(FSW_LUT_ENTRIES - 1);
+    const int i = min((int)x, FSW_LUT_ENTRIES - 2);
+    const float w = x - (float)i;
+    const float4 a = lut[i], b = lut[i + 1];
+    return a + w * (b - a);
+}
+
+// HeadlightShader::shade: two-sided Blinn-Phong, light and eye along image z.
+inline float4 shadeSample(__global const real* P, const float g[3], float4 c) {
+    const real nx = P[0] * g[0] + P[1] * g[1] + P[2] * g[2];
+    const real ny = P[3] * g[0] + P[4] * g[1] + P[5] * g[2];
+    const real nz = P[6] * g[0] + P[7] * g[1] + P[8] * g[2];
+    const real len2 = nx * nx + ny * ny + nz * nz;
+    real lit = P[9] + P[10], spec = 0;
+    if (len2 > (real)1e-12) {
+        const real ndotl = fabs(nz) / sqrt(len2);
+        lit = P[9] + P[10] * ndotl;
+        spec = P[11] * pow(ndotl, P[12]);
+    }
+    float4 r;
+    r.x = (float)(c.x * lit + spec * c.w);
+    r.y = (float)(c.y * lit + spec * c.w);
+    r.z = (float)(c.z * lit + spec * c.w);
+    r.w = c.w;
+    r.x = fmin(r.x, r.w);
+    r.y = fmin(r.y, r.w);
+    r.z = fmin(r.z, r.w);
+    return r;
+}
+
+__kernel void composite(__global const float* values,    // padded slice stack
+                        __global const float* gradients, // 3 per padded voxel (if shade)
+                        __global const float4* lut,      // FSW_LUT_ENTRIES premultiplied RGBA
+                        __global const SlicePlace* place,// per slice k
+                        __global const real* shadeParams,// SHADE_PARAMS (if shade)
+                        __global float4* inter,          // W x H, premultiplied RGBA
+                        __global uint* samples,          // += samples classified
+                        const int W, const int H, const int K, const int rowStride,
+                        const long sliceStride, const int frontIsK0, const int shade,
+                        const int terminate, const float ert) {
+    const int u = get_global_id(0), v = get_global_id(1);
+    if (u >= W || v >= H) return;
+    float4 acc = (float4)(0.0f);
+    uint n = 0;
+    for (int kk = 0; kk < K; ++kk) {
+        const int k = frontIsK0 ? kk : K - 1 - kk;
+        const SlicePlace P = place[k];
+        if (v < P.firstV || v > P.lastV || u < P.firstU || u > P.lastU) continue;
+        const int i0 = u - P.offU, j0 = v - P.offV;
+        const long idx = (long)i0 + (long)rowStride * j0 + sliceStride * k;
+        const float p0 = values[idx], p1 = values[idx + 1];
+        const float q0 = values[idx + rowStride], q1 = values[idx + rowStride + 1];
+        const float top = p0 + P.wi * (p1 - p0);
+        const float bot = q0 + P.wi * (q1 - q0);
+        const float s = top + P.wj * (bot - top);
+        float4 c = classify(lut, s);
+        ++n;
+        if (c.w > 0) {
+            if (shade) {
+                __global const float* G00 = gradients + idx * 3;
+                __global const float* G01 = G00 + (long)rowStride * 3;
+                float g[3];
+                for (int a = 0; a < 3; ++a) {
+                    const float t = G00[a] + P.wi * (G00[3 + a] - G00[a]);
+                    const float b2 = G01[a] + P.wi * (G01[3 + a] - G01[a]);
+                    g[a] = t + P.wj * (b2 - t);
+                }
+                c = shadeSample(shadeParams, g, c);
+            }
+            const float tr = 1.0f - acc.w;
+            acc += tr * c;
+            if (terminate && acc.w >= ert) break;
+        }
+    }
+    inter[(long)v * W + u] = acc;
+    if (n) atomic_add(samples, n);
+}
+
+// Catmull-Rom weights for fractional offset t in [0, 1) of taps -1, 0, 1, 2.
+inline void catmullRom(const float t, float w[4]) {
+    const float t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5f * (-t3 + 2 * t2 - t);
+    w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5f * (t3 - t2);
+}
+
+inline float4 texel(__global const float4* img, const int W, const int H, const int x,
+                    const int y) {
+    if (x < 0 || y < 0 || x >= W || y >= H) return (float4)(0.0f);
+    return img[(long)y * W + x];
+}
+
+// (u, v) = (a00 x + a01 y + b0, a10 x + a11 y + b1): the inverse warp, output pixel (x, y).
+__kernel void warp(__global const float4* inter, const int W, const int H,
+                   __global float4* out, const int width, const int height, const real a00,
+                   const real a01, const real a10, const real a11, const real b0,
+                   const real b1, const int catmull) {
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= width || y >= height) return;
+    float4 res = (float4)(0.0f);
+    const real u = a00 * x + a01 * (real)y + b0;
+    const real v = a10 * x + a11 * (real)y + b1;
+    if (!(u < -2 || v < -2 || u > W + 1 || v > H + 1)) {
+        const int iu = (int)floor(u), iv = (int)floor(v);
+        const float fu = (float)(u - iu), fv = (float)(v - iv);
+        float4 acc = (float4)(0.0f);
+        if (!catmull) {
+            const float wu[2] = {1 - fu, fu}, wv[2] = {1 - fv, fv};
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) {
+                    const float w = wu[dx] * wv[dy];
+                    acc += w * texel(inter, W, H, iu + dx, iv + dy);
+                }
+        } else {
+            float wu[4], wv[4];
+            catmullRom(fu, wu);
+            catmullRom(fv, wv);
+            for (int dy = 0; dy < 4; ++dy)
+                for (int dx = 0; dx < 4; ++dx) {
+                    const float w = wu[dx] * wv[dy];
+                    acc += w * texel(inter, W, H, iu + dx - 1, iv + dy - 1);
+                }
+        }
+        // Catmull-Rom overshoots: keep premultiplied colour within [0, alpha].
+        res.w = clamp(acc.w, 0.0f, 1.0f);
+        res.x = clamp(acc.x, 0.0f, res.w);
+        res.y = clamp(acc.y, 0.0f, res.w);
+        res.z = clamp(acc.z, 0.0f, res.w);
+    }
+    out[(long)y * width + x] = res;
+}
