@@ -68,6 +68,6 @@ TEST(Reference, ClassicConvergesToReferenceOnASmoothBlob) {
     // Bilinear slices at one sample per voxel on a smooth field: small but non-zero error.
     RecordProperty("rmse", std::to_string(d.rmse));
     RecordProperty("max_error", std::to_string(d.maxError));
-    EXPECT_LT(d.rmse, 0.01) << "psnr " << d.psnr;
-    EXPECT_LT(d.maxError, 0.06);
+    EXPECT_LT(d.rmse, 0.002) << "psnr " << d.psnr;  // measured 3.6e-4
+    EXPECT_LT(d.maxError, 0.03);  // measured 0.012
 }
