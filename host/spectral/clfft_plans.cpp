@@ -1,0 +1,245 @@
+// clFFT plan cache and execution (see clfft_plans.hpp).
+#include "spectral/clfft_plans.hpp"
+
+#include <map>
+#include <mutex>
+#include <string>
+#include <tuple>
+
+#include "fsw/error.hpp"
+#include "opencl/cl_headers.hpp"
+#include "opencl/errors.hpp"
+// clFFT.h after the OpenCL headers, so CL_TARGET_OPENCL_VERSION is set.
+#include <clFFT.h>
+
+namespace fsw::spectral::ocl {
+
+namespace {
+
+const char* kindName(FftKind k) {
+    switch (k) {
+        case FftKind::Forward:
+            return "forward C2C";
+        case FftKind::Backward:
+            return "backward C2C";
+        case FftKind::R2C:
+            return "R2C";
+        case FftKind::C2R:
+            return "C2R";
+    }
+    return "?";
+}
+
+std::string describe(const FftDesc& d) {
+    return std::string("clFFT ") + kindName(d.kind) + " " +
+           (d.precision == Precision::Float ? "float" : "double") + " dims {" +
+           std::to_string(d.dims[0]) + ", " + std::to_string(d.dims[1]) + ", " +
+           std::to_string(d.dims[2]) + "} axes " + std::to_string(d.axes);
+}
+
+void checkFft(clfftStatus st, const char* call, const FftDesc& d, const std::string& device) {
+    if (st != CLFFT_SUCCESS)
+        throw Error(std::string(call) + " failed: " + clfftStatusName(st) + " (" +
+                    std::to_string(int(st)) + ") on device '" + device + "' for " + describe(d));
+}
+
+void setupOnce() {
+    static std::once_flag once;
+    static clfftStatus status = CLFFT_SUCCESS;
+    std::call_once(once, [] {
+        clfftSetupData data;
+        status = clfftInitSetupData(&data);
+        if (status == CLFFT_SUCCESS) status = clfftSetup(&data);
+    });
+    if (status != CLFFT_SUCCESS)
+        throw Error("clfftSetup failed: " + clfftStatusName(status) + " (" +
+                    std::to_string(int(status)) + ")");
+}
+
+int transformRank(const FftDesc& d) {
+    switch (d.axes) {
+        case 1:
+            return 1;
+        case 3:
+            return 2;
+        case 7:
+            return 3;
+        default:
+            return 0;
+    }
+}
+
+void validate(const FftDesc& d, const opencl::DeviceContext& ctx) {
+    const int rank = transformRank(d);
+    if (rank == 0) throw Error(describe(d) + ": only axes 1 (1D), 3 (2D) or 7 (3D) are supported");
+    if (d.inPlace) throw Error(describe(d) + ": only out-of-place transforms are supported");
+    for (int a = 0; a < 3; ++a)
+        if (d.dims[a] < 1) throw Error(describe(d) + ": lengths must be >= 1");
+    for (int a = 0; a < rank; ++a)
+        if (!clfftSupportsLength(d.dims[a]))
+            throw Error(describe(d) + ": clFFT does not implement length " +
+                        std::to_string(d.dims[a]) + " (axis " + std::to_string(a) +
+                        "): only lengths whose prime factors are 2, 3, 5, 7, 11, 13 "
+                        "(CLFFT_NOTIMPLEMENTED)");
+    if (d.precision == Precision::Double && !ctx.info().fp64)
+        throw Error(describe(d) + ": device '" + ctx.name() + "' has no fp64");
+}
+
+struct Plan {
+    clfftPlanHandle handle = 0;
+    clfftDirection direction = CLFFT_FORWARD;
+};
+
+using Key = std::tuple<cl_context, int, int, int64_t, int64_t, int64_t, unsigned>;
+
+struct Cache {
+    std::mutex mutex;
+    std::map<Key, Plan> plans;
+};
+
+// Never destroyed: no clFFT call during static destruction.
+Cache& cache() {
+    static Cache* c = new Cache;
+    return *c;
+}
+
+Plan makePlan(opencl::DeviceContext& ctx, const FftDesc& d) {
+    const int rank = transformRank(d);
+    const std::string& dev = ctx.name();
+    size_t lengths[3] = {size_t(d.dims[0]), size_t(d.dims[1]), size_t(d.dims[2])};
+    size_t batch = 1;
+    for (int a = rank; a < 3; ++a) batch *= lengths[a];
+    const bool real = d.kind == FftKind::R2C || d.kind == FftKind::C2R;
+    // Strides in elements of each side; the complex side of R2C/C2R has dims[0]/2+1 on axis 0.
+    const size_t realLen0 = lengths[0], cplxLen0 = real ? lengths[0] / 2 + 1 : lengths[0];
+    size_t realStrides[3] = {1, realLen0, realLen0 * lengths[1]};
+    size_t cplxStrides[3] = {1, cplxLen0, cplxLen0 * lengths[1]};
+    size_t realDist = 1, cplxDist = 1;
+    for (int a = 0; a < rank; ++a) {
+        realDist *= a == 0 ? realLen0 : lengths[a];
+        cplxDist *= a == 0 ? cplxLen0 : lengths[a];
+    }
+
+    Plan p;
+    const clfftDim dim = rank == 1 ? CLFFT_1D : rank == 2 ? CLFFT_2D : CLFFT_3D;
+    checkFft(clfftCreateDefaultPlan(&p.handle, ctx.context()(), dim, lengths),
+             "clfftCreateDefaultPlan", d, dev);
+    try {
+        checkFft(clfftSetPlanPrecision(
+                     p.handle, d.precision == Precision::Float ? CLFFT_SINGLE : CLFFT_DOUBLE),
+                 "clfftSetPlanPrecision", d, dev);
+        checkFft(clfftSetResultLocation(p.handle, CLFFT_OUTOFPLACE), "clfftSetResultLocation", d,
+                 dev);
+        checkFft(clfftSetPlanBatchSize(p.handle, batch), "clfftSetPlanBatchSize", d, dev);
+        // Unnormalized in both directions, as FFTW.
+        checkFft(clfftSetPlanScale(p.handle, CLFFT_FORWARD, 1.0f), "clfftSetPlanScale", d, dev);
+        checkFft(clfftSetPlanScale(p.handle, CLFFT_BACKWARD, 1.0f), "clfftSetPlanScale", d, dev);
+        clfftLayout in = CLFFT_COMPLEX_INTERLEAVED, out = CLFFT_COMPLEX_INTERLEAVED;
+        size_t *inStrides = cplxStrides, *outStrides = cplxStrides;
+        size_t inDist = cplxDist, outDist = cplxDist;
+        p.direction =
+            d.kind == FftKind::Forward || d.kind == FftKind::R2C ? CLFFT_FORWARD : CLFFT_BACKWARD;
+        if (d.kind == FftKind::R2C) {
+            in = CLFFT_REAL;
+            out = CLFFT_HERMITIAN_INTERLEAVED;
+            inStrides = realStrides;
+            inDist = realDist;
+        } else if (d.kind == FftKind::C2R) {
+            in = CLFFT_HERMITIAN_INTERLEAVED;
+            out = CLFFT_REAL;
+            outStrides = realStrides;
+            outDist = realDist;
+        }
+        checkFft(clfftSetLayout(p.handle, in, out), "clfftSetLayout", d, dev);
+        checkFft(clfftSetPlanInStride(p.handle, dim, inStrides), "clfftSetPlanInStride", d, dev);
+        checkFft(clfftSetPlanOutStride(p.handle, dim, outStrides), "clfftSetPlanOutStride", d, dev);
+        checkFft(clfftSetPlanDistance(p.handle, inDist, outDist), "clfftSetPlanDistance", d, dev);
+        cl_command_queue q = ctx.queue()();
+        checkFft(clfftBakePlan(p.handle, 1, &q, nullptr, nullptr), "clfftBakePlan", d, dev);
+    } catch (...) {
+        clfftDestroyPlan(&p.handle);
+        throw;
+    }
+    return p;
+}
+
+}  // namespace
+
+bool clfftSupportsLength(int64_t n) {
+    if (n < 1) return false;
+    for (int64_t p : {2, 3, 5, 7, 11, 13})
+        while (n % p == 0) n /= p;
+    return n == 1;
+}
+
+std::string clfftStatusName(int status) {
+    switch (status) {
+        case CLFFT_BUGCHECK:
+            return "CLFFT_BUGCHECK";
+        case CLFFT_NOTIMPLEMENTED:
+            return "CLFFT_NOTIMPLEMENTED";
+        case CLFFT_TRANSPOSED_NOTIMPLEMENTED:
+            return "CLFFT_TRANSPOSED_NOTIMPLEMENTED";
+        case CLFFT_FILE_NOT_FOUND:
+            return "CLFFT_FILE_NOT_FOUND";
+        case CLFFT_FILE_CREATE_FAILURE:
+            return "CLFFT_FILE_CREATE_FAILURE";
+        case CLFFT_VERSION_MISMATCH:
+            return "CLFFT_VERSION_MISMATCH";
+        case CLFFT_INVALID_PLAN:
+            return "CLFFT_INVALID_PLAN";
+        case CLFFT_DEVICE_NO_DOUBLE:
+            return "CLFFT_DEVICE_NO_DOUBLE";
+        case CLFFT_DEVICE_MISMATCH:
+            return "CLFFT_DEVICE_MISMATCH";
+        default:
+            return opencl::clErrorName(status);
+    }
+}
+
+void clfftExecute(opencl::DeviceContext& ctx, const FftDesc& desc, const cl::Buffer& in,
+                  const cl::Buffer& out) {
+    validate(desc, ctx);
+    setupOnce();
+    FftDesc d = desc;
+    d.threads = 1;
+    d.rigor = PlanRigor::Estimate;
+    const Key key{ctx.context()(), int(d.kind), int(d.precision), d.dims[0], d.dims[1],
+                  d.dims[2],       d.axes};
+    Plan plan;
+    {
+        Cache& c = cache();
+        std::lock_guard<std::mutex> lock(c.mutex);
+        auto it = c.plans.find(key);
+        if (it == c.plans.end()) it = c.plans.emplace(key, makePlan(ctx, d)).first;
+        plan = it->second;
+    }
+    cl_command_queue q = ctx.queue()();
+    cl_mem inMem = in(), outMem = out();
+    checkFft(clfftEnqueueTransform(plan.handle, plan.direction, 1, &q, 0, nullptr, nullptr, &inMem,
+                                   &outMem, nullptr),
+             "clfftEnqueueTransform", d, ctx.name());
+}
+
+void clfftTransform(int device, const FftDesc& desc, const void* in, void* out) {
+    opencl::DeviceContext& ctx = opencl::deviceContext(device);
+    validate(desc, ctx);
+    const std::size_t real = desc.precision == Precision::Float ? sizeof(float) : sizeof(double);
+    const std::size_t inBytes =
+        std::size_t(desc.inputElements()) * real * (desc.realInput() ? 1 : 2);
+    const std::size_t outBytes =
+        std::size_t(desc.outputElements()) * real * (desc.realOutput() ? 1 : 2);
+    const cl::Buffer bin = ctx.buffer(inBytes), bout = ctx.buffer(outBytes);
+    ctx.write(bin, inBytes, in);
+    clfftExecute(ctx, desc, bin, bout);
+    ctx.read(bout, outBytes, out);
+    ctx.finish();
+}
+
+std::size_t clfftPlanCacheSize() {
+    Cache& c = cache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    return c.plans.size();
+}
+
+}  // namespace fsw::spectral::ocl
