@@ -27,11 +27,13 @@ TEST(Volume, RefusesAbsurdSizesBeforeAllocating) {
                  InputError);
     // Within 64 bits, beyond the voxel limit.
     EXPECT_THROW(Volume({100000, 100000, 1000}, ScalarType::Float32), InputError);
+    // 2^36 voxels: beyond the voxel limit whatever the machine's memory; the message names
+    // the source.
     try {
-        checkVolumeSize({3000, 3000, 400}, 4, "big.nrrd");  // 14 GB > limit 2^32 voxels? no: 3.6e9
-        SUCCEED();
+        checkVolumeSize({4096, 4096, 4096}, 1, "big.nrrd");
+        ADD_FAILURE() << "2^36 voxels accepted";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("big.nrrd"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("big.nrrd"), std::string::npos) << e.what();
     }
 }
 

@@ -4,7 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "fsw/backend.hpp"
-#include "opencl/clfft_library.hpp"
+#include "spectral/clfft_version.hpp"
 
 namespace fsw::cli {
 
@@ -21,7 +21,7 @@ std::function<int()> addDevicesCommand(CLI::App& app) {
             return 0;
         }
         std::printf("OpenCL devices (%zu; clFFT %s):\n", devs.size(),
-                    opencl::clfftVersion().c_str());
+                    spectral::ocl::clfftVersion().c_str());
         std::string platform;
         for (const DeviceInfo& d : devs) {
             if (d.platform != platform) {

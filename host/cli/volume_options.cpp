@@ -20,7 +20,8 @@ void VolumeOptions::add(CLI::App& app, bool optionalPath) {
     app.add_option("--endian", endian, "Raw volumes: little or big")
         ->check(CLI::IsMember({"little", "big"}))
         ->capture_default_str();
-    app.add_option("--spacing", spacing, "Voxel spacing X Y Z (raw volumes; overrides headers)")
+    app.add_option("--spacing", spacing,
+                   "Voxel spacing X Y Z (overrides the file's; raw files default to 1 1 1)")
         ->expected(3);
     app.add_option("--header-bytes", headerBytes, "Raw volumes: bytes to skip before the data");
 }
@@ -35,7 +36,6 @@ Volume VolumeOptions::load() const {
         raw.type = parseScalarType(type, "--type");
         raw.endian = endian == "big" ? Endian::Big : Endian::Little;
         raw.headerBytes = headerBytes;
-        if (!spacing.empty()) raw.spacing = {spacing[0], spacing[1], spacing[2]};
         v = readVolume(path, &raw);
     } else {
         v = readVolume(path);

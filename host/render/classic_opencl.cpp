@@ -131,9 +131,8 @@ bool ClassicOpenCL::doublePrecision() const {
 }
 
 Image ClassicOpenCL::render(const SliceStack& S, const std::vector<SlicePlacement>& place,
-                            const ShearWarp& sw, const TransferFunction& tf, double lutDistance,
-                            const View& view, const RenderOptions& opt, Image& inter,
-                            RenderStats* stats) {
+                            const ShearWarp& sw, const ClassificationLut& lut, const View& view,
+                            const RenderOptions& opt, Image& inter, RenderStats* stats) {
     State& st = *s_;
     opencl::DeviceContext& ctx = st.ctx;
     const bool shade = opt.shading.enabled;
@@ -142,10 +141,9 @@ Image ClassicOpenCL::render(const SliceStack& S, const std::vector<SlicePlacemen
 
     Timer pre;
     State::Axis& axis = st.upload(sw.principalAxis, S, shade);
-    std::vector<float> table = ClassificationLut(tf, lutDistance).table();
-    if (table != st.lutHost) {
-        ctx.write(st.lut, table.size() * sizeof(float), table.data());
-        st.lutHost = std::move(table);
+    if (lut.table() != st.lutHost) {
+        ctx.write(st.lut, lut.table().size() * sizeof(float), lut.table().data());
+        st.lutHost = lut.table();
     }
     if (shade) {
         const Mat4 nm = normalMatrix(sw.mPrime);
@@ -175,10 +173,7 @@ Image ClassicOpenCL::render(const SliceStack& S, const std::vector<SlicePlacemen
     const double compMs = comp.ms();
 
     Timer warp;
-    // Inverse warp is affine: (u, v) = A (x, y) + b (as in host/render/warp.cpp).
-    const auto o = sw.inverseWarp(0, 0), ex = sw.inverseWarp(1, 0), ey = sw.inverseWarp(0, 1);
-    const std::array<double, 6> A{ex[0] - o[0], ey[0] - o[0], ex[1] - o[1],
-                                  ey[1] - o[1], o[0],         o[1]};
+    const std::array<double, 6> A = sw.inverseWarpAffine();
     const std::size_t outBytes =
         std::size_t(view.width) * std::size_t(view.height) * 4 * sizeof(float);
     reserve(ctx, st.out, st.outCap, outBytes);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "classify/classification_lut.hpp"
 #include "fsw/factorization.hpp"
 #include "fsw/image.hpp"
 #include "fsw/render.hpp"
@@ -39,12 +40,12 @@ class ClassicOpenCL {
 
     // Composites `stack` (the principal axis's stack of `sw`, with gradients when shading),
     // placed slice by slice by `place` (K entries), onto `inter` (resized, read back) and
-    // returns the warped image. `lutDistance`: the
-    // sample distance in units of the TF's reference length. Fills the timing fields of
+    // returns the warped image. `lut`: the renderer's classification table, already corrected
+    // for this view's sample distance (uploaded when it changed). Fills the timing fields of
     // `stats` (preprocessMs: uploads), samples, slices and the intermediate size.
     Image render(const SliceStack& stack, const std::vector<SlicePlacement>& place,
-                 const ShearWarp& sw, const TransferFunction& tf, double lutDistance,
-                 const View& view, const RenderOptions& opt, Image& inter, RenderStats* stats);
+                 const ShearWarp& sw, const ClassificationLut& lut, const View& view,
+                 const RenderOptions& opt, Image& inter, RenderStats* stats);
 
   private:
     struct State;

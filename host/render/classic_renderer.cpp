@@ -126,20 +126,15 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     // Opacity is per unit length of the finest spacing.
     const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
     const ClassificationLut lut(tf, sw.sampleDistancePhysical() / dref);
-    const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
     const bool shade = opt.shading.enabled;
-    const float ert = float(opt.ertThreshold);
-    const bool terminate = opt.ertThreshold < 1.0;
-
     const int W = sw.interWidth, H = sw.interHeight;
-    impl_->inter = Image(W, H);
-    Image& inter = impl_->inter;
     const int I = S.I, J = S.J, K = S.K;
     std::vector<AxisPlacement> pi(static_cast<std::size_t>(K)), pj(static_cast<std::size_t>(K));
     for (int k = 0; k < K; ++k) {
         pi[std::size_t(k)] = place(sw.offsetI(k));
         pj[std::size_t(k)] = place(sw.offsetJ(k));
     }
+    Image& inter = impl_->inter;
     if (gpu) {
         std::vector<SlicePlacement> sp(static_cast<std::size_t>(K));
         for (std::size_t k = 0; k < sp.size(); ++k) {
@@ -147,14 +142,18 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
             sp[k] = {PI.first(I), PI.last(I), PJ.first(J), PJ.last(J),
                      -PI.tap(0),  -PJ.tap(0), PI.w,        PJ.w};
         }
-        const double dist = sw.sampleDistancePhysical() / dref;
-        Image out = gpu->render(S, sp, sw, tf, dist, view, opt, inter, stats);
+        Image out = gpu->render(S, sp, sw, lut, view, opt, inter, stats);
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
         }
         return out;
     }
+
+    const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
+    const float ert = float(opt.ertThreshold);
+    const bool terminate = opt.ertThreshold < 1.0;
+    inter = Image(W, H);
     std::atomic<int64_t> samples{0};
 
     Timer comp;

@@ -30,11 +30,11 @@ inline const float* texel(const Image& img, int x, int y) {
 Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, WarpFilter filter,
                 int threads, std::array<double, 2> uvScale) {
     Image out(width, height);
-    // Inverse warp is affine: (u, v) = A (x, y) + b.
-    const auto o = sw.inverseWarp(0, 0), ex = sw.inverseWarp(1, 0), ey = sw.inverseWarp(0, 1);
-    const double a00 = (ex[0] - o[0]) * uvScale[0], a01 = (ey[0] - o[0]) * uvScale[0];
-    const double a10 = (ex[1] - o[1]) * uvScale[1], a11 = (ey[1] - o[1]) * uvScale[1];
-    const double b0 = o[0] * uvScale[0], b1 = o[1] * uvScale[1];
+    // Inverse warp is affine: (u, v) = A (x, y) + b, scaled for a zoomed intermediate image.
+    const std::array<double, 6> A = sw.inverseWarpAffine();
+    const double a00 = A[0] * uvScale[0], a01 = A[1] * uvScale[0];
+    const double a10 = A[2] * uvScale[1], a11 = A[3] * uvScale[1];
+    const double b0 = A[4] * uvScale[0], b1 = A[5] * uvScale[1];
     const int W = inter.width(), H = inter.height();
     parallelFor(height, threads, 4, [&](int64_t y0, int64_t y1) {
         for (int64_t y = y0; y < y1; ++y)

@@ -236,6 +236,12 @@ void clfftTransform(int device, const FftDesc& desc, const void* in, void* out) 
     ctx.finish();
 }
 
+std::string clfftVersion() {
+    cl_uint major = 0, minor = 0, patch = 0;
+    if (clfftGetVersion(&major, &minor, &patch) != CLFFT_SUCCESS) return "unknown";
+    return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(patch);
+}
+
 std::size_t clfftPlanCacheSize() {
     Cache& c = cache();
     std::lock_guard<std::mutex> lock(c.mutex);

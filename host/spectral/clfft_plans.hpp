@@ -17,6 +17,7 @@
 #include <string>
 
 #include "opencl/runtime.hpp"
+#include "spectral/clfft_version.hpp"
 #include "spectral/fftw_plans.hpp"
 
 namespace fsw::spectral::ocl {

@@ -17,24 +17,17 @@ namespace {
 
 // FFTW's thread support (fftw3_threads / fftw3f_threads are linked), initialised once,
 // under the planner mutex (fftw_init_threads is a planner-state call).
-struct ThreadApi {
-    int (*init)() = nullptr;
-    void (*planWith)(int) = nullptr;
-    bool ok = false;
-};
-
-ThreadApi makeThreadApi(int (*init)(), void (*planWith)(int)) {
-    ThreadApi api;
-    api.init = init;
-    api.planWith = planWith;
-    api.ok = init() != 0;
-    return api;
+bool threadsReady(Precision p) {
+    static const bool d = fftw_init_threads() != 0;
+    static const bool f = fftwf_init_threads() != 0;
+    return p == Precision::Double ? d : f;
 }
 
-const ThreadApi& threadApi(Precision p) {
-    static const ThreadApi d = makeThreadApi(&fftw_init_threads, &fftw_plan_with_nthreads);
-    static const ThreadApi f = makeThreadApi(&fftwf_init_threads, &fftwf_plan_with_nthreads);
-    return p == Precision::Double ? d : f;
+void planWithThreads(Precision p, int threads) {
+    if (p == Precision::Double)
+        fftw_plan_with_nthreads(threads);
+    else
+        fftwf_plan_with_nthreads(threads);
 }
 
 std::map<FftDesc, std::shared_ptr<const FftPlan>>& cache() {
@@ -238,7 +231,7 @@ std::mutex& fftwPlannerMutex() {
 
 bool fftwThreadsAvailable(Precision precision) {
     std::lock_guard<std::mutex> lock(fftwPlannerMutex());
-    return threadApi(precision).ok;
+    return threadsReady(precision);
 }
 
 bool isSimdAligned(const void* p) {
@@ -263,9 +256,9 @@ std::shared_ptr<const FftPlan> getPlan(const FftDesc& request) {
     std::lock_guard<std::mutex> lock(fftwPlannerMutex());
     auto& c = cache();
     if (auto it = c.find(d); it != c.end()) return it->second;
-    const ThreadApi& api = threadApi(d.precision);
-    const int threads = api.ok ? d.threads : 1;
-    if (api.ok) api.planWith(threads);
+    const bool ready = threadsReady(d.precision);
+    const int threads = ready ? d.threads : 1;
+    if (ready) planWithThreads(d.precision, threads);
     void* plan = d.precision == Precision::Double ? makePlan<double>(d) : makePlan<float>(d);
     std::shared_ptr<const FftPlan> p(new FftPlan(d, plan, threads));
     c.emplace(d, p);

@@ -5,6 +5,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 namespace fsw {
@@ -15,6 +18,21 @@ int resolveThreads(int requested) {
     return n == 0 ? 1 : int(n);
 }
 
+namespace {
+
+// One arena per thread count, made once: an arena per call would set up its thread slots on
+// every loop of every frame. Never destroyed (no TBB call during static destruction).
+tbb::task_arena& arena(int threads) {
+    static std::mutex mutex;
+    static auto* arenas = new std::map<int, std::unique_ptr<tbb::task_arena>>();
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& a = (*arenas)[threads];
+    if (!a) a = std::make_unique<tbb::task_arena>(threads);
+    return *a;
+}
+
+}  // namespace
+
 void parallelFor(int64_t n, int threads, int64_t grain,
                  const std::function<void(int64_t, int64_t)>& fn) {
     if (n <= 0) return;
@@ -23,8 +41,7 @@ void parallelFor(int64_t n, int threads, int64_t grain,
         fn(0, n);
         return;
     }
-    tbb::task_arena arena(t);
-    arena.execute([&] {
+    arena(t).execute([&] {
         tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, grain > 0 ? grain : 1),
                           [&](const tbb::blocked_range<int64_t>& r) { fn(r.begin(), r.end()); });
     });

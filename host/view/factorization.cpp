@@ -82,6 +82,11 @@ std::array<double, 2> ShearWarp::inverseWarp(double x, double y) const {
     return {(d * px - b * py) / det, (-c * px + a * py) / det};
 }
 
+std::array<double, 6> ShearWarp::inverseWarpAffine() const {
+    const auto o = inverseWarp(0, 0), ex = inverseWarp(1, 0), ey = inverseWarp(0, 1);
+    return {ex[0] - o[0], ey[0] - o[0], ex[1] - o[1], ey[1] - o[1], o[0], o[1]};
+}
+
 Vec3 ShearWarp::toIJK(const Vec3& xyz) const {
     return {xyz[perm[0]], xyz[perm[1]], xyz[perm[2]]};
 }

@@ -84,12 +84,6 @@ void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::str
         }
         n *= uint64_t(dims[a]);
     }
-    if (n > uint64_t(kMaxVoxels)) {
-        std::ostringstream s;
-        s << what << ": dims " << dims[0] << "x" << dims[1] << "x" << dims[2] << " = " << n
-          << " voxels exceed the limit of " << kMaxVoxels;
-        throw InputError(s.str());
-    }
     const uint64_t bytes = n * bytesPerVoxel;
     const uint64_t avail = availableMemoryBytes();
     if (bytes > avail) {

@@ -35,6 +35,9 @@ struct ShearWarp {
     std::array<double, 2> applyWarp(double u, double v) const;
     // Inverse warp: image (x, y) -> (u, v).
     std::array<double, 2> inverseWarp(double x, double y) const;
+    // The inverse warp's coefficients {a00, a01, a10, a11, b0, b1}:
+    // u = a00 x + a01 y + b0, v = a10 x + a11 y + b1.
+    std::array<double, 6> inverseWarpAffine() const;
     // Permutes object coordinates (x, y, z) to (i, j, k) and back.
     Vec3 toIJK(const Vec3& xyz) const;
     Vec3 toXYZ(const Vec3& ijk) const;
