@@ -93,6 +93,8 @@ if(FSW_BUILD_BENCH)
   target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
   target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
   target_link_libraries(fsw-bench PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
+  # fsw-bench spectral uses the private OpenCL layer (cl:: types) directly.
+  target_link_libraries(fsw-bench PRIVATE OpenCL::OpenCL)
 endif()
 
 # ---- tests ----

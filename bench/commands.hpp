@@ -6,5 +6,7 @@
 namespace fsw::bench {
 
 std::function<int()> addClassicBench(CLI::App& app);
+std::function<int()> addSpectralBench(CLI::App& app);
+std::function<int()> addFourierStandardBench(CLI::App& app);
 
 }  // namespace fsw::bench

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::map<std::string, std::function<int()>> actions;
     actions["classic"] = fsw::bench::addClassicBench(app);
+    actions["spectral"] = fsw::bench::addSpectralBench(app);
+    actions["fourier-standard"] = fsw::bench::addFourierStandardBench(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -44,6 +44,21 @@ inline float4 classify(__global const float4* lut, float s) {
     return a + w * (b - a);
 }
 
+// specularPower (host/classify/shading.hpp): the same products for a whole exponent.
+inline real specularPower(real x, real e) {
+    if (e >= 0 && e <= 256 && e == floor(e)) {
+        uint n = (uint)e;
+        real r = 1, b = x;
+        while (n) {
+            if (n & 1u) r *= b;
+            b *= b;
+            n >>= 1;
+        }
+        return r;
+    }
+    return pow(x, e);
+}
+
 // HeadlightShader::shade: two-sided Blinn-Phong, light and eye along image z.
 inline float4 shadeSample(__global const real* P, const float g[3], float4 c) {
     const real nx = P[0] * g[0] + P[1] * g[1] + P[2] * g[2];
@@ -54,7 +69,7 @@ inline float4 shadeSample(__global const real* P, const float g[3], float4 c) {
     if (len2 > (real)1e-12) {
         const real ndotl = fabs(nz) / sqrt(len2);
         lit = P[9] + P[10] * ndotl;
-        spec = P[11] * pow(ndotl, P[12]);
+        spec = P[11] * specularPower(ndotl, P[12]);
     }
     float4 r;
     r.x = (float)(c.x * lit + spec * c.w);

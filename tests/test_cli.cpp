@@ -55,6 +55,29 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
         << "image is only background";  // alpha 1 everywhere + colour
 }
 
+TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
+    const fs::path out = tempDir() / "fd.exr";
+    const std::string common = " --size 64x64 --background none -q -o " + out.string();
+    const Result r = run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+                         "--iso 0.5 --shading" + common);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const fsw::Image a = fsw::readImage(out.string());
+    double alpha = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) alpha += a.at(x, y)[3];
+    EXPECT_GT(alpha, 64 * 64 * 0.1) << "the iso-surface covers a good part of the image";
+    // Double precision is the same image to float rounding (EXR: half floats).
+    const Result d = run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+                         "--iso 0.5 --shading --precision double" + common);
+    ASSERT_EQ(d.code, 0) << d.output;
+    EXPECT_LE(fsw::compareImages(fsw::readImage(out.string()), a).maxError, 2e-3);
+    for (const std::string bad : {"--iso 7", "--precision half", "--border -1", "--zoom 100"}) {
+        const Result b = run("render --method fourier " + bad + common);
+        EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+        EXPECT_NE(b.output.find(bad.substr(0, bad.find(' '))), std::string::npos) << b.output;
+    }
+}
+
 TEST(Cli, HelpExitsZero) {
     EXPECT_EQ(run("--help").code, 0);
     const Result r = run("render --help");
@@ -80,7 +103,7 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --tf " + tf.string() + " -o " + out.string(), "alpha"},
         {"render --tf nopreset -o " + out.string(), "nopreset"},
         {"render -o " + (dir / "x.unknownext").string(), "unknownext"},
-        {"render --zoom -1 -o " + out.string(), "--zoom"},
+        {"render --magnify -1 -o " + out.string(), "--magnify"}, {"render --zoom 0.5 -o " + out.string(), "--zoom"}, {"render --step 0 -o " + out.string(), "--step"}, {"render --window foo -o " + out.string(), "--window"},
         {"render --no-such-option", "no-such-option"},
         {"info " + bad.string(), "bad.nrrd"},
     };
@@ -157,10 +180,11 @@ TEST(OpenCLCli, ListsDevicesAndRendersOnOpenCL) {
 
     const fs::path gpu = tempDir() / "ml-opencl.exr", cpu = tempDir() / "ml-cpu.exr";
     const std::string common = " --size 48x40 --shading --background none -o ";
-    const Result g = run("render --backend opencl --device 0" + common + gpu.string());
+    const Result g =
+        run("render --method classic --backend opencl --device 0" + common + gpu.string());
     ASSERT_EQ(g.code, 0) << g.output;
     EXPECT_NE(g.output.find("opencl device 0"), std::string::npos) << g.output;
-    const Result c = run("render --backend cpu" + common + cpu.string());
+    const Result c = run("render --method classic --backend cpu" + common + cpu.string());
     ASSERT_EQ(c.code, 0) << c.output;
     const fsw::ImageDiff diff =
         fsw::compareImages(fsw::readImage(gpu.string()), fsw::readImage(cpu.string()));

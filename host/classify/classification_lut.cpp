@@ -1,6 +1,8 @@
 // Sampled, opacity-corrected transfer function.
 #include "classify/classification_lut.hpp"
 
+#include <cmath>
+
 namespace fsw {
 
 ClassificationLut::ClassificationLut(const TransferFunction& tf, double distance)
@@ -15,6 +17,22 @@ ClassificationLut::ClassificationLut(const TransferFunction& tf, double distance
         o[2] = float(c[2] * ac);
         o[3] = float(ac);
         prefix_[std::size_t(i) + 1] = prefix_[std::size_t(i)] + (ac > 0 ? 1 : 0);
+    }
+    int first = -1, last = -1;
+    for (int i = 0; i < kEntries; ++i)
+        if (rgba_[std::size_t(i) * 4 + 3] > 0) {
+            if (first < 0) first = i;
+            last = i;
+        }
+    const float step = 1.0f / float(kEntries - 1);
+    if (first < 0) {  // nothing visible: an empty interval
+        visibleLo_ = 1;
+        visibleHi_ = 0;
+    } else {
+        // Entries interpolate linearly with their neighbours; the clamped ends reach to
+        // infinity.
+        visibleLo_ = first == 0 ? -INFINITY : float(first - 1) * step;
+        visibleHi_ = last == kEntries - 1 ? INFINITY : float(last + 1) * step;
     }
 }
 

@@ -35,12 +35,18 @@ class ClassificationLut {
         return prefix_[std::size_t(b) + 1] - prefix_[std::size_t(a)] == 0;
     }
 
+    // False only when lookup(s) is certainly fully transparent: a one-compare pre-test for
+    // the inner loops (scalars outside the open interval around the non-transparent entries).
+    bool mayBeVisible(float s) const { return s > visibleLo_ && s < visibleHi_; }
+    float visibleLo() const { return visibleLo_; }
+    float visibleHi() const { return visibleHi_; }
     // The table itself (kEntries x 4 floats), e.g. to upload it to a device.
     const std::vector<float>& table() const { return rgba_; }
 
   private:
     std::vector<float> rgba_;  // kEntries x 4, premultiplied, corrected
     std::vector<int> prefix_;  // prefix_[n] = entries < n with alpha > 0
+    float visibleLo_ = 0, visibleHi_ = 0;
 };
 
 }  // namespace fsw

@@ -8,6 +8,22 @@
 
 namespace fsw {
 
+// x^e: binary exponentiation for a whole e in [0, 256] (std::pow costs ~20x more; the
+// OpenCL kernels repeat this exact sequence of products), std::pow otherwise.
+inline double specularPower(double x, double e) {
+    if (e >= 0 && e <= 256 && e == std::floor(e)) {
+        unsigned n = unsigned(e);
+        double r = 1, b = x;
+        while (n) {
+            if (n & 1u) r *= b;
+            b *= b;
+            n >>= 1;
+        }
+        return r;
+    }
+    return std::pow(x, e);
+}
+
 class HeadlightShader {
   public:
     // `normalMatrix` maps a gradient in the renderer's index coordinates to image
@@ -24,7 +40,7 @@ class HeadlightShader {
         if (len2 > 1e-12) {
             const double ndotl = std::abs(nz) / std::sqrt(len2);  // light along image z
             lit = s_.ambient + s_.diffuse * ndotl;
-            spec = s_.specular * std::pow(ndotl, s_.shininess);
+            spec = s_.specular * specularPower(ndotl, s_.shininess);
         }
         for (int c = 0; c < 3; ++c) rgba[c] = float(rgba[c] * lit + spec * rgba[3]);
         for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c], rgba[3]);

@@ -198,6 +198,17 @@ std::vector<std::string> TransferFunction::presetNames() {
     return {"grey-ramp", "ct-bone", "iso-peak", "ml-iso", "iso-solid"};
 }
 
+TransferFunction TransferFunction::isoSolid(double v) {
+    if (!(v > 0 && v < 1)) throw InputError("iso value must lie inside (0, 1) after normalization");
+    const double lo = std::max(0.0, v - 0.04);
+    std::vector<TFPoint> p;
+    if (lo > 0) p.push_back({0.0, 0.90, 0.85, 0.70, 0.0});
+    p.push_back({lo, 0.90, 0.85, 0.70, 0.0});
+    p.push_back({v, 0.90, 0.85, 0.70, 1.0});
+    p.push_back({1.0, 0.90, 0.85, 0.70, 1.0});
+    return TransferFunction(p);
+}
+
 TransferFunction TransferFunction::preset(const std::string& name) {
     if (name == "grey-ramp") {
         // Linear grey and opacity ramps; opacity reaches 0.5 per voxel at the top.
@@ -235,10 +246,7 @@ TransferFunction TransferFunction::preset(const std::string& name) {
     if (name == "iso-solid") {
         // Transparent below 0.46, opaque from 0.5 up: the region inside the 0.5 iso-surface
         // as a solid, which renders as a closed surface at any sampling rate.
-        return TransferFunction({{0.00, 0.90, 0.85, 0.70, 0.0},
-                                 {0.46, 0.90, 0.85, 0.70, 0.0},
-                                 {0.50, 0.90, 0.85, 0.70, 1.0},
-                                 {1.00, 0.90, 0.85, 0.70, 1.0}});
+        return isoSolid(0.5);
     }
     throw InputError("transfer function preset '" + name + "' is unknown (expected one of " +
                      presetList() + ")");

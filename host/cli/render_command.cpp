@@ -17,9 +17,14 @@ namespace {
 struct RenderArgs {
     VolumeOptions volume;
     std::string output = "fsw-render.png";
-    std::string method = "classic";
+    std::string method = "fourier";
     std::string size = "512x512";
-    double azimuth = 30, elevation = 20, roll = 0, zoom = 1;
+    double azimuth = 30, elevation = 20, roll = 0, magnify = 1;
+    FourierOptions fourier;
+    std::string window = "none";
+    std::string precision = "float";
+    double iso = 0;
+    CLI::Option* isoOption = nullptr;  // given when count() > 0
     std::string tf;  // preset or file; default depends on the volume
     bool shading = false;
     int threads = 0;
@@ -64,7 +69,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", a->output,
                     "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
-    sub->add_option("--method", a->method, "Renderer: classic")->capture_default_str();
+    sub->add_option("--method", a->method, "Renderer: fourier or classic")->capture_default_str();
     sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
     sub->add_option("--azimuth", a->azimuth, "Rotation about the vertical axis, degrees")
         ->capture_default_str();
@@ -72,8 +77,26 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--roll", a->roll, "Rotation about the viewing axis, degrees")
         ->capture_default_str();
-    sub->add_option("--zoom", a->zoom, "1: the volume's bounding sphere fits the image")
+    sub->add_option("--magnify", a->magnify, "1: the volume's bounding sphere fits the image")
         ->capture_default_str();
+    sub->add_option("--step", a->fourier.step,
+                    "fourier: ray sampling distance in voxels (any view direction)")
+        ->capture_default_str();
+    sub->add_option("--zoom", a->fourier.zoom,
+                    "fourier: intermediate-image pixels per voxel (zero-padding zoom, 1..64)")
+        ->capture_default_str();
+    sub->add_option("--window", a->window,
+                    "fourier: spectral window none, bartlett, hann or hamming")
+        ->capture_default_str();
+    sub->add_option("--border", a->fourier.border,
+                    "fourier: zero border in voxels around the volume before the FFT")
+        ->capture_default_str();
+    sub->add_option("--precision", a->precision,
+                    "fourier: float, or double (the reference path)")
+        ->capture_default_str();
+    a->isoOption = sub->add_option("--iso", a->iso,
+                    "Iso-surface at this data value (a solid: opaque from the value up); "
+                    "overrides --tf");
     sub->add_option(
         "--tf", a->tf,
         "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
@@ -104,6 +127,12 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         o.threads = a->threads;
         o.ertThreshold = a->ert;
         o.skipEmpty = !a->noSkip;
+        o.fourier = a->fourier;
+        o.fourier.window = parseSpectralWindow(a->window);
+        if (a->precision != "float" && a->precision != "double")
+            throw InputError("--precision: '" + a->precision + "' (expected float or double)");
+        o.fourier.doublePrecision = a->precision == "double";
+        o.fourier.progress = !a->quiet;
         o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
         std::string where = "cpu";
         if (o.backend == Backend::OpenCL) {
@@ -117,17 +146,27 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         view.azimuth = a->azimuth;
         view.elevation = a->elevation;
         view.roll = a->roll;
-        view.zoom = a->zoom;
-        if (!(a->zoom > 0 && a->zoom <= 1000))
-            throw InputError("--zoom: " + std::to_string(a->zoom) +
+        view.zoom = a->magnify;
+        if (!(a->magnify > 0 && a->magnify <= 1000))
+            throw InputError("--magnify: " + std::to_string(a->magnify) +
                              " (expected a number in (0, 1000])");
         std::array<float, 3> bg{0, 0, 0};
         const bool opaque = parseBackground(a->background, bg);
         const Volume vol = a->volume.load();
-        const std::string tfSpec =
+        std::string tfSpec =
             !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "iso-solid" : "grey-ramp");
-        const TransferFunction tf =
-            TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
+        TransferFunction tf = TransferFunction::fromSpec(tfSpec, vol.rangeMin(), vol.rangeMax());
+        if (a->isoOption->count() > 0) {
+            const double span = vol.rangeMax() - vol.rangeMin();
+            const double v = span > 0 ? (a->iso - vol.rangeMin()) / span : 0.5;
+            if (!(v > 0 && v < 1))
+                throw InputError("--iso " + std::to_string(a->iso) +
+                                 ": outside the volume's value range (" +
+                                 std::to_string(vol.rangeMin()) + ", " +
+                                 std::to_string(vol.rangeMax()) + ")");
+            tf = TransferFunction::isoSolid(v);
+            tfSpec = "iso " + std::to_string(a->iso);
+        }
         RenderStats stats;
         Image img = render(vol, tf, view, o, &stats);
         if (opaque) img = overBackground(img, bg);

@@ -3,16 +3,28 @@
 
 #include "fsw/classic_renderer.hpp"
 #include "fsw/error.hpp"
+#include "fsw/fourier_renderer.hpp"
 
 namespace fsw {
 
 Method parseMethod(const std::string& name) {
     if (name == "classic") return Method::Classic;
-    if (name == "fourier" || name == "preintegrated" || name == "spatial")
+    if (name == "fourier") return Method::Fourier;
+    if (name == "preintegrated" || name == "spatial")
         throw InputError("--method " + name +
-                         ": not yet implemented in this version of fsw (available: classic)");
+                         ": not yet implemented in this version of fsw (available: fourier, "
+                         "classic)");
     throw InputError("--method: unknown method '" + name +
-                     "' (expected classic; fourier, preintegrated and spatial are planned)");
+                     "' (expected fourier or classic; preintegrated and spatial are planned)");
+}
+
+SpectralWindow parseSpectralWindow(const std::string& name) {
+    if (name == "none" || name == "rectangular") return SpectralWindow::Rectangular;
+    if (name == "bartlett") return SpectralWindow::Bartlett;
+    if (name == "hann") return SpectralWindow::Hann;
+    if (name == "hamming") return SpectralWindow::Hamming;
+    throw InputError("--window: unknown window '" + name +
+                     "' (expected none, bartlett, hann or hamming)");
 }
 
 WarpFilter parseWarpFilter(const std::string& name) {
@@ -26,6 +38,10 @@ Image render(const Volume& volume, const TransferFunction& tf, const View& view,
     switch (options.method) {
         case Method::Classic: {
             ClassicRenderer r(volume);
+            return r.render(tf, view, options, stats);
+        }
+        case Method::Fourier: {
+            FourierRenderer r(volume);
             return r.render(tf, view, options, stats);
         }
     }

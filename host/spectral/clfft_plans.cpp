@@ -1,10 +1,21 @@
 // clFFT plan cache and execution (see clfft_plans.hpp).
 #include "spectral/clfft_plans.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FSW_CLFFT_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FSW_CLFFT_ASAN 1
+#endif
+#endif
+
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "fsw/error.hpp"
 #include "opencl/cl_headers.hpp"
@@ -43,48 +54,6 @@ void checkFft(clfftStatus st, const char* call, const FftDesc& d, const std::str
                     std::to_string(int(st)) + ") on device '" + device + "' for " + describe(d));
 }
 
-void setupOnce() {
-    static std::once_flag once;
-    static clfftStatus status = CLFFT_SUCCESS;
-    std::call_once(once, [] {
-        clfftSetupData data;
-        status = clfftInitSetupData(&data);
-        if (status == CLFFT_SUCCESS) status = clfftSetup(&data);
-    });
-    if (status != CLFFT_SUCCESS)
-        throw Error("clfftSetup failed: " + clfftStatusName(status) + " (" +
-                    std::to_string(int(status)) + ")");
-}
-
-int transformRank(const FftDesc& d) {
-    switch (d.axes) {
-        case 1:
-            return 1;
-        case 3:
-            return 2;
-        case 7:
-            return 3;
-        default:
-            return 0;
-    }
-}
-
-void validate(const FftDesc& d, const opencl::DeviceContext& ctx) {
-    const int rank = transformRank(d);
-    if (rank == 0) throw Error(describe(d) + ": only axes 1 (1D), 3 (2D) or 7 (3D) are supported");
-    if (d.inPlace) throw Error(describe(d) + ": only out-of-place transforms are supported");
-    for (int a = 0; a < 3; ++a)
-        if (d.dims[a] < 1) throw Error(describe(d) + ": lengths must be >= 1");
-    for (int a = 0; a < rank; ++a)
-        if (!clfftSupportsLength(d.dims[a]))
-            throw Error(describe(d) + ": clFFT does not implement length " +
-                        std::to_string(d.dims[a]) + " (axis " + std::to_string(a) +
-                        "): only lengths whose prime factors are 2, 3, 5, 7, 11, 13 "
-                        "(CLFFT_NOTIMPLEMENTED)");
-    if (d.precision == Precision::Double && !ctx.info().fp64)
-        throw Error(describe(d) + ": device '" + ctx.name() + "' has no fp64");
-}
-
 struct Plan {
     clfftPlanHandle handle = 0;
     clfftDirection direction = CLFFT_FORWARD;
@@ -95,12 +64,113 @@ using Key = std::tuple<cl_context, int, int, int64_t, int64_t, int64_t, unsigned
 struct Cache {
     std::mutex mutex;
     std::map<Key, Plan> plans;
+    bool tornDown = false;  // set at exit, by teardownAtExit()
 };
 
-// Never destroyed: no clFFT call during static destruction.
+// Never destroyed (it is still needed by teardownAtExit, and by any late caller).
 Cache& cache() {
     static Cache* c = new Cache;
     return *c;
+}
+
+// Destroys every cached plan, then tears clFFT down: run once, as an exit handler.
+//
+// Why this order is safe. exit() runs atexit handlers and the destructors of static objects
+// in the reverse order of their registration. This handler is registered in setupOnce(),
+// right after clfftSetup() returned, so it runs before the destructor of everything that
+// existed by then:
+// - clFFT's singleton FFTRepo (a function-local static constructed by clfftSetup): it
+//   would print "Program terminating, but clFFT resources not freed" if its kernel and
+//   program maps were still full; clfftTeardown empties them;
+// - the OpenCL driver's own static objects and exit handlers (PoCL, its LLVM, the ICD
+//   loader): clfftExecute needs a DeviceContext, so the platform was enumerated and the
+//   context created before the first clfftSetup. Shared-library destructors (.fini_array)
+//   run even later, after every exit handler.
+// The DeviceContexts of opencl/runtime.hpp are never destroyed, so each plan's cl_context is
+// still valid when clfftDestroyPlan releases it. No fsw call may use clFFT after this (nor
+// from another thread while it runs): clfftExecute then throws.
+void teardownAtExit() noexcept {
+    Cache& c = cache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (c.tornDown) return;
+    for (auto& entry : c.plans) clfftDestroyPlan(&entry.second.handle);
+    c.plans.clear();
+    c.tornDown = true;
+    clfftTeardown();
+}
+
+// Debian's clFFT 2.12 deletes a plan's action through a base pointer without a virtual
+// destructor (clMathLibraries/clFFT pull request #219, unmerged), so every plan destruction
+// (clfftDestroyPlan, or clfftTeardown for the plans left) is a new-delete-type-mismatch, which
+// AddressSanitizer reports and aborts on. In an ASan build the teardown therefore runs only
+// when ASAN_OPTIONS holds new_delete_type_mismatch=0; otherwise it is skipped (clFFT prints
+// its exit warning; scripts/lsan.supp covers clFFT's leaks).
+bool teardownWanted() {
+#ifdef FSW_CLFFT_ASAN
+    const char* opts = std::getenv("ASAN_OPTIONS");
+    return opts && std::strstr(opts, "new_delete_type_mismatch=0");
+#else
+    return true;
+#endif
+}
+
+void setupOnce() {
+    static std::once_flag once;
+    static clfftStatus status = CLFFT_SUCCESS;
+    std::call_once(once, [] {
+        clfftSetupData data;
+        status = clfftInitSetupData(&data);
+        if (status == CLFFT_SUCCESS) status = clfftSetup(&data);
+        // After clfftSetup (see teardownAtExit). Should registration fail, clFFT is simply
+        // not torn down (its exit warning, as before).
+        if (status == CLFFT_SUCCESS && teardownWanted()) std::atexit(teardownAtExit);
+    });
+    if (status != CLFFT_SUCCESS)
+        throw Error("clfftSetup failed: " + clfftStatusName(status) + " (" +
+                    std::to_string(int(status)) + ")");
+}
+
+int transformRank(const FftDesc& d) {
+    switch (d.axes) {
+        case 1:
+        case 4:
+            return 1;
+        case 3:
+            return 2;
+        case 7:
+            return 3;
+        default:
+            return 0;
+    }
+}
+
+// The transformed axes, in clFFT's order (fastest first).
+std::vector<int> transformedAxes(const FftDesc& d) {
+    if (d.axes == 4) return {2};
+    std::vector<int> axes;
+    for (int a = 0; a < transformRank(d); ++a) axes.push_back(a);
+    return axes;
+}
+
+void validate(const FftDesc& d, const opencl::DeviceContext& ctx) {
+    const int rank = transformRank(d);
+    if (rank == 0)
+        throw Error(describe(d) +
+                    ": only axes 1 (1D), 3 (2D), 7 (3D) or 4 (C2C lines along axis 2) are "
+                    "supported");
+    if (d.axes == 4 && (d.kind == FftKind::R2C || d.kind == FftKind::C2R))
+        throw Error(describe(d) + ": R2C and C2R must transform axis 0");
+    if (d.inPlace) throw Error(describe(d) + ": only out-of-place transforms are supported");
+    for (int a = 0; a < 3; ++a)
+        if (d.dims[a] < 1) throw Error(describe(d) + ": lengths must be >= 1");
+    for (int a : transformedAxes(d))
+        if (!clfftSupportsLength(d.dims[a]))
+            throw Error(describe(d) + ": clFFT does not implement length " +
+                        std::to_string(d.dims[a]) + " (axis " + std::to_string(a) +
+                        "): only lengths whose prime factors are 2, 3, 5, 7, 11, 13 "
+                        "(CLFFT_NOTIMPLEMENTED)");
+    if (d.precision == Precision::Double && !ctx.info().fp64)
+        throw Error(describe(d) + ": device '" + ctx.name() + "' has no fp64");
 }
 
 Plan makePlan(opencl::DeviceContext& ctx, const FftDesc& d) {
@@ -118,6 +188,15 @@ Plan makePlan(opencl::DeviceContext& ctx, const FftDesc& d) {
     for (int a = 0; a < rank; ++a) {
         realDist *= a == 0 ? realLen0 : lengths[a];
         cplxDist *= a == 0 ? cplxLen0 : lengths[a];
+    }
+    if (d.axes == 4) {
+        // C2C lines along axis 2: one length-dims[2] transform of stride dims[0] dims[1] per
+        // (i0, i1), consecutive lines one element apart.
+        const size_t plane = lengths[0] * lengths[1];
+        lengths[0] = size_t(d.dims[2]);
+        batch = plane;
+        cplxStrides[0] = plane;
+        cplxDist = 1;
     }
 
     Plan p;
@@ -210,6 +289,7 @@ void clfftExecute(opencl::DeviceContext& ctx, const FftDesc& desc, const cl::Buf
     {
         Cache& c = cache();
         std::lock_guard<std::mutex> lock(c.mutex);
+        if (c.tornDown) throw Error(describe(d) + ": clFFT was torn down (the process is exiting)");
         auto it = c.plans.find(key);
         if (it == c.plans.end()) it = c.plans.emplace(key, makePlan(ctx, d)).first;
         plan = it->second;

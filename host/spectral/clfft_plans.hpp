@@ -4,13 +4,19 @@
 // clFFT's default backward scale 1/N is set to 1). The descriptor is spectral::FftDesc
 // (fftw_plans.hpp), so a clFFT transform and its FFTW twin are described alike.
 //
-// Supported: axes 1 (1D, batch dims[1] dims[2]), 3 (2D, batch dims[2]) or 7 (3D);
-// inPlace false; threads and rigor are ignored. clFFT implements only lengths whose prime
-// factors are 2, 3, 5, 7, 11 and 13: any other length is an fsw::Error naming it (checked
-// before clFFT is asked, which would answer CLFFT_NOTIMPLEMENTED).
+// Supported: axes 1 (1D, batch dims[1] dims[2]), 3 (2D, batch dims[2]), 7 (3D), or 4 for C2C
+// only (lines along axis 2, batch dims[0] dims[1]: the k transform of the mixed-domain
+// volume); inPlace false; threads and rigor are ignored. clFFT implements only lengths whose
+// prime factors are 2, 3, 5, 7, 11 and 13: any other transformed length is an fsw::Error
+// naming it (checked before clFFT is asked, which would answer CLFFT_NOTIMPLEMENTED).
 //
-// clfftSetup runs once per process, on first use; clfftTeardown is never called (no clFFT or
-// OpenCL call during static destruction, as in opencl/runtime.hpp).
+// clfftSetup runs once per process, on first use. clfftTeardown runs once at process exit,
+// from an exit handler registered right after clfftSetup: it destroys every cached plan, then
+// tears clFFT down, before clFFT's and the OpenCL driver's own static objects are destroyed
+// (they were all made earlier; the DeviceContexts of opencl/runtime.hpp are never destroyed).
+// This is the one OpenCL/clFFT work done at exit; using clFFT later (from another exit handler
+// or static destructor) is an fsw::Error. AddressSanitizer builds skip the teardown unless
+// ASAN_OPTIONS holds new_delete_type_mismatch=0 (clFFT 2.12 bug, see clfft_plans.cpp).
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -30,6 +30,14 @@ void planWithThreads(Precision p, int threads) {
         fftwf_plan_with_nthreads(threads);
 }
 
+}  // namespace
+
+void setPlannerThreads(Precision p, int threads) {
+    if (threadsReady(p)) planWithThreads(p, threads);
+}
+
+namespace {
+
 std::map<FftDesc, std::shared_ptr<const FftPlan>>& cache() {
     static std::map<FftDesc, std::shared_ptr<const FftPlan>> c;
     return c;

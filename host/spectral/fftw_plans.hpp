@@ -105,6 +105,9 @@ void clearPlanCache();
 bool fftwThreadsAvailable(Precision precision);
 // Held by every FFTW planner call made here; share it when calling FFTW's planner elsewhere.
 std::mutex& fftwPlannerMutex();
+// Sets the thread count of the next FFTW plans made by direct planner calls elsewhere (when
+// the thread library is available). Call with fftwPlannerMutex() held.
+void setPlannerThreads(Precision precision, int threads);
 
 // fftw_malloc's SIMD alignment (FFTW's own test, fftw_alignment_of(p) == 0).
 bool isSimdAligned(const void* p);

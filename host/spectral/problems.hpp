@@ -1,10 +1,12 @@
 // Problem traits: one struct per spectral operation, the one definition of what is run, shared
-// by the tests and a `fsw-bench spectral` (which times runCpu and the OpenCL kernel of the
-// same name on the same input). Every problem has
+// by the tests and `fsw-bench spectral` (which times the operation runCpu performs, without
+// runCpu's copies, and the OpenCL kernel of the same name on the same input). Every problem has
 //   kName                         the operation (and the kernel's name)
 //   makeInput(seed)               a deterministic input: the spectrum of a random real field
 //   runCpu(input)                 the CPU reference result
 //   bytes()                       memory traffic of one run (input read + output written)
+//   flops()                       (FFT problems only) nominal flops of one run: 5 N log2 N per
+//                                 complex transform of N points, 2.5 N log2 N per real one
 //   tolerance()                   allowed relativeMaxError(other backend, runCpu)
 #pragma once
 #include <algorithm>
@@ -60,6 +62,11 @@ constexpr double pointwiseTolerance() {
 template <typename T>
 constexpr double fftTolerance() {
     return std::is_same_v<T, float> ? 1e-5 : 1e-12;
+}
+
+// 5 N log2 N: the nominal flop count of one complex FFT of N points (half that for a real one).
+inline double complexFftFlops(int64_t points) {
+    return points > 1 ? 5.0 * double(points) * std::log2(double(points)) : 0.0;
 }
 
 template <typename T>
@@ -127,6 +134,10 @@ struct DerivativeProblem {
     int axis = 0;
     int64_t nOriginal = 1;
 
+    // The 1D factor array runCpu multiplies along `axis` (shape.storedLength(axis) entries).
+    std::vector<std::complex<T>> factors() const {
+        return derivativeFactors<T>(shape.n[axis], nOriginal, shape.axisLayout(axis));
+    }
     Spectrum<T> makeInput(uint64_t seed = 1) const { return randomSpectrum<T>(shape, seed); }
     Spectrum<T> runCpu(const Spectrum<T>& in) const {
         Spectrum<T> out = in;
@@ -144,6 +155,10 @@ struct WindowProblem {
     SpectrumShape shape;
     Window window = Window::Hann;
 
+    // The real factor array runCpu multiplies along `axis` (shape.storedLength(axis) entries).
+    std::vector<T> factors(int axis) const {
+        return windowFactors<T>(window, shape.n[axis], shape.axisLayout(axis));
+    }
     Spectrum<T> makeInput(uint64_t seed = 1) const { return randomSpectrum<T>(shape, seed); }
     Spectrum<T> runCpu(const Spectrum<T>& in) const {
         Spectrum<T> out = in;
@@ -216,6 +231,53 @@ struct SliceInverseFftProblem {
         return double(sizeof(std::complex<T>)) * double(inputShape().storedSize()) +
                double(sizeof(T)) * double(n[0] * n[1] * n[2]);
     }
+    // 2.5 N log2 N per real 2D transform of N = n0 n1 points, n[2] of them.
+    double flops() const { return 0.5 * complexFftFlops(n[0] * n[1]) * double(n[2]); }
+    static constexpr double tolerance() { return fftTolerance<T>(); }
+};
+
+// A C2C transform (unnormalized, out of place) over the axes in `axes` (bit a = axis a) of a
+// dense complex array of dims n, repeated over the other axes: batched 2D slices (axes 3; the
+// complex form of the per-slice inverse), or the lines along k of the mixed-domain volume
+// (axes 4; pipeline step 4: {n0/2+1, n1, K'} with k spatial after the transform).
+template <typename T>
+struct ComplexFftProblem {
+    static constexpr const char* kName = "c2c_fft";
+    Dims3 n{1, 1, 1};
+    unsigned axes = 3;
+    FftKind direction = FftKind::Backward;
+
+    FftDesc desc(int threads = 1) const {
+        FftDesc d;
+        d.kind = direction;
+        d.precision = precisionOf<T>();
+        d.dims = n;
+        d.axes = axes;
+        d.threads = threads;
+        return d;
+    }
+    // Points of one transform (the product of the transformed lengths).
+    int64_t points() const {
+        int64_t p = 1;
+        for (int a = 0; a < 3; ++a)
+            if (axes & (1u << a)) p *= n[a];
+        return p;
+    }
+    int64_t count() const { return n[0] * n[1] * n[2]; }
+    // Uniform random real and imaginary parts in [-1, 1] (a C2C input need not be Hermitian).
+    AlignedVector<std::complex<T>> makeInput(uint64_t seed = 1) const {
+        const AlignedVector<T> r = randomField<T>({2 * count(), 1, 1}, seed);
+        AlignedVector<std::complex<T>> x(static_cast<std::size_t>(count()));
+        for (std::size_t i = 0; i < x.size(); ++i) x[i] = {r[2 * i], r[2 * i + 1]};
+        return x;
+    }
+    AlignedVector<std::complex<T>> runCpu(const AlignedVector<std::complex<T>>& in) const {
+        AlignedVector<std::complex<T>> copy(in), out(in.size());
+        getPlan(desc())->execute(copy.data(), out.data());
+        return out;
+    }
+    double bytes() const { return 2.0 * double(sizeof(std::complex<T>)) * double(count()); }
+    double flops() const { return complexFftFlops(points()) * double(count() / points()); }
     static constexpr double tolerance() { return fftTolerance<T>(); }
 };
 

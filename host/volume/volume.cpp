@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fsw/error.hpp"
+#include "util/memory.hpp"
 
 namespace fsw {
 
@@ -51,17 +52,6 @@ ScalarType parseScalarType(const std::string& name, const std::string& what) {
     if (n == "float32" || n == "float" || n == "f32") return ScalarType::Float32;
     throw InputError(what + ": unsupported scalar type '" + name +
                      "' (expected uint8, uint16, int16 or float32)");
-}
-
-static uint64_t availableMemoryBytes() {
-    std::ifstream f("/proc/meminfo");
-    std::string key;
-    uint64_t value = 0;
-    std::string unit;
-    while (f >> key >> value >> unit) {
-        if (key == "MemAvailable:") return value * 1024;
-    }
-    return std::numeric_limits<uint64_t>::max();
 }
 
 void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what) {

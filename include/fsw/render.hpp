@@ -12,10 +12,10 @@
 
 namespace fsw {
 
-enum class Method { Classic };
+enum class Method { Classic, Fourier };
 enum class WarpFilter { Bilinear, CatmullRom };
 
-// Parses "classic" (later issues add "fourier", "preintegrated", "spatial"); throws
+// Parses "classic" or "fourier" (later issues add "preintegrated", "spatial"); throws
 // InputError naming the option for unknown or not-yet-implemented methods.
 Method parseMethod(const std::string& name);
 WarpFilter parseWarpFilter(const std::string& name);
@@ -24,6 +24,29 @@ WarpFilter parseWarpFilter(const std::string& name);
 struct Shading {
     bool enabled = false;
     double ambient = 0.3, diffuse = 0.7, specular = 0.3, shininess = 24;
+};
+
+// Window applied to the volume's spectrum (signed-index forms, design.md §3).
+enum class SpectralWindow { Rectangular, Bartlett, Hann, Hamming };
+SpectralWindow parseSpectralWindow(const std::string& name);  // none|bartlett|hann|hamming
+
+// Settings of the Fourier-domain shear-warp (thesis ch. 4).
+struct FourierOptions {
+    // Ray sampling distance in voxels along the ray, the same for every view direction.
+    // The slice count is rounded up to an FFT-friendly length, so the distance used is at
+    // most this (RenderStats::sampleDistance reports it).
+    double step = 0.5;
+    // Intermediate-image resolution in pixels per voxel (zero-padding zoom), rounded up to
+    // FFT-friendly slice sizes; the warp compensates the difference.
+    double zoom = 4;
+    SpectralWindow window = SpectralWindow::Rectangular;
+    // Zero border in voxels around the volume before the 3D FFT: separates the periodic
+    // replicas the DFT implies.
+    int border = 1;
+    // Double precision throughout (the reference path); float otherwise.
+    bool doublePrecision = false;
+    // Progress on stderr for long renders.
+    bool progress = false;
 };
 
 struct RenderOptions {
@@ -42,6 +65,7 @@ struct RenderOptions {
     // listOpenCLDevices; -1 = the environment variable FSW_DEVICE, else 0).
     Backend backend = Backend::Cpu;
     int device = -1;
+    FourierOptions fourier;
 };
 
 struct RenderStats {
@@ -49,6 +73,8 @@ struct RenderStats {
     int64_t samples = 0;  // samples classified and composited
     int slices = 0;
     int interWidth = 0, interHeight = 0;
+    double sampleDistance = 0;  // along the ray, voxel units
+    double zoom[2] = {1, 1};    // intermediate pixels per voxel along i and j
 };
 
 // Renders a volume with the given method (a fresh renderer each call; for many frames of

@@ -29,6 +29,9 @@ class TransferFunction {
     // "ml-iso" (the Marschner-Lobb iso-surface at 0.5), "iso-solid" (opaque from 0.5 up).
     // Throws InputError for unknown names.
     static TransferFunction preset(const std::string& name);
+    // An iso-surface as a solid: transparent below v - 0.04, opaque from v (normalized
+    // scalar in (0, 1)) up, light ivory. iso-solid is isoSolid(0.5).
+    static TransferFunction isoSolid(double v);
     static std::vector<std::string> presetNames();
 
     // Reads the JSON format documented in README.md (and atop transfer_function.cpp):

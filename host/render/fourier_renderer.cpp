@@ -1,0 +1,423 @@
+// The Fourier-domain shear-warp renderer on the CPU: preprocessing (cached), K resampling,
+// then slices in batches: the per-slice spectral stages run one slice per thread, and
+// compositing runs over intermediate-image rows (each thread owns whole rows, so the image
+// does not depend on the thread count). Rows that early ray termination has made opaque
+// and rows the transfer function makes transparent skip the inverse transforms of the
+// gradient channels or the whole row.
+#include "fsw/fourier_renderer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <type_traits>
+
+#include "classify/classification_lut.hpp"
+#include "classify/shading.hpp"
+#include "fsw/error.hpp"
+#include "render/fourier_frame.hpp"
+#include "render/fourier_opencl.hpp"
+#include "render/fourier_slices.hpp"
+#include "render/fourier_volume.hpp"
+#include "render/warp.hpp"
+#include "util/memory.hpp"
+#include "util/parallel.hpp"
+#include "util/timer.hpp"
+
+namespace fsw {
+
+namespace {
+
+template <typename T>
+struct State {
+    std::unique_ptr<FourierVolume<T>> volume;
+    spectral::Spectrum<T> density, dk;  // mixed-domain volumes of the last frame
+};
+
+int64_t roundUp16(int64_t n) {
+    return (n + 15) / 16 * 16;
+}
+
+int batchSize(int threads) {
+    return std::max(4, 2 * threads);
+}
+
+// Early-ray-termination skip links of one intermediate row (W + 1 entries): next[u] == u
+// while pixel u is open; an opaque pixel links to u + 1. findOpen(u): the first open pixel
+// >= u, compressing the path (only the thread that owns the row calls it); peekOpen: the
+// same without writing (the slice threads read the links concurrently).
+inline int findOpen(int32_t* next, int u) {
+    int r = u;
+    while (next[r] != r) r = next[r];
+    while (next[u] != r) {
+        const int n = next[u];
+        next[u] = r;
+        u = n;
+    }
+    return r;
+}
+inline int peekOpen(const int32_t* next, int u) {
+    while (next[u] != u) u = next[u];
+    return u;
+}
+
+}  // namespace
+
+struct FourierRenderer::Impl {
+    Dims dims;
+    Vec3d spacing;
+    std::vector<float> normalized;
+    State<float> f32;
+    State<double> f64;
+    Image inter;
+    ShearWarp sw;
+    FourierStageTimes stages;
+    std::unique_ptr<FourierOpenCL> gpu;  // the OpenCL backend, created on first use
+
+    template <typename T>
+    State<T>& state();
+
+    FourierOpenCL& openCL(int requestedDevice) {
+        const int device = resolveOpenCLDevice(requestedDevice);
+        if (!gpu || gpu->device() != device) gpu = std::make_unique<FourierOpenCL>(device);
+        return *gpu;
+    }
+
+    uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
+
+    template <typename T>
+    Image render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
+                 RenderStats* stats);
+};
+
+template <>
+State<float>& FourierRenderer::Impl::state<float>() {
+    return f32;
+}
+template <>
+State<double>& FourierRenderer::Impl::state<double>() {
+    return f64;
+}
+
+uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOptions& opt,
+                                         bool haveVolume) const {
+    const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
+    const uint64_t b = uint64_t(opt.fourier.border);
+    const uint64_t Px = uint64_t(dims[0]) + 2 * b, Py = uint64_t(dims[1]) + 2 * b,
+                   Pz = uint64_t(dims[2]) + 2 * b;
+    const uint64_t spectrum = (Px / 2 + 1) * Py * Pz * c;
+    uint64_t bytes = 0;
+    if (!haveVolume) bytes += spectrum + Px * Py * Pz * (c / 2);  // + the padded real volume
+    else bytes += spectrum;
+    if (fr.sw.perm != std::array<int, 3>{0, 1, 2}) bytes += spectrum;  // re-indexed copy
+    const bool shade = opt.shading.enabled;
+    const uint64_t mixed = uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Pj) * uint64_t(fr.Kr) * c;
+    bytes += mixed * (shade ? 2 : 1);
+    const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
+    bytes += batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
+    bytes += batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c;
+    bytes += uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
+    return bytes;
+}
+
+template <typename T>
+Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view,
+                                    const RenderOptions& opt, RenderStats* stats) {
+    Timer total;
+    const int threads = resolveThreads(opt.threads);
+    const FourierOptions& fo = opt.fourier;
+    const Mat4 M = viewMatrix(view, dims, spacing);
+    sw = factorize(M, dims, spacing);
+    const FourierFrame fr = planFourierFrame(sw, fo.border, fo.step, fo.zoom);
+    State<T>& st = state<T>();
+    const bool rebuild =
+        !st.volume || st.volume->border() != fo.border || st.volume->window() != fo.window;
+    {
+        const uint64_t need = estimate(fr, opt, !rebuild);
+        std::ostringstream what;
+        what << "fourier render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
+             << fo.step << ", zoom " << fo.zoom << ", " << fr.Kr << " slices of " << fr.Iz
+             << "x" << fr.Jz << ")";
+        checkMemory(need, what.str());
+    }
+    stages = FourierStageTimes();
+    if (rebuild) {
+        st = State<T>();
+        st.volume = std::make_unique<FourierVolume<T>>(normalized, dims, fo.border, fo.window,
+                                                       threads);
+        stages.preprocessMs = st.volume->preprocessMs();
+    }
+    Timer tr;
+    const spectral::Spectrum<T>& S = st.volume->oriented(sw.perm, threads);
+    stages.reindexMs = tr.ms();
+
+    const bool shade = opt.shading.enabled;
+    const double dref = std::min({spacing[0], spacing[1], spacing[2]});
+    const ClassificationLut lut(tf, fr.sampleDistancePhysical / dref);
+    if constexpr (std::is_same_v<T, float>) {
+        if (opt.backend == Backend::OpenCL) {
+            FourierDeviceFrame df;
+            df.oriented = &S;
+            df.frame = &fr;
+            df.lut = &lut;
+            df.shading = opt.shading;
+            df.normalMatrix = normalMatrix(sw.mPrime);
+            df.ertThreshold = opt.ertThreshold;
+            df.warp = opt.warp;
+            df.width = view.width;
+            df.height = view.height;
+            const double pre = stages.preprocessMs, reindex = stages.reindexMs;
+            Image result = openCL(opt.device).render(df, inter, stages);
+            stages.preprocessMs = pre;
+            stages.reindexMs = reindex;
+            stages.frameMs = total.ms();
+            if (stats) {
+                *stats = RenderStats();
+                stats->totalMs = stages.frameMs;
+                stats->compositeMs = stages.compositeMs;
+                stats->warpMs = stages.warpMs;
+                stats->preprocessMs = stages.preprocessMs;
+                stats->slices = int(fr.slices.size());
+                stats->interWidth = fr.W;
+                stats->interHeight = fr.H;
+                stats->sampleDistance = fr.sampleDistanceVoxels;
+                stats->zoom[0] = fr.zi;
+                stats->zoom[1] = fr.zj;
+            }
+            return result;
+        }
+    }
+    KResampleTimes kt;
+    kResample(S, fr.Kr, false, st.density, threads, &kt);
+    if (shade)
+        kResample(S, fr.Kr, true, st.dk, threads, &kt);
+    else
+        st.dk = spectral::Spectrum<T>();
+    stages.kPadMs = kt.padMs;
+    stages.kDeriveMs = kt.deriveMs;
+    stages.kInverseMs = kt.inverseMs;
+
+    const ZoomMap map = ZoomMap::make(fr);
+    const spectral::PrunedSliceInverse<T> inv(fr.Iz, fr.Jz, map.cols);
+    const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
+    const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
+    const bool terminate = opt.ertThreshold < 1.0;
+    const float ert = float(opt.ertThreshold);
+
+    const int W = fr.W, H = fr.H;
+    inter = Image(W, H);
+    const int channels = shade ? 4 : 1;
+    const int64_t stride = roundUp16(fr.Iz);
+    const int64_t channelSize = fr.Jz * stride;
+    const int B = batchSize(threads);
+    spectral::AlignedVector<T> store(std::size_t(B * channels * channelSize));
+    // Per slot and zoomed row: the runs of samples the transfer function may show on pixels
+    // not yet opaque, as [first, last] pairs in runs[slot] from rowRuns[.] to rowRuns[. + 1].
+    std::vector<std::vector<int32_t>> runs(static_cast<std::size_t>(B));
+    std::vector<int32_t> rowRuns(std::size_t(B * fr.Jz) * 2);
+    std::vector<std::vector<uint8_t>> masks(static_cast<std::size_t>(B),
+                                            std::vector<uint8_t>(std::size_t(fr.Iz) + 8));
+    std::vector<int32_t> links(terminate ? std::size_t(H) * std::size_t(W + 1) : 0);
+    for (std::size_t q = 0; q < links.size(); ++q) links[q] = int32_t(q % std::size_t(W + 1));
+    std::vector<std::unique_ptr<SliceSynthesizer<T>>> synth;
+    for (int s = 0; s < B; ++s)
+        synth.push_back(std::make_unique<SliceSynthesizer<T>>(fr, map, inv, scale));
+    const int64_t sliceBins = map.cols * fr.Pj;
+    auto out = [&](int slot, int c) { return store.data() + (slot * channels + c) * channelSize; };
+
+    auto synthesize = [&](int slot, const FourierSlice& sl) {
+        SliceSynthesizer<T>& sy = *synth[std::size_t(slot)];
+        std::vector<int32_t>& rr = runs[std::size_t(slot)];
+        int32_t* rowRun = &rowRuns[std::size_t(slot * fr.Jz) * 2];
+        rr.clear();
+        std::fill(rowRun, rowRun + 2 * fr.Jz, 0);
+        const int a = sl.i.t0 + sl.i.n, b = sl.i.t1 + sl.i.n;
+        std::vector<int> rows;
+        for (int t = sl.j.t0; t <= sl.j.t1 && a <= b; ++t) {
+            const int v = t + sl.j.n;
+            if (terminate && peekOpen(&links[std::size_t(v) * std::size_t(W + 1)], a) > b) continue;
+            rows.push_back(t);
+        }
+        if (rows.empty()) return;
+        sy.setShift(sl);
+        sy.pad(st.density.ptr() + sl.index * sliceBins, SliceSynthesizer<T>::Density);
+        sy.phaseShift(SliceSynthesizer<T>::Density);
+        if (shade) sy.derive();
+        T* d0 = out(slot, 0);
+        sy.inverse(SliceSynthesizer<T>::Density, rows, d0, stride);
+        // Runs of samples the transfer function may show; rows without one need neither
+        // gradients nor compositing.
+        std::vector<int> visible;
+        uint8_t* mask = masks[std::size_t(slot)].data();
+        const T lo = T(lut.visibleLo()), hi = T(lut.visibleHi());
+        for (int t : rows) {
+            const T* r = d0 + t * stride;
+            const int i0 = sl.i.t0, i1 = sl.i.t1;
+            for (int i = i0; i <= i1; ++i) mask[i] = uint8_t((r[i] > lo) & (r[i] < hi));
+            const std::size_t before = rr.size();
+            int i = i0;
+            while (i <= i1) {
+                uint64_t word;
+                while (i + 8 <= i1 + 1 && (std::memcpy(&word, mask + i, 8), word == 0)) i += 8;
+                while (i <= i1 && !mask[i]) ++i;
+                if (i > i1) break;
+                const int first = i;
+                while (i <= i1 && mask[i]) ++i;
+                rr.push_back(first);
+                rr.push_back(i - 1);
+            }
+            if (rr.size() > before) visible.push_back(t);
+            rowRun[2 * t] = int32_t(before);
+            rowRun[2 * t + 1] = int32_t(rr.size());
+        }
+        if (!shade || visible.empty()) return;
+        sy.inverse(SliceSynthesizer<T>::DI, visible, out(slot, 1), stride);
+        sy.inverse(SliceSynthesizer<T>::DJ, visible, out(slot, 2), stride);
+        sy.pad(st.dk.ptr() + sl.index * sliceBins, SliceSynthesizer<T>::DK);
+        sy.phaseShift(SliceSynthesizer<T>::DK);
+        sy.inverse(SliceSynthesizer<T>::DK, visible, out(slot, 3), stride);
+    };
+
+    std::atomic<int64_t> samples{0};
+    double compositeMs = 0, slicesMs = 0;
+    const int n = int(fr.slices.size());
+    Timer progressTimer;
+    double lastProgress = 0;
+    for (int b0 = 0; b0 < n; b0 += B) {
+        const int nb = std::min(B, n - b0);
+        Timer ts;
+        parallelFor(nb, threads, 1, [&](int64_t s0, int64_t s1) {
+            for (int64_t s = s0; s < s1; ++s) synthesize(int(s), fr.slices[std::size_t(b0 + s)]);
+        });
+        slicesMs += ts.ms();
+        Timer tc;
+        parallelFor(H, threads, 4, [&](int64_t v0, int64_t v1) {
+            int64_t local = 0;
+            for (int64_t vv = v0; vv < v1; ++vv) {
+                const int v = int(vv);
+                float* row = inter.at(0, v);
+                int32_t* next = terminate ? &links[std::size_t(v) * std::size_t(W + 1)] : nullptr;
+                for (int s = 0; s < nb; ++s) {
+                    const FourierSlice& sl = fr.slices[std::size_t(b0 + s)];
+                    const int t = v - sl.j.n;
+                    if (t < sl.j.t0 || t > sl.j.t1) continue;
+                    const int32_t* rowRun = &rowRuns[std::size_t(s * fr.Jz + t) * 2];
+                    if (rowRun[0] == rowRun[1]) continue;
+                    const T* d0 = out(s, 0) + t * stride;
+                    const T* g0 = shade ? out(s, 1) + t * stride : nullptr;
+                    const T* g1 = shade ? out(s, 2) + t * stride : nullptr;
+                    const T* g2 = shade ? out(s, 3) + t * stride : nullptr;
+                    const int n = sl.i.n;
+                    const std::vector<int32_t>& rr = runs[std::size_t(s)];
+                    for (int32_t q = rowRun[0]; q < rowRun[1]; q += 2) {
+                    const int uEnd = rr[std::size_t(q) + 1] + n;
+                    for (int u = terminate ? findOpen(next, rr[std::size_t(q)] + n)
+                                           : rr[std::size_t(q)] + n;
+                         u <= uEnd; u = terminate ? findOpen(next, u + 1) : u + 1) {
+                        const int ti = u - n;
+                        const float sv = float(d0[ti]);
+                        ++local;
+                        float* px = row + std::size_t(u) * 4;
+                        float c[4];
+                        lut.lookup(sv, c);
+                        if (c[3] <= 0) continue;
+                        if (shade) {
+                            const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
+                            shader.shade(g, c);
+                        }
+                        const float tr = 1.0f - px[3];
+                        for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
+                        if (terminate && px[3] >= ert) next[u] = u + 1;
+                    }
+                    }
+                }
+            }
+            samples += local;
+        });
+        compositeMs += tc.ms();
+        if (fo.progress && progressTimer.ms() - lastProgress > 500) {
+            lastProgress = progressTimer.ms();
+            std::fprintf(stderr, "\rfourier: slice %d/%d", b0 + nb, n);
+            std::fflush(stderr);
+        }
+    }
+    if (fo.progress && lastProgress > 0) std::fprintf(stderr, "\rfourier: slice %d/%d\n", n, n);
+
+    SliceStageTimes sum;
+    for (const auto& sy : synth) sum.add(sy->times);
+    stages.slicePadMs = sum.padMs;
+    stages.phaseShiftMs = sum.phaseMs;
+    stages.deriveMs = sum.deriveMs;
+    stages.inverseFftMs = sum.inverseMs;
+    stages.columnPasses = sum.columnPasses;
+    stages.columnsPerPass = map.cols;
+    stages.rowTransforms = sum.rows;
+    stages.slicesWallMs = slicesMs;
+    stages.compositeMs = compositeMs;
+    stages.slices = n;
+    stages.sliceCount = fr.Kr;
+    stages.Iz = fr.Iz;
+    stages.Jz = fr.Jz;
+    stages.bytes = st.volume->bytes() +
+                   (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
+                   store.size() * sizeof(T);
+
+    Timer tw;
+    Image result = warpImage(inter, sw, view.width, view.height, opt.warp, threads,
+                             {fr.zi, fr.zj});
+    stages.warpMs = tw.ms();
+    stages.frameMs = total.ms();
+    if (stats) {
+        *stats = RenderStats();
+        stats->totalMs = stages.frameMs;
+        stats->compositeMs = compositeMs;
+        stats->warpMs = stages.warpMs;
+        stats->preprocessMs = stages.preprocessMs;
+        stats->samples = samples.load();
+        stats->slices = n;
+        stats->interWidth = W;
+        stats->interHeight = H;
+        stats->sampleDistance = fr.sampleDistanceVoxels;
+        stats->zoom[0] = fr.zi;
+        stats->zoom[1] = fr.zj;
+    }
+    return result;
+}
+
+FourierRenderer::FourierRenderer(const Volume& volume) : impl_(std::make_unique<Impl>()) {
+    impl_->dims = volume.dims();
+    impl_->spacing = volume.spacing();
+    impl_->normalized = volume.normalizedFloats();
+}
+
+FourierRenderer::~FourierRenderer() = default;
+
+Image FourierRenderer::render(const TransferFunction& tf, const View& view,
+                              const RenderOptions& options, RenderStats* stats) {
+    if (options.backend == Backend::OpenCL && options.fourier.doublePrecision)
+        throw InputError("--precision double: the Fourier method on OpenCL runs in float only");
+    if (options.fourier.doublePrecision) return impl_->render<double>(tf, view, options, stats);
+    return impl_->render<float>(tf, view, options, stats);
+}
+
+uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& options) const {
+    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
+    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    const FourierFrame fr =
+        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    return impl_->estimate(fr, options, false);
+}
+
+const Image& FourierRenderer::intermediate() const {
+    return impl_->inter;
+}
+const ShearWarp& FourierRenderer::lastFactorization() const {
+    return impl_->sw;
+}
+const FourierStageTimes& FourierRenderer::lastStages() const {
+    return impl_->stages;
+}
+
+}  // namespace fsw

@@ -1,0 +1,57 @@
+// The Fourier-domain shear-warp renderer (thesis ch. 4): the volume's spectrum is resampled
+// along the principal axis to a view-independent ray sampling distance, each slice is zoomed
+// by zero padding, sheared by a phase shift and differentiated by the derivative theorem,
+// transformed back, classified, shaded and composited front to back; a Catmull-Rom warp
+// makes the final image.
+#pragma once
+#include <cstdint>
+#include <memory>
+
+#include "fsw/factorization.hpp"
+#include "fsw/render.hpp"
+
+namespace fsw {
+
+// Time per stage of the last frame (ms). Per-slice stages are thread time summed over the
+// worker threads; the others are wall time.
+struct FourierStageTimes {
+    double preprocessMs = 0;  // border + 3D FFT + window (only when (re)built this frame)
+    double reindexMs = 0;     // spectrum re-indexed to the principal axis (when it changed)
+    double kPadMs = 0, kDeriveMs = 0, kInverseMs = 0;
+    double slicePadMs = 0, phaseShiftMs = 0, deriveMs = 0, inverseFftMs = 0;
+    double slicesWallMs = 0;  // wall time of all per-slice stages together
+    double compositeMs = 0, warpMs = 0, frameMs = 0;
+    int64_t slices = 0, sliceCount = 0;  // slices kept; Kr (after K resampling)
+    int64_t Iz = 0, Jz = 0;              // zoomed slice size
+    int64_t columnPasses = 0;            // pruned first passes (each: Iz/2+1 -> Pi/2+1 columns)
+    int64_t columnsPerPass = 0;
+    int64_t rowTransforms = 0;           // C2R rows of length Iz
+    uint64_t bytes = 0;                  // spectra and buffers held by the renderer
+};
+
+class FourierRenderer {
+  public:
+    explicit FourierRenderer(const Volume& volume);
+    ~FourierRenderer();
+    FourierRenderer(const FourierRenderer&) = delete;
+    FourierRenderer& operator=(const FourierRenderer&) = delete;
+
+    // Preprocessing is cached for the volume, border, window and precision; it is redone
+    // only when they change. Throws InputError for bad options or a request that cannot
+    // fit in memory (naming the size it would need).
+    Image render(const TransferFunction& tf, const View& view, const RenderOptions& options,
+                 RenderStats* stats = nullptr);
+
+    const Image& intermediate() const;
+    const ShearWarp& lastFactorization() const;
+    const FourierStageTimes& lastStages() const;
+
+    // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
+    uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fsw

@@ -1,0 +1,358 @@
+// The Fourier-domain shear-warp: frame geometry, the pruned inverse transform, and images
+// against the analytic reference ray caster (band-limited volumes, Marschner-Lobb), view-
+// independent sampling, no wrap-around, precision and thread agreement, memory refusal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/error.hpp"
+#include "fsw/fourier_renderer.hpp"
+#include "fsw/generators.hpp"
+#include "fsw/reference_raycaster.hpp"
+#include "render/fourier_frame.hpp"
+#include "spectral/fftw_plans.hpp"
+#include "spectral/pruned_inverse.hpp"
+#include "spectral/smooth.hpp"
+
+namespace fsw {
+namespace {
+
+TransferFunction smoothTf() {
+    return TransferFunction(
+        {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
+}
+
+View squareView(double az, double el, int size) {
+    View v;
+    v.azimuth = az;
+    v.elevation = el;
+    v.width = v.height = size;
+    return v;
+}
+
+RenderOptions fourierOptions(double step, double zoom, bool shade, bool dbl) {
+    RenderOptions o;
+    o.method = Method::Fourier;
+    o.shading.enabled = shade;
+    o.ertThreshold = 1.0;
+    o.fourier.step = step;
+    o.fourier.zoom = zoom;
+    o.fourier.doublePrecision = dbl;
+    return o;
+}
+
+class ConstantField : public Field {
+  public:
+    explicit ConstantField(const Dims& n) : n_(n) {}
+    double value(const Vec3d&) const override { return 1.0; }
+    Vec3d gradient(const Vec3d&) const override { return {0, 0, 0}; }
+    Dims dims() const override { return n_; }
+    bool hasKnownRange() const override { return true; }
+
+  private:
+    Dims n_;
+};
+
+TEST(FourierFrame, SlicesStayInsideTheVolumeAndSizesAreSmooth) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> angle(-180, 180);
+    for (int trial = 0; trial < 40; ++trial) {
+        View v = squareView(angle(rng), angle(rng) / 2, 64);
+        v.roll = angle(rng);
+        const Dims dims{21, 17, 30};
+        const ShearWarp sw = factorize(viewMatrix(v, dims, {1, 1, 1}), dims, {1, 1, 1});
+        for (int border : {0, 1, 3}) {
+            const double step = 0.3 + 0.1 * (trial % 5), zoom = 1 + 0.7 * (trial % 4);
+            const FourierFrame f = planFourierFrame(sw, border, step, zoom);
+            EXPECT_TRUE(spectral::isSmooth(f.Kr) && spectral::isSmooth(f.Iz) &&
+                        spectral::isSmooth(f.Jz));
+            EXPECT_GE(double(f.Iz), zoom * double(f.Pi) - 0.5);
+            EXPECT_LE(f.sampleDistanceVoxels, step + 1e-9);  // never coarser than asked
+            EXPECT_GT(f.sampleDistanceVoxels, 0.8 * step);
+            ASSERT_FALSE(f.slices.empty());
+            // Consecutive kept slices are dk apart, front to back, inside [0, K-1].
+            for (std::size_t s = 0; s < f.slices.size(); ++s) {
+                const FourierSlice& sl = f.slices[s];
+                EXPECT_GE(sl.k, 0.0);
+                EXPECT_LE(sl.k, double(f.K - 1));
+                if (s > 0)
+                    EXPECT_NEAR(std::abs(sl.k - f.slices[s - 1].k), f.dk, 1e-9);
+                // Valid samples map back to original positions inside [0, I-1] (and J).
+                const double i0 = (sl.i.t0 - sl.i.f) / f.zi - border;
+                const double i1 = (sl.i.t1 - sl.i.f) / f.zi - border;
+                EXPECT_GE(i0, -1e-9);
+                EXPECT_LE(i1, double(f.I - 1) + 1e-9);
+                EXPECT_LT(i0, 1.0 / f.zi + 1e-9);                    // no sample lost at 0
+                EXPECT_GT(i1, double(f.I - 1) - 1.0 / f.zi - 1e-9);  // nor at I-1
+                // Pixel U = t + n holds sheared position U / z = i + offset(k).
+                EXPECT_NEAR((sl.i.t0 + sl.i.n) / f.zi, i0 + sw.offsetI(sl.k), 1e-9);
+                EXPECT_NEAR((sl.j.t1 + sl.j.n) / f.zj,
+                            (sl.j.t1 - sl.j.f) / f.zj - border + sw.offsetJ(sl.k), 1e-9);
+                EXPECT_GE(sl.i.t0 + sl.i.n, 0);
+                EXPECT_LT(sl.i.t1 + sl.i.n, f.W);
+                EXPECT_LT(sl.j.t1 + sl.j.n, f.H);
+            }
+            // The kept slices span the volume's depth up to one slice spacing.
+            const double kmin = std::min(f.slices.front().k, f.slices.back().k);
+            const double kmax = std::max(f.slices.front().k, f.slices.back().k);
+            EXPECT_LT(kmin, f.dk + 1e-9);
+            EXPECT_GT(kmax, double(f.K - 1) - f.dk - 1e-9);
+        }
+    }
+    const ShearWarp sw = factorize(viewMatrix(squareView(0, 0, 8), {8, 8, 8}, {1, 1, 1}),
+                                   {8, 8, 8}, {1, 1, 1});
+    EXPECT_THROW(planFourierFrame(sw, 1, 0.0, 2), InputError);
+    EXPECT_THROW(planFourierFrame(sw, 1, 0.5, 0.5), InputError);
+    EXPECT_THROW(planFourierFrame(sw, -1, 0.5, 2), InputError);
+}
+
+// The pruned inverse equals FFTW's full 2D C2R of the zero-padded spectrum on every row.
+TEST(FourierSlices, PrunedInverseEqualsFullC2R) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    for (auto [Iz, Jz, cols] : {std::array<int64_t, 3>{48, 40, 13}, {45, 36, 9}, {20, 20, 11}}) {
+        const int64_t Ih = Iz / 2 + 1;
+        spectral::AlignedVector<std::complex<double>> full(std::size_t(Ih * Jz));
+        spectral::AlignedVector<std::complex<double>> compact(std::size_t(cols * Jz));
+        for (int64_t j = 0; j < Jz; ++j)
+            for (int64_t c = 0; c < cols; ++c) {
+                const std::complex<double> v(g(rng), c == 0 ? 0.0 : g(rng));
+                full[std::size_t(j * Ih + c)] = v;
+                compact[std::size_t(j * cols + c)] = v;
+            }
+        spectral::FftDesc d;
+        d.kind = spectral::FftKind::C2R;
+        d.dims = {Iz, Jz, 1};
+        d.axes = 3;
+        spectral::AlignedVector<double> ref(std::size_t(Iz * Jz));
+        spectral::getPlan(d)->execute(full.data(), ref.data());
+        const spectral::PrunedSliceInverse<double> inv(Iz, Jz, cols);
+        inv.columns(compact.data());
+        spectral::AlignedVector<std::complex<double>> scratch(static_cast<std::size_t>(Ih));
+        spectral::AlignedVector<double> row(static_cast<std::size_t>(Iz));
+        double worst = 0, scale = 0;
+        for (int64_t j = 0; j < Jz; ++j) {
+            inv.row(compact.data(), j, scratch.data(), row.data());
+            for (int64_t i = 0; i < Iz; ++i) {
+                worst = std::max(worst, std::abs(row[std::size_t(i)] - ref[std::size_t(j * Iz + i)]));
+                scale = std::max(scale, std::abs(ref[std::size_t(j * Iz + i)]));
+            }
+        }
+        EXPECT_LT(worst, 1e-12 * scale) << Iz << "x" << Jz;
+    }
+}
+
+// A Gaussian of sigma 4 voxels is band-limited to double precision (its spectrum at the
+// Nyquist frequency is exp(-pi^2 sigma^2 / 2) ~ 1e-34): the whole chain (K resampling, zoom,
+// shear, gradients) must then reproduce the analytic reference up to the warp's and the
+// compositing's discretization. Measured (128^2, step 0.25, zoom 4): rmse 2.8e-5 / max
+// 1.6e-3 unshaded, 2.9e-5 / 2.1e-3 shaded; classic bilinear: 1.0e-3 / 1.7e-2, 9.4e-4 / 3.5e-2.
+TEST(Fourier, BandLimitedBlobMatchesReference) {
+    const GaussianField g({32, 32, 32}, 4.0);
+    const Volume vol = g.sample();
+    const TransferFunction tf = smoothTf();
+    const View view = squareView(30, 20, 128);
+    FourierRenderer fd(vol);
+    ClassicRenderer classic(vol);
+    for (bool shade : {false, true}) {
+        ReferenceOptions ro;
+        ro.shading.enabled = shade;
+        ro.step = 0.02;
+        const Image ref = renderReference(g, tf, view, ro);
+        for (bool dbl : {true, false}) {
+            const RenderOptions o = fourierOptions(0.25, 4, shade, dbl);
+            const ImageDiff d = compareImages(fd.render(tf, view, o), ref);
+            EXPECT_LT(d.rmse, 1e-4) << "shade " << shade << " double " << dbl;
+            EXPECT_LT(d.maxError, 5e-3) << "shade " << shade << " double " << dbl;
+            const ImageDiff dc = compareImages(classic.render(tf, view, o), ref);
+            EXPECT_LT(10 * d.rmse, dc.rmse) << "classic rmse " << dc.rmse;
+        }
+    }
+}
+
+// A band-limited periodic volume (sum of cosines below Nyquist, border 0: the DFT's own
+// periodic model). Pixels within 3 of the hull's silhouette are left out (the warp's filter
+// and the hull's edge). What remains is the sampling of the chord between the volume's faces
+// (one sample more or less per ray), which shrinks with the step: measured interior rmse
+// 4.2e-3 at step 0.25, 1.2e-3 at step 0.1 (9.4e-4 at 0.05); classic 2.2e-2.
+TEST(Fourier, BandLimitedPeriodicVolumeMatchesReferenceInside) {
+    const Dims n{24, 24, 24};
+    const BandLimitedField f = BandLimitedField::standard(n);
+    const Volume vol = f.sample();
+    const TransferFunction tf = smoothTf();
+    const View view = squareView(30, 20, 128);
+    ReferenceOptions ro;
+    ro.step = 0.02;
+    const Image ref = renderReference(f, tf, view, ro);
+    const ConstantField hull(n);
+    const Image inside = renderReference(
+        hull, TransferFunction({{0.0, 1, 1, 1, 0.01}, {1.0, 1, 1, 1, 0.01}}), view, ro);
+    double previous = 1;
+    for (double st : {0.25, 0.1}) {
+    RenderOptions o = fourierOptions(st, 4, false, true);
+    o.fourier.border = 0;
+    FourierRenderer fd(vol);
+    const Image img = fd.render(tf, view, o);
+    ClassicRenderer classic(vol);
+    const Image ic = classic.render(tf, view, o);
+    double se = 0, sc = 0, worst = 0;
+    int count = 0;
+    for (int y = 3; y < view.height - 3; ++y)
+        for (int x = 3; x < view.width - 3; ++x) {
+            bool interior = true;
+            for (int dy = -3; dy <= 3 && interior; ++dy)
+                for (int dx = -3; dx <= 3; ++dx)
+                    if (inside.at(x + dx, y + dy)[3] <= 0) interior = false;
+            if (!interior) continue;
+            for (int c = 0; c < 4; ++c) {
+                const double e = img.at(x, y)[c] - ref.at(x, y)[c];
+                const double ec = ic.at(x, y)[c] - ref.at(x, y)[c];
+                se += e * e;
+                sc += ec * ec;
+                worst = std::max(worst, std::abs(e));
+            }
+            ++count;
+        }
+    ASSERT_GT(count, 2000);
+    const double rmse = std::sqrt(se / (4 * count)), rmseClassic = std::sqrt(sc / (4 * count));
+    EXPECT_LT(rmse, st * 0.02) << "step " << st << " max " << worst;
+    EXPECT_LT(rmse, 0.6 * previous) << "step " << st << ": no convergence";
+    EXPECT_LT(5 * rmse, rmseClassic) << "step " << st;
+    previous = rmse;
+    }
+}
+
+// The Marschner-Lobb iso-surface (thesis standard volume, extended over z in [-1, 3)): the
+// Fourier renderer is closer to the reference than the classic bilinear renderer.
+TEST(Fourier, MarschnerLobbIsoBeatsClassic) {
+    const MarschnerLobbField ml = MarschnerLobbField::extended();
+    const Volume vol = ml.sample();
+    const TransferFunction tf = TransferFunction::preset("ml-iso");
+    View view = squareView(45, 35.26, 96);
+    ReferenceOptions ro;
+    ro.shading.enabled = true;
+    ro.step = 0.05;
+    const Image ref = renderReference(ml, tf, view, ro);
+    RenderOptions o = fourierOptions(0.25, 4, true, false);
+    FourierRenderer fd(vol);
+    const ImageDiff d = compareImages(fd.render(tf, view, o), ref);
+    ClassicRenderer classic(vol);
+    RenderOptions oc = o;
+    oc.method = Method::Classic;
+    const ImageDiff dc = compareImages(classic.render(tf, view, oc), ref);
+    RecordProperty("fd_rmse", std::to_string(d.rmse));
+    RecordProperty("classic_rmse", std::to_string(dc.rmse));
+    // Measured (96^2, step 0.25, zoom 4, border 1): fourier rmse 0.052, classic 0.137. The
+    // Fourier error does not shrink much with a finer step or zoom: the sampled ML is not
+    // band-limited (its 41 samples alias the fM = 6 rings), so the exact band-limited
+    // interpolation of the samples differs from the analytic function.
+    EXPECT_LT(d.rmse, 0.065) << "fd max " << d.maxError << " classic " << dc.rmse;
+    EXPECT_LT(d.rmse, 0.5 * dc.rmse) << "classic " << dc.rmse;
+}
+
+
+// A homogeneous box seen through its z faces: the centre ray's opacity is the analytic
+// 1 - exp(-tau L) for every view direction (the sample distance does not depend on the
+// view), within one sample's share tau * step.
+TEST(Fourier, HomogeneousSlabOpacityIsViewIndependent) {
+    const Dims n{16, 16, 24};
+    const ConstantField f(n);
+    const Volume vol = f.sample();
+    const double a = 0.05, tau = -std::log(1 - a), step = 0.1;
+    const TransferFunction tf({{0.0, 1, 1, 1, a}, {1.0, 1, 1, 1, a}});
+    FourierRenderer fd(vol);
+    RenderOptions o = fourierOptions(step, 2, false, false);
+    o.fourier.border = 0;
+    for (auto [az, el] : {std::pair{0.0, 0.0}, {12.0, 5.0}, {20.0, 14.0}, {-25.0, 10.0}}) {
+        const View view = squareView(az, el, 41);
+        const Image img = fd.render(tf, view, o);
+        const Mat4 R = viewRotation(view);
+        const Vec3 d{R.m[2][0], R.m[2][1], R.m[2][2]};
+        double t = 1e300;
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(d[c]) > 1e-12) t = std::min(t, 0.5 * double(n[c] - 1) / std::abs(d[c]));
+        ASSERT_NEAR(t * std::abs(d[2]), 0.5 * double(n[2] - 1), 1e-9) << "exits through z";
+        EXPECT_NEAR(img.at(20, 20)[3], 1 - std::exp(-tau * 2 * t), tau * step)
+            << "az " << az << " el " << el;
+    }
+}
+
+// Dense on one face only: nothing may appear on the opposite side of the image (the DFT's
+// periodic replicas would put the dense face next to the opposite one).
+TEST(Fourier, NoWrapAroundFromTheOppositeFace) {
+    const Dims n{24, 24, 24};
+    Volume vol(n, ScalarType::UInt8);
+    for (int64_t z = 0; z < n[2]; ++z)
+        for (int64_t y = 0; y < n[1]; ++y)
+            for (int64_t x = 20; x < n[0]; ++x) vol.bytes()[std::size_t((z * n[1] + y) * n[0] + x)] = 255;
+    vol.setRange(0, 255);
+    const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {0.3, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 0.5}});
+    FourierRenderer fd(vol);
+    ClassicRenderer classic(vol);
+    for (int border : {1, 0})
+        for (auto [az, el] : {std::pair{20.0, 10.0}, {80.0, -15.0}}) {
+            const View view = squareView(az, el, 64);
+            RenderOptions o = fourierOptions(0.5, 2, false, false);
+            o.fourier.border = border;
+            const Image img = fd.render(tf, view, o);
+            o.method = Method::Classic;
+            const Image ref = classic.render(tf, view, o);
+            int empty = 0, dense = 0;
+            for (int y = 4; y < 60; ++y)
+                for (int x = 4; x < 60; ++x) {
+                    bool far = true;
+                    for (int d = -4; d <= 4 && far; ++d)
+                        if (ref.at(x + d, y)[3] > 0 || ref.at(x, y + d)[3] > 0) far = false;
+                    if (far) {
+                        ++empty;
+                        EXPECT_LT(img.at(x, y)[3], 1e-3) << x << "," << y << " border " << border;
+                    } else if (ref.at(x, y)[3] > 0.9) {
+                        ++dense;
+                        EXPECT_GT(img.at(x, y)[3], 0.5) << x << "," << y;
+                    }
+                }
+            EXPECT_GT(empty, 100);
+            EXPECT_GT(dense, 100);
+        }
+}
+
+// Float agrees with the double reference path; the image does not depend on the thread
+// count. Measured max difference float vs double: 3.2e-5; threads: identical.
+TEST(Fourier, FloatMatchesDoubleAndThreadsAgree) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    const TransferFunction tf = TransferFunction::preset("iso-solid");
+    const View view = squareView(30, 20, 96);
+    FourierRenderer fd(vol);
+    RenderOptions o = fourierOptions(0.5, 3, true, true);
+    o.ertThreshold = 0.99;
+    const Image ref = fd.render(tf, view, o);
+    o.fourier.doublePrecision = false;
+    const Image f32 = fd.render(tf, view, o);
+    const ImageDiff d = compareImages(f32, ref);
+    EXPECT_LT(d.maxError, 2e-4) << d.rmse;
+    for (int threads : {1, 3}) {
+        o.threads = threads;
+        const ImageDiff dt = compareImages(fd.render(tf, view, o), f32);
+        EXPECT_LE(dt.maxError, 0.0) << threads << " threads";
+    }
+}
+
+TEST(Fourier, RefusesRequestsThatCannotFitBeforeAllocating) {
+    const Volume vol({256, 256, 256}, ScalarType::UInt8);
+    FourierRenderer fd(vol);
+    RenderOptions o = fourierOptions(0.001, 64, true, false);
+    const View view = squareView(30, 20, 64);
+    EXPECT_GT(fd.estimateBytes(view, o), uint64_t(100) << 30);  // 100 GiB
+    try {
+        fd.render(TransferFunction::preset("grey-ramp"), view, o);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("would need"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("MiB"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace fsw
