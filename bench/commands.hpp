@@ -8,5 +8,6 @@ namespace fsw::bench {
 std::function<int()> addClassicBench(CLI::App& app);
 std::function<int()> addSpectralBench(CLI::App& app);
 std::function<int()> addFourierStandardBench(CLI::App& app);
+std::function<int()> addFourierVolumeBench(CLI::App& app);
 
 }  // namespace fsw::bench

@@ -1,9 +1,11 @@
 // fsw-bench fourier-standard: the thesis's standard setup (Table 6.3): Marschner-Lobb
 // extended 41x41x80, view direction (1,1,1), step 0.1, zoom 10, gradients and shading on.
-// Prints the per-stage table, the slice count, peak memory and the bare-FFT bound: the same
-// count and sizes of transforms as the frame ran, timed alone in the same run with the same
-// threads.
+// fsw-bench fourier-volume: the same figures for a volume file (e.g. the bonsai memory goal).
+// Both print the per-stage table, the slice count, peak memory and the bare-FFT bound: the
+// same count and sizes of transforms as the frame ran, timed alone in the same run with the
+// same threads.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "bench_common.hpp"
@@ -12,6 +14,7 @@
 #include "fsw/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/math.hpp"
+#include "fsw/volume_io.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/spectrum.hpp"
@@ -69,6 +72,93 @@ double bareFftMs(const FourierStageTimes& s, int64_t Pi, int64_t Pj, int volumes
     return kMs + ts.ms();
 }
 
+struct RunSetup {
+    std::string bench, description, backend, json;
+    int frames = 3;
+};
+
+// Renders one warm-up frame and `frames` timed ones, prints the stage table and the
+// summary row, writes the JSON.
+int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& tf,
+               const View& view, const RenderOptions& o) {
+    const int threads = resolveThreads(o.threads);
+    FourierRenderer r(vol);
+    Timer warm;
+    r.render(tf, view, o);  // preprocessing, plans, first K resampling
+    const double firstMs = warm.ms();
+    const double preMs = r.lastStages().preprocessMs;
+    std::vector<double> frames;
+    FourierStageTimes best;
+    RenderStats rs;
+    for (int f = 0; f < std::max(1, run.frames); ++f) {
+        r.render(tf, view, o, &rs);
+        frames.push_back(r.lastStages().frameMs);
+        if (f == 0 || r.lastStages().frameMs < best.frameMs) best = r.lastStages();
+    }
+    const double frameMs = median(frames);
+    std::vector<double> seconds;
+    for (double ms : frames) seconds.push_back(ms / 1000);
+    const ShearWarp& sw = r.lastFactorization();
+    const int64_t Pi = sw.permDims[0] + 2 * o.fourier.border;
+    const int64_t Pj = sw.permDims[1] + 2 * o.fourier.border;
+    const int volumes = o.shading.enabled ? 2 : 1;
+    const double fftMs =
+        o.backend == Backend::Cpu ? bareFftMs(best, Pi, Pj, volumes, threads) : 0;
+    const double ratio = fftMs > 0 ? frameMs / fftMs : 0;
+    const double rss = peakRssMb();
+    std::printf("# %s: %s, %d threads, %s backend, %dx%d output\n", run.bench.c_str(),
+                run.description.c_str(), threads, run.backend.c_str(), view.width, view.height);
+    std::printf("# slices %lld kept of %lld, slice %lldx%lld, column passes %lld (x%lld), "
+                "row transforms %lld\n",
+                (long long)best.slices, (long long)best.sliceCount, (long long)best.Iz,
+                (long long)best.Jz, (long long)best.columnPasses, (long long)best.columnsPerPass,
+                (long long)best.rowTransforms);
+    std::printf("# samples classified %lld, intermediate image %dx%d, held %.1f MiB\n",
+                (long long)rs.samples, rs.interWidth, rs.interHeight,
+                double(best.bytes) / (1024.0 * 1024.0));
+    std::printf("# per-slice stages are thread time summed over %d threads; the rest wall\n",
+                threads);
+    std::printf("stage,ms\n");
+    const std::vector<std::pair<std::string, double>> stages = {
+        {"k_zero_pad", best.kPadMs},        {"k_derive", best.kDeriveMs},
+        {"k_inverse_fft", best.kInverseMs}, {"slice_zero_pad", best.slicePadMs},
+        {"phase_shift", best.phaseShiftMs}, {"derive", best.deriveMs},
+        {"inverse_fft", best.inverseFftMs}, {"slices_wall", best.slicesWallMs},
+        {"compositing", best.compositeMs},  {"warp", best.warpMs},
+        {"preprocessing", preMs},           {"frame", best.frameMs}};
+    for (const auto& [name, ms] : stages) std::printf("%s,%.2f\n", name.c_str(), ms);
+    std::printf("bench,backend,threads,frame_s,fft_bound_s,ratio,slices,peak_rss_mb,"
+                "first_frame_s\n");
+    std::printf("%s,%s,%d,%.4f,%.4f,%.3f,%lld,%.1f,%.3f\n", run.bench.c_str(),
+                run.backend.c_str(), threads, frameMs / 1000, fftMs / 1000, ratio,
+                (long long)best.slices, rss, firstMs / 1000);
+    nlohmann::json st = nlohmann::json::object();
+    for (const auto& [name, ms] : stages) st[name + "_ms"] = ms;
+    nlohmann::json j = {{"bench", run.bench},
+                        {"description", run.description},
+                        {"backend", run.backend},
+                        {"threads", threads},
+                        {"step", o.fourier.step},
+                        {"zoom", o.fourier.zoom},
+                        {"frame_s", frameMs / 1000},
+                        {"frames_s", seconds},
+                        {"fft_bound_s", fftMs / 1000},
+                        {"ratio", ratio},
+                        {"slices", best.slices},
+                        {"slices_resampled", best.sliceCount},
+                        {"slice_size", {best.Iz, best.Jz}},
+                        {"column_passes", best.columnPasses},
+                        {"row_transforms", best.rowTransforms},
+                        {"peak_rss_mb", rss},
+                        {"held_mb", double(best.bytes) / (1024.0 * 1024.0)},
+                        {"samples", rs.samples},
+                        {"intermediate", {rs.interWidth, rs.interHeight}},
+                        {"first_frame_s", firstMs / 1000},
+                        {"stages", st}};
+    writeJson(run.json, j);
+    return 0;
+}
+
 }  // namespace
 
 std::function<int()> addFourierStandardBench(CLI::App& app) {
@@ -90,8 +180,6 @@ std::function<int()> addFourierStandardBench(CLI::App& app) {
     sub->add_option("--step", a->step, "Ray sampling distance (voxels)")->capture_default_str();
     sub->add_option("--zoom", a->zoom, "Zero-padding zoom")->capture_default_str();
     return [a]() {
-        const Volume vol = MarschnerLobbField::extended().sample();
-        const TransferFunction tf = TransferFunction::preset("ml-iso");
         RenderOptions o;
         o.method = Method::Fourier;
         o.shading.enabled = true;
@@ -99,79 +187,65 @@ std::function<int()> addFourierStandardBench(CLI::App& app) {
         o.backend = parseBackend(a->backend);
         o.fourier.step = a->step;
         o.fourier.zoom = a->zoom;
-        const int threads = resolveThreads(a->threads);
-        const View view = diagonalView(a->size);
-        FourierRenderer r(vol);
-        Timer warm;
-        r.render(tf, view, o);  // preprocessing, plans, first K resampling
-        const double firstMs = warm.ms();
-        const double preMs = r.lastStages().preprocessMs;
-        std::vector<double> frames;
-        FourierStageTimes best;
-        RenderStats rs;
-        for (int f = 0; f < std::max(1, a->frames); ++f) {
-            r.render(tf, view, o, &rs);
-            frames.push_back(r.lastStages().frameMs);
-            if (f == 0 || r.lastStages().frameMs < best.frameMs) best = r.lastStages();
-        }
-        const double frameMs = median(frames);
-        std::vector<double> seconds;
-        for (double ms : frames) seconds.push_back(ms / 1000);
-        const ShearWarp& sw = r.lastFactorization();
-        const int64_t Pi = sw.permDims[0] + 2 * o.fourier.border;
-        const int64_t Pj = sw.permDims[1] + 2 * o.fourier.border;
-        const double fftMs = o.backend == Backend::Cpu ? bareFftMs(best, Pi, Pj, 2, threads) : 0;
-        const double ratio = fftMs > 0 ? frameMs / fftMs : 0;
-        const double rss = peakRssMb();
-        std::printf("# fourier-standard: ML-extended 41x41x80, direction (1,1,1), step %g, zoom "
-                    "%g, shading, %d threads, %s backend, %dx%d output\n",
-                    a->step, a->zoom, threads, a->backend.c_str(), a->size, a->size);
-        std::printf("# slices %lld kept of %lld, slice %lldx%lld, column passes %lld (x%lld), "
-                    "row transforms %lld\n",
-                    (long long)best.slices, (long long)best.sliceCount, (long long)best.Iz,
-                    (long long)best.Jz, (long long)best.columnPasses,
-                    (long long)best.columnsPerPass, (long long)best.rowTransforms);
-        std::printf("# samples classified %lld, intermediate image %dx%d\n", (long long)rs.samples,
-                    rs.interWidth, rs.interHeight);
-        std::printf("# per-slice stages are thread time summed over %d threads; the rest wall\n",
-                    threads);
-        std::printf("stage,ms\n");
-        const std::vector<std::pair<std::string, double>> stages = {
-            {"k_zero_pad", best.kPadMs},        {"k_derive", best.kDeriveMs},
-            {"k_inverse_fft", best.kInverseMs}, {"slice_zero_pad", best.slicePadMs},
-            {"phase_shift", best.phaseShiftMs}, {"derive", best.deriveMs},
-            {"inverse_fft", best.inverseFftMs}, {"slices_wall", best.slicesWallMs},
-            {"compositing", best.compositeMs},  {"warp", best.warpMs},
-            {"preprocessing", preMs},           {"frame", best.frameMs}};
-        for (const auto& [name, ms] : stages) std::printf("%s,%.2f\n", name.c_str(), ms);
-        std::printf("bench,backend,threads,frame_s,fft_bound_s,ratio,slices,peak_rss_mb,"
-                    "first_frame_s\n");
-        std::printf("fourier-standard,%s,%d,%.4f,%.4f,%.3f,%lld,%.1f,%.3f\n", a->backend.c_str(),
-                    threads, frameMs / 1000, fftMs / 1000, ratio, (long long)best.slices, rss,
-                    firstMs / 1000);
-        nlohmann::json st = nlohmann::json::object();
-        for (const auto& [name, ms] : stages) st[name + "_ms"] = ms;
-        nlohmann::json j = {{"bench", "fourier-standard"},
-                            {"backend", a->backend},
-                            {"threads", threads},
-                            {"step", a->step},
-                            {"zoom", a->zoom},
-                            {"frame_s", frameMs / 1000},
-                            {"frames_s", seconds},
-                            {"fft_bound_s", fftMs / 1000},
-                            {"ratio", ratio},
-                            {"slices", best.slices},
-                            {"slices_resampled", best.sliceCount},
-                            {"slice_size", {best.Iz, best.Jz}},
-                            {"column_passes", best.columnPasses},
-                            {"row_transforms", best.rowTransforms},
-                            {"peak_rss_mb", rss},
-                            {"samples", rs.samples},
-                            {"intermediate", {rs.interWidth, rs.interHeight}},
-                            {"first_frame_s", firstMs / 1000},
-                            {"stages", st}};
-        writeJson(a->json, j);
-        return 0;
+        char d[160];
+        std::snprintf(d, sizeof d,
+                      "ML-extended 41x41x80, direction (1,1,1), step %g, zoom %g, shading", a->step,
+                      a->zoom);
+        return runFourier({"fourier-standard", d, a->backend, a->json, a->frames},
+                          MarschnerLobbField::extended().sample(),
+                          TransferFunction::preset("ml-iso"), diagonalView(a->size), o);
+    };
+}
+
+std::function<int()> addFourierVolumeBench(CLI::App& app) {
+    struct Args {
+        std::string volume, json, backend = "cpu", tf = "linear-ramp";
+        int frames = 1, size = 512, threads = 0;
+        double step = 0.5, zoom = 2, azimuth = 30, elevation = 20;
+        bool noShading = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* sub = app.add_subcommand(
+        "fourier-volume", "Fourier shear-warp on a volume file: stage times and peak memory");
+    sub->add_option("volume", a->volume, "Volume file")->required();
+    sub->add_option("--backend", a->backend, "cpu or opencl")->capture_default_str();
+    sub->add_option("--json", a->json, "Write the figures as JSON");
+    sub->add_option("--frames", a->frames, "Timed frames after one warm-up frame")
+        ->capture_default_str();
+    sub->add_option("--threads", a->threads, "Threads (0 = all)")->capture_default_str();
+    sub->add_option("--size", a->size, "Output width and height")->capture_default_str();
+    sub->add_option("--step", a->step, "Ray sampling distance (voxels)")->capture_default_str();
+    sub->add_option("--zoom", a->zoom, "Zero-padding zoom")->capture_default_str();
+    sub->add_option("--azimuth", a->azimuth, "View azimuth (degrees)")->capture_default_str();
+    sub->add_option("--elevation", a->elevation, "View elevation (degrees)")
+        ->capture_default_str();
+    sub->add_option("--tf", a->tf, "linear-ramp (opacity = normalized value) or a preset/file")
+        ->capture_default_str();
+    sub->add_flag("--no-shading", a->noShading, "Without gradients and shading");
+    return [a]() {
+        const Volume vol = readVolume(a->volume);
+        const TransferFunction tf =
+            a->tf == "linear-ramp"
+                ? TransferFunction({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}})
+                : TransferFunction::fromSpec(a->tf, vol.rangeMin(), vol.rangeMax());
+        RenderOptions o;
+        o.method = Method::Fourier;
+        o.shading.enabled = !a->noShading;
+        o.threads = a->threads;
+        o.backend = parseBackend(a->backend);
+        o.fourier.step = a->step;
+        o.fourier.zoom = a->zoom;
+        View view;
+        view.azimuth = a->azimuth;
+        view.elevation = a->elevation;
+        view.width = view.height = a->size;
+        const auto& n = vol.dims();
+        char d[512];
+        std::snprintf(d, sizeof d, "%s %lldx%lldx%lld, az %g el %g, step %g, zoom %g, %s",
+                      std::filesystem::path(a->volume).filename().c_str(), (long long)n[0],
+                      (long long)n[1], (long long)n[2], a->azimuth, a->elevation, a->step,
+                      a->zoom, a->noShading ? "no shading" : "shading");
+        return runFourier({"fourier-volume", d, a->backend, a->json, a->frames}, vol, tf, view, o);
     };
 }
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     actions["classic"] = fsw::bench::addClassicBench(app);
     actions["spectral"] = fsw::bench::addSpectralBench(app);
     actions["fourier-standard"] = fsw::bench::addFourierStandardBench(app);
+    actions["fourier-volume"] = fsw::bench::addFourierVolumeBench(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

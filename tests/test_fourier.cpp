@@ -77,8 +77,9 @@ TEST(FourierFrame, SlicesStayInsideTheVolumeAndSizesAreSmooth) {
                 const FourierSlice& sl = f.slices[s];
                 EXPECT_GE(sl.k, 0.0);
                 EXPECT_LE(sl.k, double(f.K - 1));
-                if (s > 0)
+                if (s > 0) {
                     EXPECT_NEAR(std::abs(sl.k - f.slices[s - 1].k), f.dk, 1e-9);
+                }
                 // Valid samples map back to original positions inside [0, I-1] (and J).
                 const double i0 = (sl.i.t0 - sl.i.f) / f.zi - border;
                 const double i1 = (sl.i.t1 - sl.i.f) / f.zi - border;
@@ -105,6 +106,16 @@ TEST(FourierFrame, SlicesStayInsideTheVolumeAndSizesAreSmooth) {
                                    {8, 8, 8}, {1, 1, 1});
     EXPECT_THROW(planFourierFrame(sw, 1, 0.0, 2), InputError);
     EXPECT_THROW(planFourierFrame(sw, 1, 0.5, 0.5), InputError);
+    // Automatic zoom: the output's pixels per voxel (a 41^3 volume's bounding sphere, 40
+    // sqrt(3) voxels across, fills 512 pixels: 7.39 -> 7.4), clamped to [1, 8].
+    View big = squareView(30, 20, 512);
+    const ShearWarp s41 = factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1});
+    EXPECT_NEAR(autoZoom(s41), 7.4, 1e-12);
+    EXPECT_GE(planFourierFrame(s41, 1, 0.5, 0).zi, 7.4);
+    big.width = big.height = 4096;
+    EXPECT_EQ(autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})), 8.0);
+    big.width = big.height = 16;
+    EXPECT_EQ(autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})), 1.0);
     EXPECT_THROW(planFourierFrame(sw, -1, 0.5, 2), InputError);
 }
 

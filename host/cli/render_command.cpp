@@ -83,7 +83,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                     "fourier: ray sampling distance in voxels (any view direction)")
         ->capture_default_str();
     sub->add_option("--zoom", a->fourier.zoom,
-                    "fourier: intermediate-image pixels per voxel (zero-padding zoom, 1..64)")
+                    "fourier: intermediate-image pixels per voxel (zero-padding zoom, 1..64; "
+                    "0: the output's pixels per voxel, 1..8)")
         ->capture_default_str();
     sub->add_option("--window", a->window,
                     "fourier: spectral window none, bartlett, hann or hamming")

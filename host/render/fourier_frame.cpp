@@ -40,12 +40,22 @@ FourierSliceAxis placeAxis(double offset, int border, int64_t n, double z, int64
 
 }  // namespace
 
+double autoZoom(const ShearWarp& sw) {
+    // The warp's largest singular value: its magnification along the least foreshortened
+    // direction of the slice plane.
+    const double a = sw.warp[0][0], b = sw.warp[0][1], c = sw.warp[1][0], d = sw.warp[1][1];
+    const double S = a * a + b * b + c * c + d * d, D = a * d - b * c;
+    const double sigma = std::sqrt(0.5 * (S + std::sqrt(std::max(0.0, S * S - 4 * D * D))));
+    return std::clamp(std::ceil(sigma * 10 - 1e-9) / 10, 1.0, 8.0);
+}
+
 FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, double zoom,
                               int maxPrime) {
+    if (zoom == 0) zoom = autoZoom(sw);
     if (!(step > 0) || !std::isfinite(step))
         throw InputError("--step: expected a positive ray sampling distance in voxels");
     if (!(zoom >= 1) || !std::isfinite(zoom) || zoom > 64)
-        throw InputError("--zoom: expected a zoom factor between 1 and 64");
+        throw InputError("--zoom: expected a zoom factor between 1 and 64 (or 0: automatic)");
     if (border < 0 || border > 64) throw InputError("--border: expected 0..64 voxels");
     FourierFrame f;
     f.sw = sw;

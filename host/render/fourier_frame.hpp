@@ -45,8 +45,13 @@ struct FourierFrame {
     std::vector<FourierSlice> slices;   // front to back
 };
 
+// The automatic zoom: the warp's magnification (output pixels per sheared-space voxel along
+// the least foreshortened direction, its largest singular value), rounded up to a tenth,
+// clamped to [1, 8].
+double autoZoom(const ShearWarp& sw);
+
 // Plans a frame for a factorized view. `step`: requested ray sampling distance in voxels
-// (> 0); `zoom` >= 1; lengths are rounded up to `maxPrime`-smooth values. Throws InputError
+// (> 0); `zoom` >= 1 (0: autoZoom); lengths are rounded up to `maxPrime`-smooth values. Throws InputError
 // for bad values.
 FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, double zoom,
                               int maxPrime = 7);

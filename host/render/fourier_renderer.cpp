@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <sstream>
 #include <type_traits>
 
@@ -34,6 +35,8 @@ template <typename T>
 struct State {
     std::unique_ptr<FourierVolume<T>> volume;
     spectral::Spectrum<T> density, dk;  // mixed-domain volumes of the last frame
+    spectral::AlignedVector<T> store;   // batch of real slices, kept between frames
+    std::vector<int32_t> links;
 };
 
 int64_t roundUp16(int64_t n) {
@@ -138,7 +141,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         const uint64_t need = estimate(fr, opt, !rebuild);
         std::ostringstream what;
         what << "fourier render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
-             << fo.step << ", zoom " << fo.zoom << ", " << fr.Kr << " slices of " << fr.Iz
+             << fo.step << ", zoom " << fr.zi << ", " << fr.Kr << " slices of " << fr.Iz
              << "x" << fr.Jz << ")";
         checkMemory(need, what.str());
     }
@@ -207,20 +210,28 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     const float ert = float(opt.ertThreshold);
 
     const int W = fr.W, H = fr.H;
-    inter = Image(W, H);
+    if (inter.width() != W || inter.height() != H)
+        inter = Image(W, H);
+    else
+        std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
     const int channels = shade ? 4 : 1;
     const int64_t stride = roundUp16(fr.Iz);
     const int64_t channelSize = fr.Jz * stride;
     const int B = batchSize(threads);
-    spectral::AlignedVector<T> store(std::size_t(B * channels * channelSize));
+    spectral::AlignedVector<T>& store = st.store;
+    store.resize(std::size_t(B * channels * channelSize));  // rows are written before use
     // Per slot and zoomed row: the runs of samples the transfer function may show on pixels
     // not yet opaque, as [first, last] pairs in runs[slot] from rowRuns[.] to rowRuns[. + 1].
     std::vector<std::vector<int32_t>> runs(static_cast<std::size_t>(B));
     std::vector<int32_t> rowRuns(std::size_t(B * fr.Jz) * 2);
     std::vector<std::vector<uint8_t>> masks(static_cast<std::size_t>(B),
                                             std::vector<uint8_t>(std::size_t(fr.Iz) + 8));
-    std::vector<int32_t> links(terminate ? std::size_t(H) * std::size_t(W + 1) : 0);
-    for (std::size_t q = 0; q < links.size(); ++q) links[q] = int32_t(q % std::size_t(W + 1));
+    std::vector<int32_t>& links = st.links;
+    links.resize(terminate ? std::size_t(H) * std::size_t(W + 1) : 0);
+    parallelFor(terminate ? H : 0, threads, 64, [&](int64_t v0, int64_t v1) {
+        for (int64_t v = v0; v < v1; ++v)
+            std::iota(links.begin() + v * (W + 1), links.begin() + (v + 1) * (W + 1), 0);
+    });
     std::vector<std::unique_ptr<SliceSynthesizer<T>>> synth;
     for (int s = 0; s < B; ++s)
         synth.push_back(std::make_unique<SliceSynthesizer<T>>(fr, map, inv, scale));

@@ -37,8 +37,9 @@ struct FourierOptions {
     // most this (RenderStats::sampleDistance reports it).
     double step = 0.5;
     // Intermediate-image resolution in pixels per voxel (zero-padding zoom), rounded up to
-    // FFT-friendly slice sizes; the warp compensates the difference.
-    double zoom = 4;
+    // FFT-friendly slice sizes; the warp compensates the difference. 0 (auto): the output
+    // image's pixels per voxel, between 1 and 8, so the warp does not magnify.
+    double zoom = 0;
     SpectralWindow window = SpectralWindow::Rectangular;
     // Zero border in voxels around the volume before the 3D FFT: separates the periodic
     // replicas the DFT implies.
