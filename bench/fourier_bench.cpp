@@ -72,6 +72,26 @@ double bareFftMs(const FourierStageTimes& s, int64_t Pi, int64_t Pj, int volumes
     return kMs + ts.ms();
 }
 
+// For comparison: the transforms of an unpruned pipeline, one full Iz x Jz C2R per slice and
+// channel (what the thesis's pipeline does), timed alone with the same threads.
+double fullSliceFftMs(const FourierStageTimes& s, int channels, int threads) {
+    spectral::FftDesc d;
+    d.kind = spectral::FftKind::C2R;
+    d.precision = spectral::Precision::Float;
+    d.dims = {s.Iz, s.Jz, 1};
+    d.axes = 3;
+    d.rigor = spectral::PlanRigor::Measure;
+    const auto plan = spectral::getPlan(d);
+    const int64_t count = s.slices * channels;
+    Timer t;
+    parallelFor(count, threads, 4, [&](int64_t c0, int64_t c1) {
+        spectral::AlignedVector<std::complex<float>> in(std::size_t((s.Iz / 2 + 1) * s.Jz));
+        spectral::AlignedVector<float> out(std::size_t(s.Iz * s.Jz));
+        for (int64_t c = c0; c < c1; ++c) plan->execute(in.data(), out.data());
+    });
+    return t.ms();
+}
+
 struct RunSetup {
     std::string bench, description, backend, json;
     int frames = 3;
@@ -105,6 +125,8 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
     const double fftMs =
         o.backend == Backend::Cpu ? bareFftMs(best, Pi, Pj, volumes, threads) : 0;
     const double ratio = fftMs > 0 ? frameMs / fftMs : 0;
+    const double fullMs =
+        o.backend == Backend::Cpu ? fullSliceFftMs(best, o.shading.enabled ? 4 : 1, threads) : 0;
     const double rss = peakRssMb();
     std::printf("# %s: %s, %d threads, %s backend, %dx%d output\n", run.bench.c_str(),
                 run.description.c_str(), threads, run.backend.c_str(), view.width, view.height);
@@ -127,10 +149,13 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
         {"compositing", best.compositeMs},  {"warp", best.warpMs},
         {"preprocessing", preMs},           {"frame", best.frameMs}};
     for (const auto& [name, ms] : stages) std::printf("%s,%.2f\n", name.c_str(), ms);
-    std::printf("bench,backend,threads,frame_s,fft_bound_s,ratio,slices,peak_rss_mb,"
-                "first_frame_s\n");
-    std::printf("%s,%s,%d,%.4f,%.4f,%.3f,%lld,%.1f,%.3f\n", run.bench.c_str(),
-                run.backend.c_str(), threads, frameMs / 1000, fftMs / 1000, ratio,
+    std::printf("# fft_bound_s: this frame's (pruned) transforms alone; unpruned_fft_s: one full "
+                "%lldx%lld C2R per slice and channel alone\n",
+                (long long)best.Iz, (long long)best.Jz);
+    std::printf("bench,backend,threads,frame_s,fft_bound_s,ratio,unpruned_fft_s,slices,"
+                "peak_rss_mb,first_frame_s\n");
+    std::printf("%s,%s,%d,%.4f,%.4f,%.3f,%.4f,%lld,%.1f,%.3f\n", run.bench.c_str(),
+                run.backend.c_str(), threads, frameMs / 1000, fftMs / 1000, ratio, fullMs / 1000,
                 (long long)best.slices, rss, firstMs / 1000);
     nlohmann::json st = nlohmann::json::object();
     for (const auto& [name, ms] : stages) st[name + "_ms"] = ms;
@@ -144,6 +169,7 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
                         {"frames_s", seconds},
                         {"fft_bound_s", fftMs / 1000},
                         {"ratio", ratio},
+                        {"unpruned_fft_s", fullMs / 1000},
                         {"slices", best.slices},
                         {"slices_resampled", best.sliceCount},
                         {"slice_size", {best.Iz, best.Jz}},

@@ -365,5 +365,38 @@ TEST(Fourier, RefusesRequestsThatCannotFitBeforeAllocating) {
     }
 }
 
+
+// Gradients by the derivative theorem: exact on a band-limited periodic volume (border 0),
+// and on the Marschner-Lobb iso-surface (thesis Fig. 6.12 setup at 96^2) the angular error
+// against the analytic gradient at the surface (first crossing of opacity 0.5) stays a few
+// degrees: the sampled ML aliases, so its band-limited interpolant's gradient is not the
+// analytic one. Measured: band-limited mean 3.0e-5, p95 9.7e-5 degrees; ML-extended mean
+// 7.6, p95 35 degrees (step 0.1, zoom 4, ml-iso).
+TEST(Fourier, GradientAngularErrorAtTheSurface) {
+    {
+        const BandLimitedField f = BandLimitedField::standard({24, 24, 24});
+        FourierRenderer fd(f.sample());
+        fd.recordSurfaceHits(0.5);
+        RenderOptions o = fourierOptions(0.25, 4, true, true);
+        o.fourier.border = 0;
+        fd.render(smoothTf(), squareView(30, 20, 64), o);
+        const AngularError e = fd.gradientError(f);
+        EXPECT_GT(e.count, 1000);
+        EXPECT_LT(e.mean, 1e-3) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
+        EXPECT_LT(e.p95, 1e-2);
+    }
+    {
+        const MarschnerLobbField ml = MarschnerLobbField::extended();
+        FourierRenderer fd(ml.sample());
+        fd.recordSurfaceHits(0.5);
+        fd.render(TransferFunction::preset("ml-iso"), squareView(45, 35.26, 96),
+                  fourierOptions(0.1, 4, true, false));
+        const AngularError e = fd.gradientError(ml);
+        EXPECT_GT(e.count, 1000);
+        EXPECT_LT(e.mean, 10.0) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
+        EXPECT_LT(e.p95, 45.0);
+    }
+}
+
 }  // namespace
 }  // namespace fsw

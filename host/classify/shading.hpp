@@ -46,9 +46,30 @@ class HeadlightShader {
         for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c], rgba[3]);
     }
 
+    // The same in float arithmetic (for the Fourier renderer's inner loop; differs from
+    // shade() by float rounding, ~1e-7 relative).
+    void shadeFloat(const float g[3], float rgba[4]) const {
+        const float nx = f_[0] * g[0] + f_[1] * g[1] + f_[2] * g[2];
+        const float ny = f_[3] * g[0] + f_[4] * g[1] + f_[5] * g[2];
+        const float nz = f_[6] * g[0] + f_[7] * g[1] + f_[8] * g[2];
+        const float len2 = nx * nx + ny * ny + nz * nz;
+        float lit = f_[9] + f_[10], spec = 0;
+        if (len2 > 1e-12f) {
+            const float ndotl = std::fabs(nz) / std::sqrt(len2);
+            lit = f_[9] + f_[10] * ndotl;
+            spec = f_[11] * float(specularPower(ndotl, s_.shininess));
+        }
+        for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c] * lit + spec * rgba[3], rgba[3]);
+    }
+
   private:
     Shading s_;
     Mat4 n_;
+    // Float copies: the normal matrix's 3x3 (row major), ambient, diffuse, specular.
+    float f_[12] = {float(n_[0][0]), float(n_[0][1]), float(n_[0][2]),
+                    float(n_[1][0]), float(n_[1][1]), float(n_[1][2]),
+                    float(n_[2][0]), float(n_[2][1]), float(n_[2][2]),
+                    float(s_.ambient), float(s_.diffuse), float(s_.specular)};
 };
 
 // Inverse transpose of the linear part of m (translation dropped).

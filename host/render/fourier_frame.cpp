@@ -14,6 +14,12 @@ namespace {
 
 constexpr double kEps = 1e-9;
 
+// maxPrime 7 (the default): the fast lengths of spectral::fftLength; otherwise the smallest
+// maxPrime-smooth length (e.g. 13 for what clFFT accepts).
+int64_t fftLength(int64_t n, int maxPrime) {
+    return maxPrime == 7 ? spectral::fftLength(n) : spectral::nextSmooth(n, maxPrime);
+}
+
 // Placement and valid range along one axis for a slice whose sheared offset is `offset`.
 FourierSliceAxis placeAxis(double offset, int border, int64_t n, double z, int64_t nz,
                            int size) {
@@ -73,12 +79,10 @@ FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, doub
         m << "--step " << step << ": " << want << " slices along the ray (at most 1e6)";
         throw InputError(m.str());
     }
-    f.Kr = spectral::nextSmooth(std::max<int64_t>(1, int64_t(want)), maxPrime);
+    f.Kr = fftLength(std::max<int64_t>(1, int64_t(want)), maxPrime);
     f.dk = double(f.Pk) / double(f.Kr);
-    f.Iz = spectral::nextSmooth(std::max<int64_t>(f.Pi, std::llround(zoom * double(f.Pi))),
-                                maxPrime);
-    f.Jz = spectral::nextSmooth(std::max<int64_t>(f.Pj, std::llround(zoom * double(f.Pj))),
-                                maxPrime);
+    f.Iz = fftLength(std::max<int64_t>(f.Pi, std::llround(zoom * double(f.Pi))), maxPrime);
+    f.Jz = fftLength(std::max<int64_t>(f.Pj, std::llround(zoom * double(f.Pj))), maxPrime);
     f.zi = double(f.Iz) / double(f.Pi);
     f.zj = double(f.Jz) / double(f.Pj);
     // The sheared footprint spans [0, (I-1) + |s_i| (K-1)] (continuous, unlike the classic

@@ -51,7 +51,8 @@ struct FourierFrame {
 double autoZoom(const ShearWarp& sw);
 
 // Plans a frame for a factorized view. `step`: requested ray sampling distance in voxels
-// (> 0); `zoom` >= 1 (0: autoZoom); lengths are rounded up to `maxPrime`-smooth values. Throws InputError
+// (> 0); `zoom` >= 1 (0: autoZoom); lengths are rounded up to fast FFT lengths (spectral::fftLength; for another maxPrime the
+// smallest maxPrime-smooth length). Throws InputError
 // for bad values.
 FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, double zoom,
                               int maxPrime = 7);

@@ -78,6 +78,9 @@ struct FourierRenderer::Impl {
     ShearWarp sw;
     FourierStageTimes stages;
     std::unique_ptr<FourierOpenCL> gpu;  // the OpenCL backend, created on first use
+    double hitThreshold = 0;             // surface hits recorded when > 0
+    std::vector<SurfaceHit> hits;
+    FourierFrame frame;                  // the last frame's geometry
 
     template <typename T>
     State<T>& state();
@@ -133,7 +136,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     const FourierOptions& fo = opt.fourier;
     const Mat4 M = viewMatrix(view, dims, spacing);
     sw = factorize(M, dims, spacing);
-    const FourierFrame fr = planFourierFrame(sw, fo.border, fo.step, fo.zoom);
+    frame = planFourierFrame(sw, fo.border, fo.step, fo.zoom);
+    const FourierFrame& fr = frame;
+    hits.clear();
     State<T>& st = state<T>();
     const bool rebuild =
         !st.volume || st.volume->border() != fo.border || st.volume->window() != fo.window;
@@ -214,6 +219,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         inter = Image(W, H);
     else
         std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
+    const bool recordHits = hitThreshold > 0 && shade;
+    const float hitAlpha = float(hitThreshold);
+    hits.assign(recordHits ? std::size_t(W) * std::size_t(H) : 0, SurfaceHit());
     const int channels = shade ? 4 : 1;
     const int64_t stride = roundUp16(fr.Iz);
     const int64_t channelSize = fr.Jz * stride;
@@ -336,10 +344,21 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                         if (c[3] <= 0) continue;
                         if (shade) {
                             const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
-                            shader.shade(g, c);
+                            if constexpr (std::is_same_v<T, float>)
+                                shader.shadeFloat(g, c);
+                            else
+                                shader.shade(g, c);
                         }
                         const float tr = 1.0f - px[3];
+                        const bool below = px[3] < hitAlpha;
                         for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
+                        if (recordHits && below && px[3] >= hitAlpha) {
+                            SurfaceHit& h = hits[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+                            h.k = float(sl.k);
+                            h.gradient[0] = float(g0[ti]);
+                            h.gradient[1] = float(g1[ti]);
+                            h.gradient[2] = float(g2[ti]);
+                        }
                         if (terminate && px[3] >= ert) next[u] = u + 1;
                     }
                     }
@@ -429,6 +448,47 @@ const ShearWarp& FourierRenderer::lastFactorization() const {
 }
 const FourierStageTimes& FourierRenderer::lastStages() const {
     return impl_->stages;
+}
+
+void FourierRenderer::recordSurfaceHits(double alphaThreshold) {
+    if (!(alphaThreshold >= 0 && alphaThreshold < 1))
+        throw InputError("surface hits: the opacity threshold must lie in [0, 1)");
+    impl_->hitThreshold = alphaThreshold;
+}
+
+const std::vector<SurfaceHit>& FourierRenderer::surfaceHits() const {
+    return impl_->hits;
+}
+
+AngularError FourierRenderer::gradientError(const Field& field) const {
+    const FourierFrame& fr = impl_->frame;
+    const ShearWarp& sw = fr.sw;
+    const auto& hits = impl_->hits;
+    std::vector<double> angles;
+    for (std::size_t q = 0; q < hits.size(); ++q) {
+        const SurfaceHit& h = hits[q];
+        if (h.k < 0) continue;
+        const double U = double(q % std::size_t(fr.W)), V = double(q / std::size_t(fr.W));
+        const Vec3 ijk{U / fr.zi - sw.offsetI(h.k), V / fr.zj - sw.offsetJ(h.k), double(h.k)};
+        const Vec3d g = field.gradient(sw.toXYZ(ijk));
+        const Vec3 a = sw.toIJK(g);
+        const double na = std::sqrt(dot(a, a));
+        const Vec3 b{h.gradient[0], h.gradient[1], h.gradient[2]};
+        const double nb = std::sqrt(dot(b, b));
+        if (na < 1e-12 || nb < 1e-12) continue;
+        const double c = std::clamp(dot(a, b) / (na * nb), -1.0, 1.0);
+        angles.push_back(std::acos(c) * 57.29577951308232);
+    }
+    AngularError e;
+    e.count = int64_t(angles.size());
+    if (angles.empty()) return e;
+    double sum = 0;
+    for (double x : angles) sum += x;
+    e.mean = sum / double(angles.size());
+    std::sort(angles.begin(), angles.end());
+    e.max = angles.back();
+    e.p95 = angles[std::min(angles.size() - 1, std::size_t(0.95 * double(angles.size())))];
+    return e;
 }
 
 }  // namespace fsw

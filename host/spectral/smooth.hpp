@@ -20,4 +20,14 @@ constexpr int64_t nextSmooth(int64_t n, int64_t maxPrime = 7) {
     return n;
 }
 
+// The FFT length the pipelines use for at least n samples: the smallest even 5-smooth
+// length >= n (odd or 7-smooth lengths such as 525 = 3 5^2 7 cost FFTW 3-4x more than the
+// nearby 540 = 2^2 3^3 5 on this kind of machine; 5-smooth lengths are also fine for clFFT).
+// Below 8 any 5-smooth length.
+constexpr int64_t fftLength(int64_t n) {
+    if (n < 1) n = 1;
+    while (!isSmooth(n, 5) || (n >= 8 && n % 2 != 0)) ++n;
+    return n;
+}
+
 }  // namespace fsw::spectral

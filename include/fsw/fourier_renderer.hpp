@@ -6,8 +6,10 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "fsw/factorization.hpp"
+#include "fsw/generators.hpp"
 #include "fsw/render.hpp"
 
 namespace fsw {
@@ -29,6 +31,20 @@ struct FourierStageTimes {
     uint64_t bytes = 0;                  // spectra and buffers held by the renderer
 };
 
+// Where a ray of the intermediate image reached the surface: the first sample at which its
+// accumulated opacity crossed the threshold (FourierRenderer::recordSurfaceHits), with the
+// Fourier-domain gradient there, in (i, j, k) voxel-index units.
+struct SurfaceHit {
+    float k = -1;  // slice position (original voxel units along k); < 0: no hit
+    float gradient[3] = {0, 0, 0};
+};
+
+// Angular error of estimated against analytic gradients, in degrees.
+struct AngularError {
+    double mean = 0, p95 = 0, max = 0;
+    int64_t count = 0;
+};
+
 class FourierRenderer {
   public:
     explicit FourierRenderer(const Volume& volume);
@@ -45,6 +61,15 @@ class FourierRenderer {
     const Image& intermediate() const;
     const ShearWarp& lastFactorization() const;
     const FourierStageTimes& lastStages() const;
+
+    // Records, for the next renders with shading, the surface hit of every intermediate
+    // pixel (opacity crossing `alphaThreshold`, e.g. 0.5 for an iso-surface); 0 stops.
+    void recordSurfaceHits(double alphaThreshold);
+    // The last render's hits, intermediate-image sized (row major), empty when not recorded.
+    const std::vector<SurfaceHit>& surfaceHits() const;
+    // The analytic gradient at each recorded hit against the Fourier-domain one: the
+    // thesis's gradient quality measure (Fig. 6.12). `field` must be the rendered volume's.
+    AngularError gradientError(const Field& field) const;
 
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
