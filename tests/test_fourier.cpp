@@ -43,18 +43,6 @@ RenderOptions fourierOptions(double step, double zoom, bool shade, bool dbl) {
     return o;
 }
 
-class ConstantField : public Field {
-  public:
-    explicit ConstantField(const Dims& n) : n_(n) {}
-    double value(const Vec3d&) const override { return 1.0; }
-    Vec3d gradient(const Vec3d&) const override { return {0, 0, 0}; }
-    Dims dims() const override { return n_; }
-    bool hasKnownRange() const override { return true; }
-
-  private:
-    Dims n_;
-};
-
 TEST(FourierFrame, SlicesStayInsideTheVolumeAndSizesAreSmooth) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> angle(-180, 180);

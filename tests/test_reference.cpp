@@ -9,25 +9,9 @@
 
 using namespace fsw;
 
-namespace {
-
-class ConstantField : public Field {
-  public:
-    explicit ConstantField(int n) : n_{n, n, n} {}
-    double value(const Vec3d&) const override { return 1.0; }
-    Vec3d gradient(const Vec3d&) const override { return {0, 0, 0}; }
-    Dims dims() const override { return n_; }
-    bool hasKnownRange() const override { return true; }
-
-  private:
-    Dims n_;
-};
-
-}  // namespace
-
 TEST(Reference, ConstantFieldOpacityIsAnalyticChordOpacity) {
     const int n = 21;
-    const ConstantField f(n);
+    const ConstantField f({n, n, n});
     const double a = 0.05, tau = -std::log(1 - a);
     const TransferFunction tf({{0.0, 1, 1, 1, a}, {1.0, 1, 1, 1, a}});
     for (double az : {0.0, 25.0, 60.0}) {

@@ -62,7 +62,7 @@ struct ClassicOpenCL::State {
         o.define("FSW_REAL", fp64 ? "double" : "float");
         o.define("FSW_FP64", fp64 ? 1 : 0);
         o.define("FSW_LUT_ENTRIES", ClassificationLut::kEntries);
-        const cl::Program prog = ctx.program("classic.cl", opencl::kernelSource("classic"), o);
+        const cl::Program prog = ctx.program("classic.cl", opencl::programSource("classic"), o);
         composite = ctx.kernel(prog, "composite");
         warp = ctx.kernel(prog, "warp");
         std::size_t wg = 0;

@@ -133,10 +133,10 @@ struct FourierOpenCL::State {
         o.define("FSW_REAL", fp64 ? "double" : "float");
         o.define("FSW_FP64", fp64 ? 1 : 0);
         o.define("FSW_LUT_ENTRIES", ClassificationLut::kEntries);
-        const cl::Program prog = ctx.program("fourier.cl", opencl::kernelSource("fourier"), o);
+        const cl::Program prog = ctx.program("fourier.cl", opencl::programSource("fourier"), o);
         synthesize = ctx.kernel(prog, "synthesize");
         composite = ctx.kernel(prog, "composite");
-        const cl::Program classic = ctx.program("classic.cl", opencl::kernelSource("classic"), o);
+        const cl::Program classic = ctx.program("classic.cl", opencl::programSource("classic"), o);
         warp = ctx.kernel(classic, "warp");
         std::size_t wg = 0;
         for (const cl::Kernel* k : {&synthesize, &composite, &warp}) {

@@ -98,6 +98,19 @@ class SphereField : public Field {
     double r_, w_;
 };
 
+// A homogeneous volume: value 1 everywhere (normalized range [0, 1]), zero gradient.
+class ConstantField : public Field {
+  public:
+    explicit ConstantField(const Dims& n) : n_(n) {}
+    double value(const Vec3d&) const override { return 1.0; }
+    Vec3d gradient(const Vec3d&) const override { return {0, 0, 0}; }
+    Dims dims() const override { return n_; }
+    bool hasKnownRange() const override { return true; }
+
+  private:
+    Dims n_;
+};
+
 class GaussianField : public Field {
   public:
     GaussianField(const Dims& n, double sigma);
