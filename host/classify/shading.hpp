@@ -59,7 +59,10 @@ class HeadlightShader {
             lit = f_[9] + f_[10] * ndotl;
             spec = f_[11] * float(specularPower(ndotl, s_.shininess));
         }
-        for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c] * lit + spec * rgba[3], rgba[3]);
+        for (int c = 0; c < 3; ++c) {
+            const float v = rgba[c] * lit + spec * rgba[3];
+            rgba[c] = v < rgba[3] ? v : rgba[3];
+        }
     }
 
   private:
