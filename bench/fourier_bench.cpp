@@ -99,8 +99,8 @@ struct RunSetup {
 
 // Renders one warm-up frame and `frames` timed ones, prints the stage table and the
 // summary row, writes the JSON.
-int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& tf,
-               const View& view, const RenderOptions& o) {
+int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& tf, const View& view,
+               const RenderOptions& o) {
     const int threads = resolveThreads(o.threads);
     FourierRenderer r(vol);
     Timer warm;
@@ -122,19 +122,19 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
     const int64_t Pi = sw.permDims[0] + 2 * o.fourier.border;
     const int64_t Pj = sw.permDims[1] + 2 * o.fourier.border;
     const int volumes = o.shading.enabled ? 2 : 1;
-    const double fftMs =
-        o.backend == Backend::Cpu ? bareFftMs(best, Pi, Pj, volumes, threads) : 0;
+    const double fftMs = o.backend == Backend::Cpu ? bareFftMs(best, Pi, Pj, volumes, threads) : 0;
     const double ratio = fftMs > 0 ? frameMs / fftMs : 0;
     const double fullMs =
         o.backend == Backend::Cpu ? fullSliceFftMs(best, o.shading.enabled ? 4 : 1, threads) : 0;
     const double rss = peakRssMb();
     std::printf("# %s: %s, %d threads, %s backend, %dx%d output\n", run.bench.c_str(),
                 run.description.c_str(), threads, run.backend.c_str(), view.width, view.height);
-    std::printf("# slices %lld kept of %lld, slice %lldx%lld, column passes %lld (x%lld), "
-                "row transforms %lld\n",
-                (long long)best.slices, (long long)best.sliceCount, (long long)best.Iz,
-                (long long)best.Jz, (long long)best.columnPasses, (long long)best.columnsPerPass,
-                (long long)best.rowTransforms);
+    std::printf(
+        "# slices %lld kept of %lld, slice %lldx%lld, column passes %lld (x%lld), "
+        "row transforms %lld\n",
+        (long long)best.slices, (long long)best.sliceCount, (long long)best.Iz, (long long)best.Jz,
+        (long long)best.columnPasses, (long long)best.columnsPerPass,
+        (long long)best.rowTransforms);
     std::printf("# samples classified %lld, intermediate image %dx%d, held %.1f MiB\n",
                 (long long)rs.samples, rs.interWidth, rs.interHeight,
                 double(best.bytes) / (1024.0 * 1024.0));
@@ -149,11 +149,13 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
         {"compositing", best.compositeMs},  {"warp", best.warpMs},
         {"preprocessing", preMs},           {"frame", best.frameMs}};
     for (const auto& [name, ms] : stages) std::printf("%s,%.2f\n", name.c_str(), ms);
-    std::printf("# fft_bound_s: this frame's (pruned) transforms alone; unpruned_fft_s: one full "
-                "%lldx%lld C2R per slice and channel alone\n",
-                (long long)best.Iz, (long long)best.Jz);
-    std::printf("bench,backend,threads,frame_s,fft_bound_s,ratio,unpruned_fft_s,slices,"
-                "peak_rss_mb,first_frame_s\n");
+    std::printf(
+        "# fft_bound_s: this frame's (pruned) transforms alone; unpruned_fft_s: one full "
+        "%lldx%lld C2R per slice and channel alone\n",
+        (long long)best.Iz, (long long)best.Jz);
+    std::printf(
+        "bench,backend,threads,frame_s,fft_bound_s,ratio,unpruned_fft_s,slices,"
+        "peak_rss_mb,first_frame_s\n");
     std::printf("%s,%s,%d,%.4f,%.4f,%.3f,%.4f,%lld,%.1f,%.3f\n", run.bench.c_str(),
                 run.backend.c_str(), threads, frameMs / 1000, fftMs / 1000, ratio, fullMs / 1000,
                 (long long)best.slices, rss, firstMs / 1000);
@@ -243,8 +245,7 @@ std::function<int()> addFourierVolumeBench(CLI::App& app) {
     sub->add_option("--step", a->step, "Ray sampling distance (voxels)")->capture_default_str();
     sub->add_option("--zoom", a->zoom, "Zero-padding zoom")->capture_default_str();
     sub->add_option("--azimuth", a->azimuth, "View azimuth (degrees)")->capture_default_str();
-    sub->add_option("--elevation", a->elevation, "View elevation (degrees)")
-        ->capture_default_str();
+    sub->add_option("--elevation", a->elevation, "View elevation (degrees)")->capture_default_str();
     sub->add_option("--tf", a->tf, "linear-ramp (opacity = normalized value) or a preset/file")
         ->capture_default_str();
     sub->add_flag("--no-shading", a->noShading, "Without gradients and shading");
@@ -269,8 +270,8 @@ std::function<int()> addFourierVolumeBench(CLI::App& app) {
         char d[512];
         std::snprintf(d, sizeof d, "%s %lldx%lldx%lld, az %g el %g, step %g, zoom %g, %s",
                       std::filesystem::path(a->volume).filename().c_str(), (long long)n[0],
-                      (long long)n[1], (long long)n[2], a->azimuth, a->elevation, a->step,
-                      a->zoom, a->noShading ? "no shading" : "shading");
+                      (long long)n[1], (long long)n[2], a->azimuth, a->elevation, a->step, a->zoom,
+                      a->noShading ? "no shading" : "shading");
         return runFourier({"fourier-volume", d, a->backend, a->json, a->frames}, vol, tf, view, o);
     };
 }

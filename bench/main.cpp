@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
     actions["spectral"] = fsw::bench::addSpectralBench(app);
     actions["fourier-standard"] = fsw::bench::addFourierStandardBench(app);
     actions["fourier-volume"] = fsw::bench::addFourierVolumeBench(app);
+    actions["preintegrated"] = fsw::bench::addPreintegratedBench(app);
+    actions["zoom-error"] = fsw::bench::addZoomErrorBench(app);
+    actions["shift-error"] = fsw::bench::addShiftErrorBench(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,7 @@ add_executable(fsw_tests ${FSW_TEST_SOURCES})
 target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
 target_include_directories(fsw_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fsw_tests PRIVATE fsw GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(fsw_tests PRIVATE ${TEEM_LIBRARY})  # Teem: the filter tests' oracle
 target_compile_definitions(fsw_tests PRIVATE
   FSW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   FSW_CLI_PATH="$<TARGET_FILE:fsw-cli>")

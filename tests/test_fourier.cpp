@@ -90,20 +90,25 @@ TEST(FourierFrame, SlicesStayInsideTheVolumeAndSizesAreSmooth) {
             EXPECT_GT(kmax, double(f.K - 1) - f.dk - 1e-9);
         }
     }
-    const ShearWarp sw = factorize(viewMatrix(squareView(0, 0, 8), {8, 8, 8}, {1, 1, 1}),
-                                   {8, 8, 8}, {1, 1, 1});
+    const ShearWarp sw =
+        factorize(viewMatrix(squareView(0, 0, 8), {8, 8, 8}, {1, 1, 1}), {8, 8, 8}, {1, 1, 1});
     EXPECT_THROW(planFourierFrame(sw, 1, 0.0, 2), InputError);
     EXPECT_THROW(planFourierFrame(sw, 1, 0.5, 0.5), InputError);
     // Automatic zoom: the output's pixels per voxel (a 41^3 volume's bounding sphere, 40
     // sqrt(3) voxels across, fills 512 pixels: 7.39 -> 7.4), clamped to [1, 8].
     View big = squareView(30, 20, 512);
-    const ShearWarp s41 = factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1});
+    const ShearWarp s41 =
+        factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1});
     EXPECT_NEAR(autoZoom(s41), 7.4, 1e-12);
     EXPECT_GE(planFourierFrame(s41, 1, 0.5, 0).zi, 7.4);
     big.width = big.height = 4096;
-    EXPECT_EQ(autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})), 8.0);
+    EXPECT_EQ(
+        autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})),
+        8.0);
     big.width = big.height = 16;
-    EXPECT_EQ(autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})), 1.0);
+    EXPECT_EQ(
+        autoZoom(factorize(viewMatrix(big, {41, 41, 41}, {1, 1, 1}), {41, 41, 41}, {1, 1, 1})),
+        1.0);
     EXPECT_THROW(planFourierFrame(sw, -1, 0.5, 2), InputError);
 }
 
@@ -135,7 +140,8 @@ TEST(FourierSlices, PrunedInverseEqualsFullC2R) {
         for (int64_t j = 0; j < Jz; ++j) {
             inv.row(compact.data(), j, scratch.data(), row.data());
             for (int64_t i = 0; i < Iz; ++i) {
-                worst = std::max(worst, std::abs(row[std::size_t(i)] - ref[std::size_t(j * Iz + i)]));
+                worst =
+                    std::max(worst, std::abs(row[std::size_t(i)] - ref[std::size_t(j * Iz + i)]));
                 scale = std::max(scale, std::abs(ref[std::size_t(j * Iz + i)]));
             }
         }
@@ -190,36 +196,36 @@ TEST(Fourier, BandLimitedPeriodicVolumeMatchesReferenceInside) {
         hull, TransferFunction({{0.0, 1, 1, 1, 0.01}, {1.0, 1, 1, 1, 0.01}}), view, ro);
     double previous = 1;
     for (double st : {0.25, 0.1}) {
-    RenderOptions o = fourierOptions(st, 4, false, true);
-    o.fourier.border = 0;
-    FourierRenderer fd(vol);
-    const Image img = fd.render(tf, view, o);
-    ClassicRenderer classic(vol);
-    const Image ic = classic.render(tf, view, o);
-    double se = 0, sc = 0, worst = 0;
-    int count = 0;
-    for (int y = 3; y < view.height - 3; ++y)
-        for (int x = 3; x < view.width - 3; ++x) {
-            bool interior = true;
-            for (int dy = -3; dy <= 3 && interior; ++dy)
-                for (int dx = -3; dx <= 3; ++dx)
-                    if (inside.at(x + dx, y + dy)[3] <= 0) interior = false;
-            if (!interior) continue;
-            for (int c = 0; c < 4; ++c) {
-                const double e = img.at(x, y)[c] - ref.at(x, y)[c];
-                const double ec = ic.at(x, y)[c] - ref.at(x, y)[c];
-                se += e * e;
-                sc += ec * ec;
-                worst = std::max(worst, std::abs(e));
+        RenderOptions o = fourierOptions(st, 4, false, true);
+        o.fourier.border = 0;
+        FourierRenderer fd(vol);
+        const Image img = fd.render(tf, view, o);
+        ClassicRenderer classic(vol);
+        const Image ic = classic.render(tf, view, o);
+        double se = 0, sc = 0, worst = 0;
+        int count = 0;
+        for (int y = 3; y < view.height - 3; ++y)
+            for (int x = 3; x < view.width - 3; ++x) {
+                bool interior = true;
+                for (int dy = -3; dy <= 3 && interior; ++dy)
+                    for (int dx = -3; dx <= 3; ++dx)
+                        if (inside.at(x + dx, y + dy)[3] <= 0) interior = false;
+                if (!interior) continue;
+                for (int c = 0; c < 4; ++c) {
+                    const double e = img.at(x, y)[c] - ref.at(x, y)[c];
+                    const double ec = ic.at(x, y)[c] - ref.at(x, y)[c];
+                    se += e * e;
+                    sc += ec * ec;
+                    worst = std::max(worst, std::abs(e));
+                }
+                ++count;
             }
-            ++count;
-        }
-    ASSERT_GT(count, 2000);
-    const double rmse = std::sqrt(se / (4 * count)), rmseClassic = std::sqrt(sc / (4 * count));
-    EXPECT_LT(rmse, st * 0.02) << "step " << st << " max " << worst;
-    EXPECT_LT(rmse, 0.6 * previous) << "step " << st << ": no convergence";
-    EXPECT_LT(5 * rmse, rmseClassic) << "step " << st;
-    previous = rmse;
+        ASSERT_GT(count, 2000);
+        const double rmse = std::sqrt(se / (4 * count)), rmseClassic = std::sqrt(sc / (4 * count));
+        EXPECT_LT(rmse, st * 0.02) << "step " << st << " max " << worst;
+        EXPECT_LT(rmse, 0.6 * previous) << "step " << st << ": no convergence";
+        EXPECT_LT(5 * rmse, rmseClassic) << "step " << st;
+        previous = rmse;
     }
 }
 
@@ -250,7 +256,6 @@ TEST(Fourier, MarschnerLobbIsoBeatsClassic) {
     EXPECT_LT(d.rmse, 0.065) << "fd max " << d.maxError << " classic " << dc.rmse;
     EXPECT_LT(d.rmse, 0.5 * dc.rmse) << "classic " << dc.rmse;
 }
-
 
 // A homogeneous box seen through its z faces: the centre ray's opacity is the analytic
 // 1 - exp(-tau L) for every view direction (the sample distance does not depend on the
@@ -285,7 +290,8 @@ TEST(Fourier, NoWrapAroundFromTheOppositeFace) {
     Volume vol(n, ScalarType::UInt8);
     for (int64_t z = 0; z < n[2]; ++z)
         for (int64_t y = 0; y < n[1]; ++y)
-            for (int64_t x = 20; x < n[0]; ++x) vol.bytes()[std::size_t((z * n[1] + y) * n[0] + x)] = 255;
+            for (int64_t x = 20; x < n[0]; ++x)
+                vol.bytes()[std::size_t((z * n[1] + y) * n[0] + x)] = 255;
     vol.setRange(0, 255);
     const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {0.3, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 0.5}});
     FourierRenderer fd(vol);
@@ -353,7 +359,6 @@ TEST(Fourier, RefusesRequestsThatCannotFitBeforeAllocating) {
     }
 }
 
-
 // Gradients by the derivative theorem: exact on a band-limited periodic volume (border 0),
 // and on the Marschner-Lobb iso-surface (thesis Fig. 6.12 setup at 96^2) the angular error
 // against the analytic gradient at the surface (first crossing of opacity 0.5) stays a few
@@ -384,6 +389,48 @@ TEST(Fourier, GradientAngularErrorAtTheSurface) {
         EXPECT_LT(e.mean, 10.0) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
         EXPECT_LT(e.p95, 45.0);
     }
+}
+
+// Pre-integrated classification between consecutive Fourier slices (new; none of the papers
+// did it): with a sharp transfer-function peak, point sampling misses the thin shell where a
+// ray steps over it, the slab table does not. Measured (Gaussian sigma 6, peak 0.6 +- 0.01,
+// 96^2, zoom 4, bilinear table 256^2): rmse point 0.056 at step 1 and 0.027 at step 0.25;
+// pre-integrated 0.0116 at step 1.
+TEST(Fourier, PreintegratedClassificationBeatsPointSamplingOnASharpPeak) {
+    const GaussianField g({32, 32, 32}, 6.0);
+    const Volume vol = g.sample();
+    const TransferFunction tf({{0.0, 1, 1, 1, 0.0},
+                               {0.59, 1, 0.9, 0.8, 0.0},
+                               {0.6, 1, 0.9, 0.8, 1.0},
+                               {0.61, 1, 0.9, 0.8, 0.0},
+                               {1.0, 1, 1, 1, 0.0}});
+    const View view = squareView(30, 20, 96);
+    ReferenceOptions ro;
+    ro.step = 0.01;
+    const Image ref = renderReference(g, tf, view, ro);
+    FourierRenderer fd(vol);
+    RenderOptions o = fourierOptions(1.0, 4, false, false);
+    o.preintegrated.lookup = TableLookup::Bilinear;
+    const ImageDiff point = compareImages(fd.render(tf, view, o), ref);
+    o.fourier.step = 0.25;
+    const ImageDiff pointFine = compareImages(fd.render(tf, view, o), ref);
+    o.fourier.step = 1.0;
+    o.fourier.classify = FourierOptions::Classify::Preintegrated;
+    const ImageDiff slab = compareImages(fd.render(tf, view, o), ref);
+    EXPECT_LT(slab.rmse, 0.02) << "point " << point.rmse;
+    EXPECT_LT(slab.rmse, 0.5 * point.rmse) << "point " << point.rmse;
+    EXPECT_LT(slab.rmse, pointFine.rmse) << "point at step 0.25 " << pointFine.rmse;
+    // A constant field: the slab table reproduces the analytic chord opacity like point
+    // sampling does (one slab fewer than samples: the chord is (n - 1) steps).
+    const ConstantField c({16, 16, 24});
+    FourierRenderer box(c.sample());
+    const double a = 0.05, tau = -std::log(1 - a);
+    const TransferFunction flat({{0.0, 1, 1, 1, a}, {1.0, 1, 1, 1, a}});
+    RenderOptions ob = fourierOptions(0.1, 2, false, false);
+    ob.fourier.border = 0;
+    ob.fourier.classify = FourierOptions::Classify::Preintegrated;
+    const Image img = box.render(flat, squareView(0, 0, 41), ob);
+    EXPECT_NEAR(img.at(20, 20)[3], 1 - std::exp(-tau * 23), tau * 0.1);
 }
 
 }  // namespace

@@ -69,10 +69,9 @@ class HeadlightShader {
     Shading s_;
     Mat4 n_;
     // Float copies: the normal matrix's 3x3 (row major), ambient, diffuse, specular.
-    float f_[12] = {float(n_[0][0]), float(n_[0][1]), float(n_[0][2]),
-                    float(n_[1][0]), float(n_[1][1]), float(n_[1][2]),
-                    float(n_[2][0]), float(n_[2][1]), float(n_[2][2]),
-                    float(s_.ambient), float(s_.diffuse), float(s_.specular)};
+    float f_[12] = {float(n_[0][0]), float(n_[0][1]),   float(n_[0][2]),   float(n_[1][0]),
+                    float(n_[1][1]), float(n_[1][2]),   float(n_[2][0]),   float(n_[2][1]),
+                    float(n_[2][2]), float(s_.ambient), float(s_.diffuse), float(s_.specular)};
 };
 
 // Inverse transpose of the linear part of m (translation dropped).

@@ -23,9 +23,12 @@ struct RenderArgs {
     FourierOptions fourier;
     std::string window = "none";
     std::string precision = "float";
+    std::string lookup = "nearest", buffer = "slice", opacityCorrection = "on";
+    int tableSize = 256;
+    std::string classify = "point";
     double iso = 0;
     CLI::Option* isoOption = nullptr;  // given when count() > 0
-    std::string tf;  // preset or file; default depends on the volume
+    std::string tf;                    // preset or file; default depends on the volume
     bool shading = false;
     int threads = 0;
     std::string warp = "catmull-rom";
@@ -69,7 +72,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", a->output,
                     "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
-    sub->add_option("--method", a->method, "Renderer: fourier or classic")->capture_default_str();
+    sub->add_option("--method", a->method, "Renderer: fourier, classic or preintegrated")
+        ->capture_default_str();
     sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
     sub->add_option("--azimuth", a->azimuth, "Rotation about the vertical axis, degrees")
         ->capture_default_str();
@@ -92,12 +96,29 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     sub->add_option("--border", a->fourier.border,
                     "fourier: zero border in voxels around the volume before the FFT")
         ->capture_default_str();
-    sub->add_option("--precision", a->precision,
-                    "fourier: float, or double (the reference path)")
+    sub->add_option("--precision", a->precision, "fourier: float, or double (the reference path)")
         ->capture_default_str();
-    a->isoOption = sub->add_option("--iso", a->iso,
-                    "Iso-surface at this data value (a solid: opaque from the value up); "
-                    "overrides --tf");
+    sub->add_option("--classify", a->classify,
+                    "fourier: point (transfer function at each sample) or preintegrated (table "
+                    "of the slab between consecutive slices)")
+        ->capture_default_str();
+    sub->add_option("--lookup", a->lookup, "preintegrated: table lookup nearest or bilinear")
+        ->capture_default_str();
+    sub->add_option("--buffer", a->buffer,
+                    "preintegrated: buffer slices, slice (two slice-sized) or image (one "
+                    "intermediate-image-sized); the same image")
+        ->capture_default_str();
+    sub->add_option("--opacity-correction", a->opacityCorrection,
+                    "preintegrated: on (table corrected to the view's slab length) or off")
+        ->capture_default_str();
+    sub->add_option("--table-size", a->tableSize,
+                    "preintegrated: pre-integration table entries per axis (2..4096)")
+        ->check(CLI::Range(2, 4096))
+        ->capture_default_str();
+    a->isoOption =
+        sub->add_option("--iso", a->iso,
+                        "Iso-surface at this data value (a solid: opaque from the value up); "
+                        "overrides --tf");
     sub->add_option(
         "--tf", a->tf,
         "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
@@ -133,7 +154,25 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         if (a->precision != "float" && a->precision != "double")
             throw InputError("--precision: '" + a->precision + "' (expected float or double)");
         o.fourier.doublePrecision = a->precision == "double";
+        if (a->classify != "point" && a->classify != "preintegrated")
+            throw InputError("--classify: '" + a->classify + "' (expected point or preintegrated)");
+        o.fourier.classify = a->classify == "preintegrated"
+                                 ? FourierOptions::Classify::Preintegrated
+                                 : FourierOptions::Classify::Point;
         o.fourier.progress = !a->quiet;
+        if (a->lookup != "nearest" && a->lookup != "bilinear")
+            throw InputError("--lookup: '" + a->lookup + "' (expected nearest or bilinear)");
+        o.preintegrated.lookup =
+            a->lookup == "bilinear" ? TableLookup::Bilinear : TableLookup::Nearest;
+        if (a->buffer != "slice" && a->buffer != "image")
+            throw InputError("--buffer: '" + a->buffer + "' (expected slice or image)");
+        o.preintegrated.buffer = a->buffer == "image" ? PreintegratedOptions::Buffer::Image
+                                                      : PreintegratedOptions::Buffer::Slice;
+        if (a->opacityCorrection != "on" && a->opacityCorrection != "off")
+            throw InputError("--opacity-correction: '" + a->opacityCorrection +
+                             "' (expected on or off)");
+        o.preintegrated.opacityCorrection = a->opacityCorrection == "on";
+        o.preintegrated.tableSize = a->tableSize;
         o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
         std::string where = "cpu";
         if (o.backend == Backend::OpenCL) {
@@ -161,10 +200,9 @@ std::function<int()> addRenderCommand(CLI::App& app) {
             const double span = vol.rangeMax() - vol.rangeMin();
             const double v = span > 0 ? (a->iso - vol.rangeMin()) / span : 0.5;
             if (!(v > 0 && v < 1))
-                throw InputError("--iso " + std::to_string(a->iso) +
-                                 ": outside the volume's value range (" +
-                                 std::to_string(vol.rangeMin()) + ", " +
-                                 std::to_string(vol.rangeMax()) + ")");
+                throw InputError(
+                    "--iso " + std::to_string(a->iso) + ": outside the volume's value range (" +
+                    std::to_string(vol.rangeMin()) + ", " + std::to_string(vol.rangeMax()) + ")");
             tf = TransferFunction::isoSolid(v);
             tfSpec = "iso " + std::to_string(a->iso);
         }

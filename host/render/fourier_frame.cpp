@@ -21,8 +21,7 @@ int64_t fftLength(int64_t n, int maxPrime) {
 }
 
 // Placement and valid range along one axis for a slice whose sheared offset is `offset`.
-FourierSliceAxis placeAxis(double offset, int border, int64_t n, double z, int64_t nz,
-                           int size) {
+FourierSliceAxis placeAxis(double offset, int border, int64_t n, double z, int64_t nz, int size) {
     FourierSliceAxis a;
     const double shift = (offset - border) * z;
     double fl = std::floor(shift);

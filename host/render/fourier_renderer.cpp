@@ -18,6 +18,7 @@
 #include "classify/classification_lut.hpp"
 #include "classify/shading.hpp"
 #include "fsw/error.hpp"
+#include "fsw/preintegration.hpp"
 #include "render/fourier_frame.hpp"
 #include "render/fourier_opencl.hpp"
 #include "render/fourier_slices.hpp"
@@ -37,6 +38,7 @@ struct State {
     spectral::Spectrum<T> density, dk;  // mixed-domain volumes of the last frame
     spectral::AlignedVector<T> store;   // batch of real slices, kept between frames
     std::vector<int32_t> links;
+    std::vector<float> previous;  // pre-integrated classification: last sample per pixel
 };
 
 int64_t roundUp16(int64_t n) {
@@ -80,7 +82,10 @@ struct FourierRenderer::Impl {
     std::unique_ptr<FourierOpenCL> gpu;  // the OpenCL backend, created on first use
     double hitThreshold = 0;             // surface hits recorded when > 0
     std::vector<SurfaceHit> hits;
-    FourierFrame frame;                  // the last frame's geometry
+    FourierFrame frame;  // the last frame's geometry
+    // The pre-integration table of the last frame (--classify preintegrated), and its key.
+    PreintegrationTable table;
+    std::vector<float> tableKey;
 
     template <typename T>
     State<T>& state();
@@ -115,8 +120,10 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
                    Pz = uint64_t(dims[2]) + 2 * b;
     const uint64_t spectrum = (Px / 2 + 1) * Py * Pz * c;
     uint64_t bytes = 0;
-    if (!haveVolume) bytes += spectrum + Px * Py * Pz * (c / 2);  // + the padded real volume
-    else bytes += spectrum;
+    if (!haveVolume)
+        bytes += spectrum + Px * Py * Pz * (c / 2);  // + the padded real volume
+    else
+        bytes += spectrum;
     if (fr.sw.perm != std::array<int, 3>{0, 1, 2}) bytes += spectrum;  // re-indexed copy
     const bool shade = opt.shading.enabled;
     const uint64_t mixed = uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Pj) * uint64_t(fr.Kr) * c;
@@ -146,15 +153,15 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         const uint64_t need = estimate(fr, opt, !rebuild);
         std::ostringstream what;
         what << "fourier render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
-             << fo.step << ", zoom " << fr.zi << ", " << fr.Kr << " slices of " << fr.Iz
-             << "x" << fr.Jz << ")";
+             << fo.step << ", zoom " << fr.zi << ", " << fr.Kr << " slices of " << fr.Iz << "x"
+             << fr.Jz << ")";
         checkMemory(need, what.str());
     }
     stages = FourierStageTimes();
     if (rebuild) {
         st = State<T>();
-        st.volume = std::make_unique<FourierVolume<T>>(normalized, dims, fo.border, fo.window,
-                                                       threads);
+        st.volume =
+            std::make_unique<FourierVolume<T>>(normalized, dims, fo.border, fo.window, threads);
         stages.preprocessMs = st.volume->preprocessMs();
     }
     Timer tr;
@@ -220,6 +227,24 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     else
         std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
     const bool recordHits = hitThreshold > 0 && shade;
+    // Pre-integrated classification: slab (previous sample, this sample) of every ray; the
+    // previous slice's value waits in an intermediate-image-sized buffer (NaN: none yet).
+    const bool slabs = fo.classify == FourierOptions::Classify::Preintegrated;
+    if (slabs) {
+        const PreintegratedOptions& po = opt.preintegrated;
+        std::vector<float> key = lut.table();  // the TF at the slab length (and its size)
+        key.push_back(float(po.tableSize));
+        key.push_back(float(int(po.integration)));
+        key.push_back(float(fr.sampleDistancePhysical / dref));
+        if (key != tableKey || table.size != po.tableSize) {
+            table = buildPreintegrationTable(tf, fr.sampleDistancePhysical / dref, po.tableSize,
+                                             po.integration, threads);
+            tableKey = std::move(key);
+        }
+    }
+    const TableLookup tableLookup = opt.preintegrated.lookup;
+    std::vector<float>& previous = st.previous;
+    if (slabs) previous.assign(std::size_t(W) * std::size_t(H), std::nanf(""));
     const float hitAlpha = float(hitThreshold);
     hits.assign(recordHits ? std::size_t(W) * std::size_t(H) : 0, SurfaceHit());
     const int channels = shade ? 4 : 1;
@@ -274,7 +299,10 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         for (int t : rows) {
             const T* r = d0 + t * stride;
             const int i0 = sl.i.t0, i1 = sl.i.t1;
-            for (int i = i0; i <= i1; ++i) mask[i] = uint8_t((r[i] > lo) & (r[i] < hi));
+            if (slabs)  // a slab may show where neither of its ends does: keep every sample
+                std::fill(mask + i0, mask + i1 + 1, uint8_t(1));
+            else
+                for (int i = i0; i <= i1; ++i) mask[i] = uint8_t((r[i] > lo) & (r[i] < hi));
             const std::size_t before = rr.size();
             int i = i0;
             while (i <= i1) {
@@ -331,36 +359,46 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                     const int n = sl.i.n;
                     const std::vector<int32_t>& rr = runs[std::size_t(s)];
                     for (int32_t q = rowRun[0]; q < rowRun[1]; q += 2) {
-                    const int uEnd = rr[std::size_t(q) + 1] + n;
-                    for (int u = terminate ? findOpen(next, rr[std::size_t(q)] + n)
-                                           : rr[std::size_t(q)] + n;
-                         u <= uEnd; u = terminate ? findOpen(next, u + 1) : u + 1) {
-                        const int ti = u - n;
-                        const float sv = float(d0[ti]);
-                        ++local;
-                        float* px = row + std::size_t(u) * 4;
-                        float c[4];
-                        lut.lookup(sv, c);
-                        if (c[3] <= 0) continue;
-                        if (shade) {
-                            const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
-                            if constexpr (std::is_same_v<T, float>)
-                                shader.shadeFloat(g, c);
-                            else
-                                shader.shade(g, c);
+                        const int uEnd = rr[std::size_t(q) + 1] + n;
+                        for (int u = terminate ? findOpen(next, rr[std::size_t(q)] + n)
+                                               : rr[std::size_t(q)] + n;
+                             u <= uEnd; u = terminate ? findOpen(next, u + 1) : u + 1) {
+                            const int ti = u - n;
+                            const float sv = float(d0[ti]);
+                            ++local;
+                            float* px = row + std::size_t(u) * 4;
+                            float c[4];
+                            if (slabs) {
+                                float& before =
+                                    previous[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+                                const float sf = before;
+                                before = sv;
+                                if (std::isnan(sf)) continue;  // the ray's first sample
+                                table.lookup(sf, sv, tableLookup, c);
+                            } else {
+                                lut.lookup(sv, c);
+                            }
+                            if (c[3] <= 0) continue;
+                            if (shade) {
+                                const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
+                                if constexpr (std::is_same_v<T, float>)
+                                    shader.shadeFloat(g, c);
+                                else
+                                    shader.shade(g, c);
+                            }
+                            const float tr = 1.0f - px[3];
+                            const bool below = px[3] < hitAlpha;
+                            for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
+                            if (recordHits && below && px[3] >= hitAlpha) {
+                                SurfaceHit& h =
+                                    hits[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+                                h.k = float(sl.k);
+                                h.gradient[0] = float(g0[ti]);
+                                h.gradient[1] = float(g1[ti]);
+                                h.gradient[2] = float(g2[ti]);
+                            }
+                            if (terminate && px[3] >= ert) next[u] = u + 1;
                         }
-                        const float tr = 1.0f - px[3];
-                        const bool below = px[3] < hitAlpha;
-                        for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
-                        if (recordHits && below && px[3] >= hitAlpha) {
-                            SurfaceHit& h = hits[std::size_t(v) * std::size_t(W) + std::size_t(u)];
-                            h.k = float(sl.k);
-                            h.gradient[0] = float(g0[ti]);
-                            h.gradient[1] = float(g1[ti]);
-                            h.gradient[2] = float(g2[ti]);
-                        }
-                        if (terminate && px[3] >= ert) next[u] = u + 1;
-                    }
                     }
                 }
             }
@@ -395,8 +433,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                    store.size() * sizeof(T);
 
     Timer tw;
-    Image result = warpImage(inter, sw, view.width, view.height, opt.warp, threads,
-                             {fr.zi, fr.zj});
+    Image result = warpImage(inter, sw, view.width, view.height, opt.warp, threads, {fr.zi, fr.zj});
     stages.warpMs = tw.ms();
     stages.frameMs = total.ms();
     if (stats) {
@@ -428,6 +465,11 @@ Image FourierRenderer::render(const TransferFunction& tf, const View& view,
                               const RenderOptions& options, RenderStats* stats) {
     if (options.backend == Backend::OpenCL && options.fourier.doublePrecision)
         throw InputError("--precision double: the Fourier method on OpenCL runs in float only");
+    if (options.backend == Backend::OpenCL &&
+        options.fourier.classify == FourierOptions::Classify::Preintegrated)
+        throw InputError(
+            "--classify preintegrated: not yet on OpenCL for the Fourier method (use --backend "
+            "cpu)");
     if (options.fourier.doublePrecision) return impl_->render<double>(tf, view, options, stats);
     return impl_->render<float>(tf, view, options, stats);
 }

@@ -56,8 +56,7 @@ ZoomMap ZoomMap::make(const FourierFrame& f) {
 
 template <typename T>
 SliceSynthesizer<T>::SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
-                                      const spectral::PrunedSliceInverse<T>& inverse,
-                                      double scale)
+                                      const spectral::PrunedSliceInverse<T>& inverse, double scale)
     : f_(f), map_(map), inv_(inverse), scale_(scale) {
     phI_.resize(std::size_t(map.cols));
     phJ_.resize(map.rows.size());

@@ -29,15 +29,15 @@ struct SliceStageTimes {
 // along i) lands in the zoomed Iz x Jz spectrum, with the even-length Nyquist split, and
 // the derivative ramps i 2 pi xi / P (Nyquist bin 0).
 struct ZoomMap {
-    int64_t cols = 0;                 // Pi / 2 + 1
-    std::vector<double> colWeight;    // per source column (1, or 1/2: split Nyquist)
+    int64_t cols = 0;               // Pi / 2 + 1
+    std::vector<double> colWeight;  // per source column (1, or 1/2: split Nyquist)
     struct Target {
         int64_t src, dst;
         double weight;
     };
-    std::vector<Target> rows;         // source row -> zoomed row (one or two each)
-    std::vector<double> rampI;        // per column: 2 pi xi / Pi (imaginary ramp)
-    std::vector<double> rampJ;        // per target in `rows`
+    std::vector<Target> rows;   // source row -> zoomed row (one or two each)
+    std::vector<double> rampI;  // per column: 2 pi xi / Pi (imaginary ramp)
+    std::vector<double> rampJ;  // per target in `rows`
     static ZoomMap make(const FourierFrame& f);
 };
 

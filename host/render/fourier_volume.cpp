@@ -29,8 +29,8 @@ spectral::Window toWindow(SpectralWindow w) {
 }  // namespace
 
 template <typename T>
-FourierVolume<T>::FourierVolume(const std::vector<float>& normalized, const Dims& dims,
-                                int border, SpectralWindow window, int threads)
+FourierVolume<T>::FourierVolume(const std::vector<float>& normalized, const Dims& dims, int border,
+                                SpectralWindow window, int threads)
     : border_(border), window_(window) {
     Timer t;
     const int64_t b = border;

@@ -53,8 +53,8 @@ class FourierVolume {
 // Bytes of a K-resampled (mixed-domain) volume for these lengths.
 template <typename T>
 uint64_t mixedVolumeBytes(const spectral::SpectrumShape& oriented, int64_t Kr) {
-    return uint64_t(spectral::halfLength(oriented.n[0])) * uint64_t(oriented.n[1]) *
-           uint64_t(Kr) * sizeof(std::complex<T>);
+    return uint64_t(spectral::halfLength(oriented.n[0])) * uint64_t(oriented.n[1]) * uint64_t(Kr) *
+           sizeof(std::complex<T>);
 }
 
 // K resampling of an oriented spectrum to Kr slices (see the file comment). `out` is

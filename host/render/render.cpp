@@ -4,18 +4,20 @@
 #include "fsw/classic_renderer.hpp"
 #include "fsw/error.hpp"
 #include "fsw/fourier_renderer.hpp"
+#include "fsw/preintegrated_renderer.hpp"
 
 namespace fsw {
 
 Method parseMethod(const std::string& name) {
     if (name == "classic") return Method::Classic;
     if (name == "fourier") return Method::Fourier;
-    if (name == "preintegrated" || name == "spatial")
+    if (name == "preintegrated") return Method::Preintegrated;
+    if (name == "spatial")
         throw InputError("--method " + name +
                          ": not yet implemented in this version of fsw (available: fourier, "
-                         "classic)");
+                         "classic, preintegrated)");
     throw InputError("--method: unknown method '" + name +
-                     "' (expected fourier or classic; preintegrated and spatial are planned)");
+                     "' (expected fourier, classic or preintegrated; spatial is planned)");
 }
 
 SpectralWindow parseSpectralWindow(const std::string& name) {
@@ -42,6 +44,10 @@ Image render(const Volume& volume, const TransferFunction& tf, const View& view,
         }
         case Method::Fourier: {
             FourierRenderer r(volume);
+            return r.render(tf, view, options, stats);
+        }
+        case Method::Preintegrated: {
+            PreintegratedRenderer r(volume);
             return r.render(tf, view, options, stats);
         }
     }

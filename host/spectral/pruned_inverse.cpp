@@ -91,8 +91,8 @@ void PrunedSliceInverse<T>::columns(std::complex<T>* compact) const {
 }
 
 template <typename T>
-void PrunedSliceInverse<T>::row(const std::complex<T>* compact, int64_t j,
-                                std::complex<T>* scratch, T* out) const {
+void PrunedSliceInverse<T>::row(const std::complex<T>* compact, int64_t j, std::complex<T>* scratch,
+                                T* out) const {
     std::memcpy(static_cast<void*>(scratch), compact + j * cols_,
                 std::size_t(cols_) * sizeof(std::complex<T>));
     Fftw<T>::runC2r(rowPlan_, scratch, out);

@@ -27,8 +27,8 @@ struct FourierStageTimes {
     int64_t Iz = 0, Jz = 0;              // zoomed slice size
     int64_t columnPasses = 0;            // pruned first passes (each: Iz/2+1 -> Pi/2+1 columns)
     int64_t columnsPerPass = 0;
-    int64_t rowTransforms = 0;           // C2R rows of length Iz
-    uint64_t bytes = 0;                  // spectra and buffers held by the renderer
+    int64_t rowTransforms = 0;  // C2R rows of length Iz
+    uint64_t bytes = 0;         // spectra and buffers held by the renderer
 };
 
 // Where a ray of the intermediate image reached the surface: the first sample at which its

@@ -6,16 +6,17 @@
 
 #include "fsw/backend.hpp"
 #include "fsw/image.hpp"
+#include "fsw/preintegration.hpp"
 #include "fsw/transfer_function.hpp"
 #include "fsw/view.hpp"
 #include "fsw/volume.hpp"
 
 namespace fsw {
 
-enum class Method { Classic, Fourier };
+enum class Method { Classic, Fourier, Preintegrated };
 enum class WarpFilter { Bilinear, CatmullRom };
 
-// Parses "classic" or "fourier" (later issues add "preintegrated", "spatial"); throws
+// Parses "classic", "fourier" or "preintegrated" (a later issue adds "spatial"); throws
 // InputError naming the option for unknown or not-yet-implemented methods.
 Method parseMethod(const std::string& name);
 WarpFilter parseWarpFilter(const std::string& name);
@@ -48,6 +49,28 @@ struct FourierOptions {
     bool doublePrecision = false;
     // Progress on stderr for long renders.
     bool progress = false;
+    // Classification of the samples: point sampling through the opacity-corrected transfer
+    // function, or the pre-integration table of the slab between consecutive (ray-aligned)
+    // slices (table settings from RenderOptions::preintegrated: lookup, size, integration).
+    enum class Classify { Point, Preintegrated };
+    Classify classify = Classify::Point;
+};
+
+// Settings of the pre-integrated shear-warp (Schulze et al. 2003): slabs between adjacent
+// slices classified by a pre-integration table lookup T[s_f][s_b].
+struct PreintegratedOptions {
+    // Nearest or bilinear interpolation between the table's entries.
+    TableLookup lookup = TableLookup::Nearest;
+    // Where the back slice's interpolated scalars wait for the next slab: two slice-sized
+    // buffers (Slice) or one intermediate-image-sized buffer (Image); same image either way.
+    enum class Buffer { Slice, Image };
+    Buffer buffer = Buffer::Slice;
+    // On: the table (built for unit length) is corrected to the view's slab length,
+    // a' = 1 - (1 - a)^d, c' = c a' / a. Off: the unit-length table is used as is (the
+    // paper's NC; exact only where the slab length is 1).
+    bool opacityCorrection = true;
+    int tableSize = 256;  // entries per axis
+    PreintegrationMethod integration = PreintegrationMethod::Exact;
 };
 
 struct RenderOptions {
@@ -67,6 +90,7 @@ struct RenderOptions {
     Backend backend = Backend::Cpu;
     int device = -1;
     FourierOptions fourier;
+    PreintegratedOptions preintegrated;
 };
 
 struct RenderStats {

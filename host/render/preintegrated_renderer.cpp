@@ -1,0 +1,420 @@
+// Pre-integrated shear-warp (Schulze et al. 2003) on the CPU: slabs between adjacent slices
+// composited front to back onto the intermediate image, each classified by one lookup in the
+// pre-integration table at the bilinearly interpolated (front, back) scalars of its ray, then
+// warped. As in the classic renderer each thread owns whole rows of the intermediate image
+// and walks every slab for them, so the image does not depend on the thread count. The
+// buffer slices shrink accordingly to the row being composited: two slice-sized rows indexed
+// by the slice's own column (Slice) or one intermediate-image-sized row indexed by the pixel
+// (Image); an entry carries the slice it holds, and a scalar that is not buffered (the pixel
+// was skipped or not covered by the previous slab) is interpolated afresh by the very same
+// expression, so both buffers, and no buffer, give bit-identical images.
+#include "fsw/preintegrated_renderer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+
+#include "classify/shading.hpp"
+#include "render/preintegrated_opencl.hpp"
+#include "render/preintegrated_table.hpp"
+#include "render/slice_stack.hpp"
+#include "render/warp.hpp"
+#include "util/parallel.hpp"
+#include "util/timer.hpp"
+
+namespace fsw {
+
+namespace {
+
+// Placement of one slice along one axis (the classic renderer's): integer offset n and
+// bilinear weight w of the upper tap, snapped so exact integer offsets give w == 0.
+struct AxisPlacement {
+    int n = 0;
+    bool exact = true;
+    float w = 0;  // weight of tap index0 + 1
+    int first() const { return exact ? n : n + 1; }
+    int last(int size) const { return n + size - 1; }
+    int tap(int c) const { return exact ? c - n : c - n - 1; }
+};
+
+AxisPlacement place(double offset) {
+    AxisPlacement p;
+    double fl = std::floor(offset);
+    double frac = offset - fl;
+    if (frac > 1 - 1e-9) {
+        fl += 1;
+        frac = 0;
+    }
+    p.n = int(fl);
+    p.exact = frac < 1e-9;
+    p.w = p.exact ? 0.0f : float(1 - frac);
+    return p;
+}
+
+// Skip links over a row: find(u) is the first pixel >= u that is not opaque.
+class OpaqueLinks {
+  public:
+    void reset(int n) {
+        next_.resize(std::size_t(n) + 1);
+        std::iota(next_.begin(), next_.end(), 0);
+    }
+    int find(int u) {
+        int r = u;
+        while (next_[std::size_t(r)] != r) r = next_[std::size_t(r)];
+        while (next_[std::size_t(u)] != r) {
+            const int nx = next_[std::size_t(u)];
+            next_[std::size_t(u)] = r;
+            u = nx;
+        }
+        return r;
+    }
+    void markOpaque(int u) { next_[std::size_t(u)] = u + 1; }
+
+  private:
+    std::vector<int> next_;
+};
+
+// Bilinear interpolation at tap p (upper-left) with weights wi, wj of the taps +1: the
+// classic renderer's expression, operation for operation.
+inline float bilerp(const float* p, int64_t rowStride, float wi, float wj) {
+    const float top = p[0] + wi * (p[1] - p[0]);
+    const float* q = p + rowStride;
+    const float bot = q[0] + wi * (q[1] - q[0]);
+    return top + wj * (bot - top);
+}
+
+inline void bilerpGradient(const float* G, int64_t rowStride, float wi, float wj, float g[3]) {
+    const float* G1 = G + rowStride * 3;
+    for (int a = 0; a < 3; ++a) {
+        const float t = G[a] + wi * (G[3 + a] - G[a]);
+        const float b = G1[a] + wi * (G1[3 + a] - G1[a]);
+        g[a] = t + wj * (b - t);
+    }
+}
+
+// What the row loop needs for one frame.
+struct Frame {
+    const SliceStack* S = nullptr;
+    const AxisPlacement* pi = nullptr;
+    const AxisPlacement* pj = nullptr;
+    int W = 0;
+    bool frontIsK0 = true;
+    TableView table;
+    const ZeroRanges* zero = nullptr;
+    bool skipEmpty = true, terminate = true;
+    float ert = 0.99f;
+    const HeadlightShader* shader = nullptr;
+    Image* inter = nullptr;
+};
+
+// Per-thread buffer rows. Slice: two rows of I entries (slice order m in row m & 1, at the
+// slice's tap column); Image: one row of W entries at the pixel. tag = slice order held.
+struct RowBuffers {
+    std::vector<float> value, gradient;
+    std::vector<int> tag;
+    int n = 0;  // entries per buffer row
+};
+
+template <bool kShade, TableLookup kLookup, bool kImageBuffer>
+int64_t compositeRows(const Frame& f, int v0, int v1) {
+    const SliceStack& S = *f.S;
+    const int I = S.I, J = S.J, K = S.K, W = f.W;
+    const int64_t rs = S.rowStride;
+    // Locals, so that stores through float pointers need not reload them.
+    const TableView table = f.table;
+    const bool skipEmpty = f.skipEmpty, terminate = f.terminate, frontIsK0 = f.frontIsK0;
+    const float ert = f.ert;
+    OpaqueLinks links;
+    RowBuffers buf;
+    buf.n = kImageBuffer ? W : I;
+    const int rows = kImageBuffer ? 1 : 2;
+    buf.value.assign(std::size_t(buf.n) * rows, 0.0f);
+    buf.tag.assign(buf.value.size(), -1);
+    if (kShade) buf.gradient.assign(buf.value.size() * 3, 0.0f);
+    int64_t samples = 0;
+    for (int v = v0; v < v1; ++v) {
+        float* row = f.inter->at(0, v);
+        links.reset(W);
+        std::fill(buf.tag.begin(), buf.tag.end(), -1);
+        for (int kk = 0; kk + 1 < K; ++kk) {
+            const int kf = frontIsK0 ? kk : K - 1 - kk;
+            const int kb = frontIsK0 ? kk + 1 : K - 2 - kk;
+            const AxisPlacement &PJf = f.pj[kf], &PJb = f.pj[kb];
+            if (v < PJf.first() || v > PJf.last(J) || v < PJb.first() || v > PJb.last(J)) continue;
+            const AxisPlacement &PIf = f.pi[kf], &PIb = f.pi[kb];
+            const int j0f = PJf.tap(v), j0b = PJb.tap(v);
+            const float wif = PIf.w, wjf = PJf.w, wib = PIb.w, wjb = PJb.w;
+            const int tf0 = PIf.tap(0), tb0 = PIb.tap(0);  // tap column = u + t0
+            const int uEnd = std::min(PIf.last(I), PIb.last(I));
+            const int64_t rowF = S.index(0, j0f, kf), rowB = S.index(0, j0b, kb);
+            const float* baseF = &S.values[std::size_t(rowF)];
+            const float* baseB = &S.values[std::size_t(rowB)];
+            const float* gradF = kShade ? &S.gradients[std::size_t(rowF) * 3] : nullptr;
+            const float* gradB = kShade ? &S.gradients[std::size_t(rowB) * 3] : nullptr;
+            const std::size_t blockF = S.blockIndex(kf, j0f, 0), blockB = S.blockIndex(kb, j0b, 0);
+            // Where the front and back scalars of pixel u are buffered: row fRow + u + fOff
+            // (the front slice's tap column for Slice, the pixel for Image), likewise back.
+            const std::size_t n = std::size_t(buf.n);
+            const std::size_t fRow = kImageBuffer ? 0 : n * std::size_t(kk & 1);
+            const std::size_t bRow = kImageBuffer ? 0 : n * std::size_t((kk + 1) & 1);
+            const int fOff = kImageBuffer ? 0 : tf0, bOff = kImageBuffer ? 0 : tb0;
+            int runEnd = -1;  // the current pair of min-max blocks covers pixels < runEnd
+            bool runVisible = true;
+            int u = links.find(std::max(PIf.first(), PIb.first()));
+            while (u <= uEnd) {
+                const int i0f = u + tf0, i0b = u + tb0;
+                if (skipEmpty) {
+                    if (u >= runEnd) {
+                        const int bf = i0f / SliceStack::kBlock, bb = i0b / SliceStack::kBlock;
+                        runEnd = u + std::min((bf + 1) * SliceStack::kBlock - i0f,
+                                              (bb + 1) * SliceStack::kBlock - i0b);
+                        const std::size_t xf = blockF + std::size_t(bf),
+                                          xb = blockB + std::size_t(bb);
+                        runVisible = !f.zero->transparent(std::min(S.blockMin[xf], S.blockMin[xb]),
+                                                          std::max(S.blockMax[xf], S.blockMax[xb]));
+                    }
+                    if (!runVisible) {
+                        u = links.find(std::min(uEnd + 1, runEnd));
+                        continue;
+                    }
+                }
+                // Front scalar: buffered by the previous slab, or interpolated afresh.
+                const std::size_t fi = fRow + std::size_t(u + fOff);
+                float sf, gf[3] = {0, 0, 0};
+                if (buf.tag[fi] == kk) {
+                    sf = buf.value[fi];
+                    if (kShade)
+                        for (int a = 0; a < 3; ++a) gf[a] = buf.gradient[fi * 3 + a];
+                } else {
+                    sf = bilerp(baseF + i0f, rs, wif, wjf);
+                    if (kShade) bilerpGradient(gradF + std::size_t(i0f) * 3, rs, wif, wjf, gf);
+                }
+                const float sb = bilerp(baseB + i0b, rs, wib, wjb);
+                float gb[3] = {0, 0, 0};
+                if (kShade) bilerpGradient(gradB + std::size_t(i0b) * 3, rs, wib, wjb, gb);
+                const std::size_t bi = bRow + std::size_t(u + bOff);
+                buf.value[bi] = sb;
+                buf.tag[bi] = kk + 1;
+                if (kShade)
+                    for (int a = 0; a < 3; ++a) buf.gradient[bi * 3 + a] = gb[a];
+                float c[4];
+                if (kLookup == TableLookup::Nearest)
+                    table.nearest(sf, sb, c);
+                else
+                    table.bilinear(sf, sb, c);
+                ++samples;
+                if (c[3] > 0) {
+                    if (kShade) {
+                        float g[3];
+                        for (int a = 0; a < 3; ++a) g[a] = 0.5f * (gf[a] + gb[a]);
+                        f.shader->shade(g, c);
+                    }
+                    float* d = row + std::size_t(u) * 4;
+                    const float tr = 1.0f - d[3];
+                    for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
+                    if (terminate && d[3] >= ert) links.markOpaque(u);
+                }
+                u = terminate ? links.find(u + 1) : u + 1;
+            }
+        }
+    }
+    return samples;
+}
+
+using RowFn = int64_t (*)(const Frame&, int, int);
+
+template <bool kShade, TableLookup kLookup>
+RowFn pickBuffer(bool image) {
+    return image ? &compositeRows<kShade, kLookup, true> : &compositeRows<kShade, kLookup, false>;
+}
+
+template <bool kShade>
+RowFn pickLookup(TableLookup lookup, bool image) {
+    return lookup == TableLookup::Nearest ? pickBuffer<kShade, TableLookup::Nearest>(image)
+                                          : pickBuffer<kShade, TableLookup::Bilinear>(image);
+}
+
+bool samePoints(const std::vector<TFPoint>& a, const std::vector<TFPoint>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].position != b[i].position || a[i].r != b[i].r || a[i].g != b[i].g ||
+            a[i].b != b[i].b || a[i].alpha != b[i].alpha)
+            return false;
+    return true;
+}
+
+}  // namespace
+
+struct PreintegratedRenderer::Impl {
+    Dims dims;
+    Vec3d spacing;
+    std::vector<float> normalized;
+    std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
+    Image inter;
+    ShearWarp sw;
+    std::unique_ptr<PreintegratedOpenCL> gpu;  // the OpenCL backend, created on first use
+
+    // The unit-length table of the last transfer function and its corrected copy.
+    struct Tables {
+        bool valid = false;
+        std::vector<TFPoint> points;
+        int size = 0;
+        PreintegrationMethod method = PreintegrationMethod::Exact;
+        PreintegrationTable base;
+        std::vector<double> logT;  // log(1 - a) of base, for the corrections
+        ZeroRanges zero;           // of base; conservative for the corrected copy
+        double length = -1;
+        PreintegrationTable corrected;
+    } tables;
+    const PreintegrationTable* last = nullptr;
+
+    PreintegratedOpenCL& openCL(int requestedDevice) {
+        const int device = resolveOpenCLDevice(requestedDevice);
+        if (!gpu || gpu->device() != device) gpu = std::make_unique<PreintegratedOpenCL>(device);
+        return *gpu;
+    }
+
+    SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
+        auto& s = stacks[std::size_t(f.principalAxis)];
+        if (!s)
+            s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
+        if (gradients) s->buildGradients(threads);
+        return *s;
+    }
+
+    // The table for this frame: built for unit length when the TF (or size, method)
+    // changed; corrected to `length` when `correct` (cached while the length is the same).
+    const PreintegrationTable& table(const TransferFunction& tf, const PreintegratedOptions& o,
+                                     double length, int threads) {
+        Tables& t = tables;
+        if (!t.valid || t.size != o.tableSize || t.method != o.integration ||
+            !samePoints(t.points, tf.points())) {
+            t.valid = false;
+            t.base = buildPreintegrationTable(tf, 1.0, o.tableSize, o.integration, threads);
+            t.logT = logTransmittance(t.base);
+            t.zero = ZeroRanges(t.base);
+            t.points = tf.points();
+            t.size = o.tableSize;
+            t.method = o.integration;
+            t.length = -1;
+            t.corrected = PreintegrationTable{};
+            t.valid = true;
+        }
+        if (!o.opacityCorrection) {
+            last = &t.base;
+            return t.base;
+        }
+        if (t.length != length) {
+            correctForLength(t.base, t.logT, length, threads, t.corrected);
+            t.length = length;
+        }
+        last = &t.corrected;
+        return t.corrected;
+    }
+};
+
+PreintegratedRenderer::PreintegratedRenderer(const Volume& volume)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->dims = volume.dims();
+    impl_->spacing = volume.spacing();
+    impl_->normalized = volume.normalizedFloats();
+}
+
+PreintegratedRenderer::~PreintegratedRenderer() = default;
+
+const Image& PreintegratedRenderer::intermediate() const {
+    return impl_->inter;
+}
+const ShearWarp& PreintegratedRenderer::lastFactorization() const {
+    return impl_->sw;
+}
+const PreintegrationTable& PreintegratedRenderer::lastTable() const {
+    static const PreintegrationTable empty;
+    return impl_->last ? *impl_->last : empty;
+}
+
+Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
+                                    const RenderOptions& opt, RenderStats* stats) {
+    Timer total;
+    const int threads = resolveThreads(opt.threads);
+    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
+    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    impl_->sw = sw;
+    PreintegratedOpenCL* gpu =
+        opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
+    Timer pre;
+    const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
+    // Slab length in units of the TF's reference length (one voxel of the finest spacing).
+    const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
+    const double length = sw.sampleDistancePhysical() / dref;
+    const PreintegrationTable& table = impl_->table(tf, opt.preintegrated, length, threads);
+    const double preMs = pre.ms();
+
+    const bool shade = opt.shading.enabled;
+    const int W = sw.interWidth, H = sw.interHeight;
+    const int I = S.I, J = S.J, K = S.K;
+    std::vector<AxisPlacement> pi(static_cast<std::size_t>(K)), pj(static_cast<std::size_t>(K));
+    for (int k = 0; k < K; ++k) {
+        pi[std::size_t(k)] = place(sw.offsetI(k));
+        pj[std::size_t(k)] = place(sw.offsetJ(k));
+    }
+    Image& inter = impl_->inter;
+    if (gpu) {
+        std::vector<SlicePlacement> sp(static_cast<std::size_t>(K));
+        for (std::size_t k = 0; k < sp.size(); ++k) {
+            const AxisPlacement &PI = pi[k], &PJ = pj[k];
+            sp[k] = {PI.first(), PI.last(I), PJ.first(), PJ.last(J),
+                     -PI.tap(0), -PJ.tap(0), PI.w,       PJ.w};
+        }
+        Image out = gpu->render(S, sp, sw, table, view, opt, inter, stats);
+        if (stats) {
+            stats->preprocessMs += preMs;
+            stats->totalMs = total.ms();
+            stats->sampleDistance = sw.sampleDistanceVoxels();
+        }
+        return out;
+    }
+
+    const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
+    Frame f;
+    f.S = &S;
+    f.pi = pi.data();
+    f.pj = pj.data();
+    f.W = W;
+    f.frontIsK0 = sw.frontIsK0;
+    f.table = TableView(table);
+    f.zero = &impl_->tables.zero;
+    f.skipEmpty = opt.skipEmpty;
+    f.terminate = opt.ertThreshold < 1.0;
+    f.ert = float(opt.ertThreshold);
+    f.shader = &shader;
+    inter = Image(W, H);
+    f.inter = &inter;
+    const bool image = opt.preintegrated.buffer == PreintegratedOptions::Buffer::Image;
+    const RowFn rows = shade ? pickLookup<true>(opt.preintegrated.lookup, image)
+                             : pickLookup<false>(opt.preintegrated.lookup, image);
+    std::atomic<int64_t> samples{0};
+
+    Timer comp;
+    parallelFor(H, threads, 2,
+                [&](int64_t v0, int64_t v1) { samples += rows(f, int(v0), int(v1)); });
+    const double compMs = comp.ms();
+
+    Timer warp;
+    Image out = warpImage(inter, sw, view.width, view.height, opt.warp, threads);
+    if (stats) {
+        stats->preprocessMs = preMs;
+        stats->compositeMs = compMs;
+        stats->warpMs = warp.ms();
+        stats->totalMs = total.ms();
+        stats->samples = samples.load();
+        stats->slices = K;
+        stats->interWidth = W;
+        stats->interHeight = H;
+        stats->sampleDistance = sw.sampleDistanceVoxels();
+    }
+    return out;
+}
+
+}  // namespace fsw

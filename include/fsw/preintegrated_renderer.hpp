@@ -1,0 +1,42 @@
+// The pre-integrated shear-warp renderer (Schulze, Kraus, Lang, Ertl 2003): the classic
+// shear-warp's slices, but each slab between adjacent slices k and k + 1 is classified as a
+// whole by a pre-integration table lookup T[s_f][s_b] of the bilinearly interpolated scalars
+// of its front and back slice on the same ray; buffer slices keep the back slice's scalars
+// for the next slab, opacity correction adapts the unit-length table to the view's slab
+// length, early ray termination and empty-space skipping as in the classic renderer,
+// optional headlight shading from the slab's mean gradient, the same warp.
+#pragma once
+#include <memory>
+
+#include "fsw/factorization.hpp"
+#include "fsw/preintegration.hpp"
+#include "fsw/render.hpp"
+
+namespace fsw {
+
+class PreintegratedRenderer {
+  public:
+    // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
+    // blocks and gradients are built on first use and cached, as is the pre-integration
+    // table (rebuilt when the transfer function, table size or integration method changes;
+    // its opacity-corrected copy when, in addition, the slab length changes).
+    explicit PreintegratedRenderer(const Volume& volume);
+    ~PreintegratedRenderer();
+    PreintegratedRenderer(const PreintegratedRenderer&) = delete;
+    PreintegratedRenderer& operator=(const PreintegratedRenderer&) = delete;
+
+    // Renders with options.preintegrated (options.method is not consulted).
+    Image render(const TransferFunction& tf, const View& view, const RenderOptions& options,
+                 RenderStats* stats = nullptr);
+    // The intermediate (sheared) image of the last render, premultiplied RGBA.
+    const Image& intermediate() const;
+    const ShearWarp& lastFactorization() const;
+    // The table the last render looked up (after opacity correction, when enabled).
+    const PreintegrationTable& lastTable() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fsw

@@ -1,0 +1,465 @@
+// Pre-integrated shear-warp renderer (CPU): buffer slices, table lookups, opacity correction,
+// early ray termination, empty-space skipping and threads against each other, a homogeneous
+// box against the analytic opacity, and a thin iso-shell against the reference ray caster
+// next to the classic renderer.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/generators.hpp"
+#include "fsw/preintegrated_renderer.hpp"
+#include "fsw/reference_raycaster.hpp"
+#include "render/preintegrated_table.hpp"
+
+using namespace fsw;
+
+namespace {
+
+Volume constantVolume(int n, const Vec3d& spacing) {
+    Volume v({n, n, n}, ScalarType::UInt8, spacing);
+    for (int64_t i = 0; i < v.voxelCount(); ++i) v.setValueAt(i, 255);
+    v.setRange(0, 255);
+    return v;
+}
+
+TransferFunction constantTF(double r, double g, double b, double a) {
+    return TransferFunction({{0.0, r, g, b, a}, {1.0, r, g, b, a}});
+}
+
+// A semi-transparent TF with colour variation and a transparent low range (so that
+// empty-space skipping has something to skip).
+TransferFunction rampTF() {
+    return TransferFunction({{0.0, 0.1, 0.2, 0.9, 0.0},
+                             {0.3, 0.1, 0.2, 0.9, 0.0},
+                             {0.5, 0.9, 0.6, 0.2, 0.15},
+                             {0.7, 1.0, 0.9, 0.8, 0.6},
+                             {1.0, 1.0, 1.0, 1.0, 0.8}});
+}
+
+// Chord length of the ray through the centre of the box [0, n - 1]^3 (the sample hull, in
+// voxel indices, physical spacing sp) along the physical direction dir, in physical units.
+double centralHullChord(int n, const Vec3d& sp, const Vec3& dir) {
+    const Vec3 d = normalize(dir);
+    double t = 1e300;
+    for (int a = 0; a < 3; ++a)
+        if (std::abs(d[a]) > 1e-12) t = std::min(t, 0.5 * (n - 1) * sp[a] / std::abs(d[a]));
+    return 2 * t;
+}
+
+double maxAbsDiff(const Image& a, const Image& b) {
+    if (a.width() != b.width() || a.height() != b.height()) return 1e30;
+    double d = 0;
+    for (std::size_t i = 0; i < a.pixels().size(); ++i)
+        d = std::max(d, double(std::abs(a.pixels()[i] - b.pixels()[i])));
+    return d;
+}
+
+double imageSum(const Image& img) {
+    double s = 0;
+    for (float v : img.pixels()) s += v;
+    return s;
+}
+
+// Runs the fsw tool; returns the exit code and appends stdout + stderr to `out`.
+int runCli(const std::string& args, std::string& out) {
+    const std::string cmd = std::string(FSW_CLI_PATH) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return -1;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+struct AzEl {
+    double az, el;
+};
+// Principal axes z, x, y, oblique views, both compositing orders.
+const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}, {135, 45}};
+
+}  // namespace
+
+TEST(Preintegrated, TableViewMatchesTheTablesOwnLookup) {
+    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.3, 64);
+    const TableView tv(t);
+    for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j) {
+            const float sf = -0.05f + 1.1f * float(i) / 40, sb = -0.05f + 1.1f * float(j) / 40;
+            float a[4], b[4];
+            tv.nearest(sf, sb, a);
+            t.lookup(sf, sb, TableLookup::Nearest, b);
+            for (int c = 0; c < 4; ++c) EXPECT_EQ(a[c], b[c]) << sf << " " << sb;
+            tv.bilinear(sf, sb, a);
+            t.lookup(sf, sb, TableLookup::Bilinear, b);
+            for (int c = 0; c < 4; ++c) EXPECT_NEAR(a[c], b[c], 1e-6) << sf << " " << sb;
+        }
+}
+
+TEST(Preintegrated, RepeatedOpacityCorrectionEqualsCorrectForLength) {
+    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.0, 64);
+    const std::vector<double> logT = logTransmittance(t);
+    PreintegrationTable out;
+    for (const double d : {1.0, 1.2247, 1.7320508, 0.5}) {
+        correctForLength(t, logT, d, 2, out);
+        const PreintegrationTable ref = correctForLength(t, d, 1);
+        EXPECT_EQ(out.size, ref.size);
+        EXPECT_EQ(out.length, ref.length);
+        EXPECT_TRUE(out.rgba == ref.rgba) << "length " << d;
+    }
+}
+
+TEST(Preintegrated, ZeroRangesAreExact) {
+    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.0, 64);
+    const ZeroRanges z(t);
+    // The TF is transparent below 0.3: the range [0, 0.25] must be, anything reaching past
+    // 0.3 must not.
+    EXPECT_TRUE(z.transparent(0.0f, 0.25f));
+    EXPECT_FALSE(z.transparent(0.0f, 0.35f));
+    EXPECT_FALSE(z.transparent(0.6f, 0.7f));
+    // A linear opacity ramp from 0: only exact zeros are transparent.
+    const PreintegrationTable r =
+        buildPreintegrationTable(TransferFunction({{0, 1, 1, 1, 0}, {1, 1, 1, 1, 1}}), 1.0, 64);
+    const ZeroRanges zr(r);
+    EXPECT_TRUE(zr.transparent(0.0f, 0.0f));
+    EXPECT_FALSE(zr.transparent(0.0f, 1e-6f));
+    EXPECT_FALSE(zr.transparent(0.5f, 0.5f));
+    // Whatever it says transparent looks up as zero everywhere in the range.
+    for (int a = 0; a < 20; ++a)
+        for (int b = a; b < 20; ++b) {
+            const float lo = float(a) / 40, hi = float(b) / 40;
+            if (!z.transparent(lo, hi)) continue;
+            const TableView tv(t);
+            for (float sf = lo; sf <= hi; sf += 0.003f)
+                for (float sb = lo; sb <= hi; sb += 0.003f) {
+                    float c[4];
+                    tv.bilinear(sf, sb, c);
+                    EXPECT_EQ(c[3], 0.0f);
+                }
+        }
+}
+
+TEST(Preintegrated, SliceAndImageBuffersGiveIdenticalImages) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = rampTF();
+    for (const bool shade : {false, true})
+        for (const double ert : {1.0, 0.95})
+            for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear})
+                for (const AzEl& ae : kViews) {
+                    View view;
+                    view.azimuth = ae.az;
+                    view.elevation = ae.el;
+                    view.width = view.height = 80;
+                    RenderOptions o;
+                    o.shading.enabled = shade;
+                    o.ertThreshold = ert;
+                    o.preintegrated.lookup = lk;
+                    o.preintegrated.buffer = PreintegratedOptions::Buffer::Slice;
+                    const Image sb = r.render(tf, view, o);
+                    const Image sbInter = r.intermediate();
+                    o.preintegrated.buffer = PreintegratedOptions::Buffer::Image;
+                    const Image ib = r.render(tf, view, o);
+                    EXPECT_GT(imageSum(sb), 10.0);
+                    EXPECT_TRUE(sb.pixels() == ib.pixels())
+                        << "az " << ae.az << " el " << ae.el << " shade " << shade << " ert " << ert
+                        << ": max diff " << maxAbsDiff(sb, ib);
+                    EXPECT_TRUE(sbInter.pixels() == r.intermediate().pixels());
+                }
+}
+
+TEST(Preintegrated, IdenticalAcrossThreadCountsAndSkipping) {
+    const Volume vol = GaussianField({40, 36, 30}, 7.0).sample();
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = rampTF();
+    for (const AzEl& ae : kViews) {
+        View view;
+        view.azimuth = ae.az;
+        view.elevation = ae.el;
+        view.width = view.height = 72;
+        RenderOptions o;
+        o.shading.enabled = true;
+        o.threads = 1;
+        RenderStats s1;
+        const Image one = r.render(tf, view, o, &s1);
+        o.threads = 3;
+        const Image three = r.render(tf, view, o);
+        o.skipEmpty = false;
+        RenderStats sAll;
+        const Image all = r.render(tf, view, o, &sAll);
+        EXPECT_GT(imageSum(one), 10.0);
+        EXPECT_TRUE(one.pixels() == three.pixels()) << "az " << ae.az << " el " << ae.el;
+        EXPECT_TRUE(one.pixels() == all.pixels()) << "az " << ae.az << " el " << ae.el;
+        // Skipping must have skipped something (the TF is transparent below 0.3).
+        EXPECT_LT(s1.samples, sAll.samples);
+    }
+}
+
+TEST(Preintegrated, NearestAndBilinearLookupsAreClose) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = rampTF();
+    for (const AzEl& ae : kViews) {
+        View view;
+        view.azimuth = ae.az;
+        view.elevation = ae.el;
+        view.width = view.height = 96;
+        RenderOptions o;
+        o.preintegrated.lookup = TableLookup::Nearest;
+        const Image nn = r.render(tf, view, o);
+        o.preintegrated.lookup = TableLookup::Bilinear;
+        const Image bl = r.render(tf, view, o);
+        const ImageDiff d = compareImages(nn, bl);
+        // Measured: rmse 3.1e-4 .. 6.5e-4, max 4.7e-3 .. 7.9e-3 (256 entries per axis).
+        EXPECT_LT(d.rmse, 1.5e-3) << "az " << ae.az << " el " << ae.el;
+        EXPECT_LT(d.maxError, 0.02) << "az " << ae.az << " el " << ae.el;
+        EXPECT_GT(d.maxError, 0.0);  // they are different lookups
+    }
+}
+
+TEST(Preintegrated, HomogeneousBoxOpacityIsAnalyticForManyViews) {
+    const double a = 0.04;  // opacity per unit length
+    const double tau = -std::log(1 - a);
+    for (const Vec3d sp : {Vec3d{1, 1, 1}, Vec3d{1, 0.7, 1.6}}) {
+        const int n = 33;
+        const Volume vol = constantVolume(n, sp);
+        PreintegratedRenderer r(vol);
+        const double dref = std::min({sp[0], sp[1], sp[2]});
+        for (const auto& ae : {std::pair{0.0, 0.0},
+                               {30.0, 10.0},
+                               {-65.0, 20.0},
+                               {120.0, -35.0},
+                               {95.0, 50.0},
+                               {10.0, 80.0},
+                               {200.0, -70.0},
+                               {45.0, 35.26}}) {
+            View view;
+            view.azimuth = ae.first;
+            view.elevation = ae.second;
+            view.width = view.height = 65;
+            const Mat4 R = viewRotation(view);
+            const Vec3 eyeZ{R.m[2][0], R.m[2][1], R.m[2][2]};  // eye z in world coordinates
+            // The slabs span the sample hull [0, n - 1]^3: n - 1 slabs along the centre ray.
+            const double L = centralHullChord(n, sp, eyeZ) / dref;
+            for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear}) {
+                RenderOptions o;
+                o.ertThreshold = 1.0;
+                // Some of these views leave only a few pixels' plateau where the rays cross
+                // all slices; Catmull-Rom would overshoot its edge by ~2e-4.
+                o.warp = WarpFilter::Bilinear;
+                o.preintegrated.lookup = lk;
+                const Image img = r.render(constantTF(1, 1, 1, a), view, o);
+                EXPECT_NEAR(img.at(32, 32)[3], 1 - std::exp(-tau * L), 2e-4)
+                    << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1];
+                EXPECT_NEAR(r.lastTable().length,
+                            r.lastFactorization().sampleDistancePhysical() / dref, 1e-12);
+                // Without opacity correction every slab counts as unit length.
+                o.preintegrated.opacityCorrection = false;
+                const Image nc = r.render(constantTF(1, 1, 1, a), view, o);
+                const double slabs = L * dref / r.lastFactorization().sampleDistancePhysical();
+                EXPECT_NEAR(nc.at(32, 32)[3], 1 - std::exp(-tau * slabs), 2e-4)
+                    << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1]
+                    << " slabs " << slabs;
+                EXPECT_EQ(r.lastTable().length, 1.0);
+            }
+        }
+    }
+}
+
+TEST(Preintegrated, OpacityCorrectionIsTheIdentityForUnitSlabs) {
+    // Axis-aligned views of a unit-spacing volume: slabs of length 1, NC == OC.
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    PreintegratedRenderer r(vol);
+    for (const AzEl& ae : {AzEl{0, 0}, AzEl{90, 0}, AzEl{0, 90}, AzEl{180, 0}}) {
+        View view;
+        view.azimuth = ae.az;
+        view.elevation = ae.el;
+        view.width = view.height = 64;
+        RenderOptions o;
+        const Image oc = r.render(rampTF(), view, o);
+        o.preintegrated.opacityCorrection = false;
+        const Image nc = r.render(rampTF(), view, o);
+        EXPECT_LE(maxAbsDiff(oc, nc), 1e-6);
+    }
+}
+
+TEST(Preintegrated, TableFollowsTheTransferFunction) {
+    // One renderer switching transfer functions must render what fresh renderers render.
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    const TransferFunction a = rampTF(), b = TransferFunction::preset("ml-iso");
+    View view;
+    view.azimuth = 30;
+    view.elevation = 20;
+    view.width = view.height = 64;
+    RenderOptions o;
+    PreintegratedRenderer r(vol);
+    const Image ra = r.render(a, view, o), rb = r.render(b, view, o);
+    view.azimuth = 31;  // another slab length: the corrected copy is redone
+    const Image rb2 = r.render(b, view, o);
+    PreintegratedRenderer fa(vol), fb(vol);
+    view.azimuth = 30;
+    EXPECT_TRUE(ra.pixels() == fa.render(a, view, o).pixels());
+    EXPECT_TRUE(rb.pixels() == fb.render(b, view, o).pixels());
+    view.azimuth = 31;
+    PreintegratedRenderer fb2(vol);
+    EXPECT_TRUE(rb2.pixels() == fb2.render(b, view, o).pixels());
+    EXPECT_FALSE(ra.pixels() == rb.pixels());
+}
+
+TEST(Preintegrated, EarlyTerminationChangesTheImageByLessThanItsThreshold) {
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = TransferFunction::preset("iso-solid");
+    for (const AzEl& ae : kViews) {
+        View view;
+        view.azimuth = ae.az;
+        view.elevation = ae.el;
+        view.width = view.height = 96;
+        RenderOptions o;
+        o.ertThreshold = 1.0;
+        o.warp = WarpFilter::Bilinear;  // convex weights: the bound carries over
+        RenderStats sFull, sErt;
+        const Image full = r.render(tf, view, o, &sFull);
+        const Image fullInter = r.intermediate();
+        o.ertThreshold = 0.95;
+        const Image ert = r.render(tf, view, o, &sErt);
+        // A terminated ray misses at most 1 - 0.95 of opacity (and no more premultiplied
+        // colour, the TF's colour being <= 1).
+        EXPECT_LE(maxAbsDiff(fullInter, r.intermediate()), 0.05 + 1e-6)
+            << "az " << ae.az << " el " << ae.el;
+        EXPECT_LE(maxAbsDiff(full, ert), 0.05 + 1e-6) << "az " << ae.az << " el " << ae.el;
+        EXPECT_LT(sErt.samples, sFull.samples) << "az " << ae.az << " el " << ae.el;
+    }
+}
+
+TEST(Preintegrated, ThinIsoShellIsClosedWhereTheClassicRendererHasHoles) {
+    // A Gaussian blob with a narrow opacity peak at 0.5 (iso-peak: 0.48 .. 0.52) is a thin
+    // shell, about 0.6 voxels thick: one point sample per voxel along the ray steps over it
+    // in places, the slab integral never does. Measured (128x128, magnify 2, rmse over RGBA
+    // against the reference at step 0.02; 3640 pixels inside the silhouette):
+    //   az 0 el 0:    classic 0.162 (312 holes), PI bilinear 0.060, nearest 0.061 (0 holes)
+    //   az 30 el 20:  classic 0.138 (198 holes), PI bilinear 0.055, nearest 0.055 (0 holes)
+    //   az -55 el 40: classic 0.158 (274 holes), PI bilinear 0.047, nearest 0.047 (0 holes)
+    const GaussianField field({48, 48, 48}, 9.0);
+    const Volume vol = field.sample();
+    const TransferFunction tf = TransferFunction::preset("iso-peak");
+    ClassicRenderer classic(vol);
+    PreintegratedRenderer pre(vol);
+    for (const AzEl& ae : {AzEl{0, 0}, AzEl{30, 20}, AzEl{-55, 40}}) {
+        View view;
+        view.azimuth = ae.az;
+        view.elevation = ae.el;
+        view.width = view.height = 128;
+        view.zoom = 2;
+        ReferenceOptions ro;
+        ro.step = 0.02;
+        const Image ref = renderReference(field, tf, view, ro);
+        RenderOptions o;
+        const Image ci = classic.render(tf, view, o);
+        o.preintegrated.lookup = TableLookup::Bilinear;
+        const Image pb = pre.render(tf, view, o);
+        o.preintegrated.lookup = TableLookup::Nearest;
+        const Image pn = pre.render(tf, view, o);
+        const ImageDiff dc = compareImages(ci, ref), db = compareImages(pb, ref),
+                        dn = compareImages(pn, ref);
+        // Holes: pixels well inside the shell's silhouette (the reference is nearly opaque
+        // there) where a renderer shows almost nothing.
+        int inside = 0, holesC = 0, holesB = 0, holesN = 0;
+        for (int y = 0; y < 128; ++y)
+            for (int x = 0; x < 128; ++x) {
+                if (ref.at(x, y)[3] < 0.5f) continue;
+                ++inside;
+                holesC += ci.at(x, y)[3] < 0.1f;
+                holesB += pb.at(x, y)[3] < 0.1f;
+                holesN += pn.at(x, y)[3] < 0.1f;
+            }
+        std::printf(
+            "az %g el %g: rmse classic %.4f, PI bilinear %.4f, PI nearest %.4f; "
+            "inside %d, holes classic %d, PI BL %d, PI NN %d\n",
+            ae.az, ae.el, dc.rmse, db.rmse, dn.rmse, inside, holesC, holesB, holesN);
+        EXPECT_GT(inside, 2000);
+        EXPECT_LT(db.rmse, 0.5 * dc.rmse);  // measured 0.30 .. 0.40 of the classic error
+        EXPECT_LT(dn.rmse, 0.5 * dc.rmse);
+        EXPECT_GT(holesC, 100);
+        EXPECT_EQ(holesB, 0);
+        EXPECT_EQ(holesN, 0);
+    }
+}
+
+TEST(Preintegrated, ShadingStaysWithinAlphaAndLightsTheShell) {
+    const GaussianField field({40, 40, 40}, 8.0);
+    const Volume vol = field.sample();
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = TransferFunction::preset("iso-peak");
+    View view;
+    view.azimuth = 20;
+    view.elevation = 10;
+    view.width = view.height = 96;
+    RenderOptions o;
+    o.shading.enabled = true;
+    o.warp = WarpFilter::Bilinear;
+    const Image img = r.render(tf, view, o);
+    ReferenceOptions ro;
+    ro.shading = o.shading;
+    ro.step = 0.02;
+    const Image ref = renderReference(field, tf, view, ro);
+    for (std::size_t i = 0; i < img.pixels().size(); i += 4) {
+        const float* p = &img.pixels()[i];
+        for (int c = 0; c < 3; ++c) EXPECT_LE(p[c], p[3] + 1e-6f);
+    }
+    const ImageDiff d = compareImages(img, ref);
+    std::printf("shaded shell: rmse vs reference %.4f\n", d.rmse);
+    EXPECT_LT(d.rmse, 0.05);
+}
+
+TEST(Preintegrated, OneCallEntryPointAndMethodName) {
+    EXPECT_EQ(parseMethod("preintegrated"), Method::Preintegrated);
+    const Volume vol = MarschnerLobbField::standard(41).sample();
+    View view;
+    view.width = view.height = 48;
+    RenderOptions o;
+    o.method = Method::Preintegrated;
+    RenderStats st;
+    const Image a = render(vol, rampTF(), view, o, &st);
+    PreintegratedRenderer r(vol);
+    EXPECT_TRUE(a.pixels() == r.render(rampTF(), view, o).pixels());
+    EXPECT_EQ(st.slices, 41);
+    EXPECT_GT(st.samples, 0);
+}
+
+TEST(Preintegrated, CommandLineOptions) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("fsw-pi-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string common = " --size 64x48 --tf ml-iso -q -o ";
+    std::string log;
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string();
+    ASSERT_EQ(runCli("render --method preintegrated --lookup bilinear --buffer slice "
+                     "--opacity-correction on --table-size 128" +
+                         common + a,
+                     log),
+              0)
+        << log;
+    ASSERT_EQ(runCli("render --method preintegrated --lookup bilinear --buffer image "
+                     "--opacity-correction on --table-size 128" +
+                         common + b,
+                     log),
+              0)
+        << log;
+    const Image ia = readImage(a), ib = readImage(b);
+    EXPECT_EQ(ia.width(), 64);
+    EXPECT_GT(imageSum(ia), 1.0);
+    EXPECT_TRUE(ia.pixels() == ib.pixels());  // the two buffers: the same image
+    for (const char* bad :
+         {"--lookup cubic", "--buffer row", "--opacity-correction maybe", "--table-size 1"}) {
+        std::string out;
+        EXPECT_EQ(runCli(std::string("render --method preintegrated ") + bad + common + a, out), 2)
+            << bad << ": " << out;
+    }
+    fs::remove_all(dir);
+}
