@@ -253,8 +253,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     const int B = batchSize(threads);
     spectral::AlignedVector<T>& store = st.store;
     store.resize(std::size_t(B * channels * channelSize));  // rows are written before use
-    // Per slot and zoomed row: the runs of samples the transfer function may show on pixels
-    // not yet opaque, as [first, last] pairs in runs[slot] from rowRuns[.] to rowRuns[. + 1].
+    // Per slot and zoomed row t: the runs of samples the transfer function may show, as
+    // [first, last] pairs in runs[slot], entries rowRuns[2 (slot Jz + t)] up to (excluding)
+    // rowRuns[2 (slot Jz + t) + 1]; opaque pixels are skipped while compositing.
     std::vector<std::vector<int32_t>> runs(static_cast<std::size_t>(B));
     std::vector<int32_t> rowRuns(std::size_t(B * fr.Jz) * 2);
     std::vector<std::vector<uint8_t>> masks(static_cast<std::size_t>(B),
