@@ -10,19 +10,10 @@
 #include "fsw/factorization.hpp"
 #include "fsw/image.hpp"
 #include "fsw/render.hpp"
+#include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 
 namespace fsw {
-
-// Where slice k lands on the intermediate image (the CPU renderer's placement, so both
-// backends snap offsets identically): pixel (u, v) is covered when firstU <= u <= lastU and
-// firstV <= v <= lastV, its upper-left tap is (u - offU, v - offV) and wi, wj are the bilinear
-// weights of the taps +1. Layout shared with SlicePlace in kernels/classic.cl.
-struct SlicePlacement {
-    int32_t firstU = 0, lastU = -1, firstV = 0, lastV = -1;
-    int32_t offU = 0, offV = 0;
-    float wi = 0, wj = 0;
-};
 
 class ClassicOpenCL {
   public:

@@ -77,19 +77,11 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     const bool shade = opt.shading.enabled;
     const int W = sw.interWidth, H = sw.interHeight;
     const int I = S.I, J = S.J, K = S.K;
-    std::vector<AxisPlacement> pi(static_cast<std::size_t>(K)), pj(static_cast<std::size_t>(K));
-    for (int k = 0; k < K; ++k) {
-        pi[std::size_t(k)] = place(sw.offsetI(k));
-        pj[std::size_t(k)] = place(sw.offsetJ(k));
-    }
+    const SlicePlacements placements(sw, K);
+    const std::vector<AxisPlacement>&pi = placements.i, &pj = placements.j;
     Image& inter = impl_->inter;
     if (gpu) {
-        std::vector<SlicePlacement> sp(static_cast<std::size_t>(K));
-        for (std::size_t k = 0; k < sp.size(); ++k) {
-            const AxisPlacement &PI = pi[k], &PJ = pj[k];
-            sp[k] = {PI.first(I), PI.last(I), PJ.first(J), PJ.last(J),
-                     -PI.tap(0),  -PJ.tap(0), PI.w,        PJ.w};
-        }
+        const std::vector<SlicePlacement> sp = placements.forDevice(I, J);
         Image out = gpu->render(S, sp, sw, lut, view, opt, inter, stats);
         if (stats) {
             stats->preprocessMs += preMs;

@@ -22,6 +22,7 @@
 #include "opencl/kernels.hpp"
 #include "opencl/runtime.hpp"
 #include "render/fourier_slices.hpp"
+#include "render/render_opencl.hpp"
 #include "spectral/clfft_plans.hpp"
 #include "spectral/factors.hpp"
 #include "spectral/spectral_opencl.hpp"
@@ -33,7 +34,6 @@ namespace {
 
 // Transforms per batched C2R: 32 slices without shading, 8 with (4 channels each).
 constexpr int kTransforms = 32;
-constexpr int kShadeParams = 13;
 constexpr std::size_t kProbeSamples = 512;
 
 // The slice record of kernels/fourier.cl (FourierSliceInfo).
@@ -282,22 +282,13 @@ struct FourierOpenCL::State {
 
     template <typename Real>
     void uploadShading(const Shading& s, const Mat4& nm) {
-        std::array<Real, kShadeParams> p{};
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c) p[std::size_t(r * 3 + c)] = Real(nm.m[r][c]);
-        p[9] = Real(s.ambient);
-        p[10] = Real(s.diffuse);
-        p[11] = Real(s.specular);
-        p[12] = Real(s.shininess);
-        ctx.write(shade, sizeof(p), p.data());
+        writeShading<Real>(ctx, shade, s, nm);
     }
 
     template <typename Real>
     void setWarpArgs(int W, int H, int width, int height, const std::array<double, 6>& A,
                      int catmull) {
-        ctx.setArgs(warp, "warp", inter.buf, cl_int(W), cl_int(H), out.buf, cl_int(width),
-                    cl_int(height), Real(A[0]), Real(A[1]), Real(A[2]), Real(A[3]), Real(A[4]),
-                    Real(A[5]), cl_int(catmull));
+        fsw::setWarpArgs<Real>(ctx, warp, inter.buf, W, H, out.buf, width, height, A, catmull);
     }
 };
 

@@ -39,6 +39,8 @@ struct State {
     spectral::AlignedVector<T> store;   // batch of real slices, kept between frames
     std::vector<int32_t> links;
     std::vector<float> previous;  // pre-integrated classification: last sample per pixel
+    // The pruned slice inverse (FFTW_MEASURE plans), rebuilt only when the slice size changes.
+    std::unique_ptr<spectral::PrunedSliceInverse<T>> inverse;
 };
 
 int64_t roundUp16(int64_t n) {
@@ -215,7 +217,10 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     stages.kInverseMs = kt.inverseMs;
 
     const ZoomMap map = ZoomMap::make(fr);
-    const spectral::PrunedSliceInverse<T> inv(fr.Iz, fr.Jz, map.cols);
+    if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
+        st.inverse->cols() != map.cols)
+        st.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
+    const spectral::PrunedSliceInverse<T>& inv = *st.inverse;
     const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
     const bool terminate = opt.ertThreshold < 1.0;

@@ -11,6 +11,7 @@
 #include "classify/shading.hpp"
 #include "opencl/kernels.hpp"
 #include "opencl/runtime.hpp"
+#include "render/render_opencl.hpp"
 #include "util/timer.hpp"
 
 namespace fsw {
@@ -19,8 +20,6 @@ namespace {
 
 static_assert(sizeof(SlicePlacement) == 32,
               "SlicePlacement must match SlicePlace in preintegrated.cl");
-
-constexpr int kShadeParams = 13;
 
 // Double precision for the shading and the warp coordinates when the device has fp64,
 // unless FSW_OPENCL_FP32=1 (as in the classic backend).
@@ -45,11 +44,7 @@ struct PreintegratedOpenCL::State {
     cl::Kernel composite, warp;
     std::size_t lx = 16, ly = 8;
 
-    struct Axis {
-        const SliceStack* source = nullptr;
-        cl::Buffer values, gradients;
-        bool hasGradients = false;
-    };
+    using Axis = DeviceSliceStack;
     std::array<Axis, 3> axes;
     std::vector<float> tableHost;  // what the device's table holds
     cl::Buffer table, place, shade, inter, out, samples;
@@ -82,43 +77,18 @@ struct PreintegratedOpenCL::State {
     }
 
     Axis& upload(int axis, const SliceStack& S, bool gradients) {
-        Axis& a = axes[std::size_t(axis)];
-        if (a.source != &S) {
-            a = Axis{};
-            a.values = ctx.buffer(S.values.size() * sizeof(float), CL_MEM_READ_ONLY);
-            ctx.write(a.values, S.values.size() * sizeof(float), S.values.data());
-            a.source = &S;
-        }
-        if (gradients && !a.hasGradients) {
-            if (S.gradients.size() != S.values.size() * 3)
-                throw Error(
-                    "pre-integrated OpenCL renderer: shading needs the slice stack's "
-                    "gradients");
-            a.gradients = ctx.buffer(S.gradients.size() * sizeof(float), CL_MEM_READ_ONLY);
-            ctx.write(a.gradients, S.gradients.size() * sizeof(float), S.gradients.data());
-            a.hasGradients = true;
-        }
-        return a;
+        return axes[std::size_t(axis)].upload(ctx, S, gradients, "pre-integrated OpenCL renderer");
     }
 
     template <typename Real>
     void setWarpArgs(int W, int H, int width, int height, const std::array<double, 6>& A,
                      int catmull) {
-        ctx.setArgs(warp, "warp", inter, cl_int(W), cl_int(H), out, cl_int(width), cl_int(height),
-                    Real(A[0]), Real(A[1]), Real(A[2]), Real(A[3]), Real(A[4]), Real(A[5]),
-                    cl_int(catmull));
+        fsw::setWarpArgs<Real>(ctx, warp, inter, W, H, out, width, height, A, catmull);
     }
 
     template <typename Real>
     void uploadShading(const RenderOptions& opt, const Mat4& nm) {
-        std::array<Real, kShadeParams> p{};
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c) p[std::size_t(r * 3 + c)] = Real(nm.m[r][c]);
-        p[9] = Real(opt.shading.ambient);
-        p[10] = Real(opt.shading.diffuse);
-        p[11] = Real(opt.shading.specular);
-        p[12] = Real(opt.shading.shininess);
-        ctx.write(shade, sizeof(p), p.data());
+        writeShading<Real>(ctx, shade, opt.shading, nm);
     }
 };
 

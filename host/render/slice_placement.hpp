@@ -4,6 +4,7 @@
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -34,6 +35,38 @@ inline AxisPlacement place(double offset) {
     p.w = p.exact ? 0.0f : float(1 - frac);
     return p;
 }
+
+// Where slice k lands on the intermediate image (the CPU renderer's placement, so both
+// backends snap offsets identically): pixel (u, v) is covered when firstU <= u <= lastU and
+// firstV <= v <= lastV, its upper-left tap is (u - offU, v - offV) and wi, wj are the bilinear
+// weights of the taps +1. Layout shared with SlicePlace in kernels/classic.cl.
+struct SlicePlacement {
+    int32_t firstU = 0, lastU = -1, firstV = 0, lastV = -1;
+    int32_t offU = 0, offV = 0;
+    float wi = 0, wj = 0;
+};
+
+// Every slice's placement along i and j for a view (slices 0..K-1 at their sheared offsets).
+struct SlicePlacements {
+    std::vector<AxisPlacement> i, j;
+    template <typename Factorization>
+    SlicePlacements(const Factorization& sw, int K) : i(std::size_t(K)), j(std::size_t(K)) {
+        for (int k = 0; k < K; ++k) {
+            i[std::size_t(k)] = place(sw.offsetI(k));
+            j[std::size_t(k)] = place(sw.offsetJ(k));
+        }
+    }
+    // The same for the OpenCL kernels, for slices of I x J samples.
+    std::vector<SlicePlacement> forDevice(int I, int J) const {
+        std::vector<SlicePlacement> sp(i.size());
+        for (std::size_t k = 0; k < sp.size(); ++k) {
+            const AxisPlacement &PI = i[k], &PJ = j[k];
+            sp[k] = {PI.first(), PI.last(I), PJ.first(), PJ.last(J),
+                     -PI.tap(0), -PJ.tap(0), PI.w,       PJ.w};
+        }
+        return sp;
+    }
+};
 
 // Skip links over a row: find(u) is the first pixel >= u that is not opaque.
 class OpaqueLinks {
