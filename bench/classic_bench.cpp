@@ -18,7 +18,7 @@ namespace {
 const char* kBrainsmall = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
 }
 
-std::function<int()> addClassicBench(CLI::App& app) {
+BenchAction addClassicBench(CLI::App& app) {
     struct Args {
         std::string volume, json, tf = "linear-ramp";
         int frames = 90, size = 512, threads = 0;
@@ -92,5 +92,7 @@ std::function<int()> addClassicBench(CLI::App& app) {
         return 0;
     };
 }
+
+const BenchRegistration classicBenchReg("classic", addClassicBench);
 
 }  // namespace fsw::bench

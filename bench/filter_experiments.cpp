@@ -154,7 +154,7 @@ ErrorTable run(F&& experiment) {
 
 }  // namespace
 
-std::function<int()> addZoomErrorBench(CLI::App& app) {
+BenchAction addZoomErrorBench(CLI::App& app) {
     struct Args {
         std::string json, plot, boundary = "zero", frameUnit = "fine";
         int frame = 15;
@@ -196,7 +196,7 @@ std::function<int()> addZoomErrorBench(CLI::App& app) {
     };
 }
 
-std::function<int()> addShiftErrorBench(CLI::App& app) {
+BenchAction addShiftErrorBench(CLI::App& app) {
     struct Args {
         std::string json, plot, boundary = "zero";
         int frame = 7, steps = 21;
@@ -232,5 +232,8 @@ std::function<int()> addShiftErrorBench(CLI::App& app) {
         return 0;
     };
 }
+
+const BenchRegistration zoomErrorBenchReg("zoom-error", addZoomErrorBench);
+const BenchRegistration shiftErrorBenchReg("shift-error", addShiftErrorBench);
 
 }  // namespace fsw::bench

@@ -189,7 +189,7 @@ int runFourier(const RunSetup& run, const Volume& vol, const TransferFunction& t
 
 }  // namespace
 
-std::function<int()> addFourierStandardBench(CLI::App& app) {
+BenchAction addFourierStandardBench(CLI::App& app) {
     struct Args {
         std::string json, backend = "cpu";
         int frames = 3, size = 512, threads = 0;
@@ -225,7 +225,7 @@ std::function<int()> addFourierStandardBench(CLI::App& app) {
     };
 }
 
-std::function<int()> addFourierVolumeBench(CLI::App& app) {
+BenchAction addFourierVolumeBench(CLI::App& app) {
     struct Args {
         std::string volume, json, backend = "cpu", tf = "linear-ramp";
         int frames = 1, size = 512, threads = 0;
@@ -275,5 +275,8 @@ std::function<int()> addFourierVolumeBench(CLI::App& app) {
         return runFourier({"fourier-volume", d, a->backend, a->json, a->frames}, vol, tf, view, o);
     };
 }
+
+const BenchRegistration fourierStandardBenchReg("fourier-standard", addFourierStandardBench);
+const BenchRegistration fourierVolumeBenchReg("fourier-volume", addFourierVolumeBench);
 
 }  // namespace fsw::bench

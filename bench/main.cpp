@@ -7,17 +7,18 @@
 #include "commands.hpp"
 #include "fsw/error.hpp"
 
+namespace fsw::bench {
+std::map<std::string, BenchAdder>& benchRegistry() {
+    static std::map<std::string, BenchAdder> registry;
+    return registry;
+}
+}  // namespace fsw::bench
+
 int main(int argc, char** argv) {
-    CLI::App app{"fsw-bench: speed figures for the fsw renderers"};
+    CLI::App app{"fsw-bench: speed and quality figures for the fsw renderers"};
     app.require_subcommand(1);
-    std::map<std::string, std::function<int()>> actions;
-    actions["classic"] = fsw::bench::addClassicBench(app);
-    actions["spectral"] = fsw::bench::addSpectralBench(app);
-    actions["fourier-standard"] = fsw::bench::addFourierStandardBench(app);
-    actions["fourier-volume"] = fsw::bench::addFourierVolumeBench(app);
-    actions["preintegrated"] = fsw::bench::addPreintegratedBench(app);
-    actions["zoom-error"] = fsw::bench::addZoomErrorBench(app);
-    actions["shift-error"] = fsw::bench::addShiftErrorBench(app);
+    std::map<std::string, fsw::bench::BenchAction> actions;
+    for (const auto& [name, add] : fsw::bench::benchRegistry()) actions[name] = add(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

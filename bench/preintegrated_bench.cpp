@@ -101,7 +101,7 @@ struct Row {
 
 }  // namespace
 
-std::function<int()> addPreintegratedBench(CLI::App& app) {
+BenchAction addPreintegratedBench(CLI::App& app) {
     struct Args {
         std::string json, backend = "cpu", data, only;
         int frames = 90, size = 512, threads = 0, tableSize = 256;
@@ -270,5 +270,7 @@ std::function<int()> addPreintegratedBench(CLI::App& app) {
         return 0;
     };
 }
+
+const BenchRegistration preintegratedBenchReg("preintegrated", addPreintegratedBench);
 
 }  // namespace fsw::bench

@@ -418,7 +418,7 @@ Row measure(Impl& impl, int reps) {
 
 }  // namespace
 
-std::function<int()> addSpectralBench(CLI::App& app) {
+BenchAction addSpectralBench(CLI::App& app) {
     struct Args {
         std::string backend = "both", json;
         int reps = 20, threads = 0, device = 0;
@@ -558,5 +558,7 @@ std::function<int()> addSpectralBench(CLI::App& app) {
         return cpuRows > 0 || ctx ? 0 : 2;
     };
 }
+
+const BenchRegistration spectralBenchReg("spectral", addSpectralBench);
 
 }  // namespace fsw::bench
