@@ -78,6 +78,20 @@ TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
     }
 }
 
+TEST(Cli, SpatialMethodRendersWithTheChosenFilter) {
+    const fs::path out = tempDir() / "spatial.exr";
+    const std::string common = " --size 48x48 --background none -q --iso 0.5 --shading -o ";
+    const Result r = run("render --method spatial --filter catmull-rom --step 0.5 --zoom 2" +
+                         common + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const fsw::Image a = fsw::readImage(out.string());
+    const fs::path fd = tempDir() / "spatial-fd.exr";
+    ASSERT_EQ(run("render --method fourier --step 0.5 --zoom 2" + common + fd.string()).code, 0);
+    const fsw::ImageDiff c = fsw::compareImages(a, fsw::readImage(fd.string()));
+    EXPECT_GT(c.rmse, 1e-4) << "a different reconstruction gives a different image";
+    EXPECT_LT(c.rmse, 0.1) << "of the same surface";
+}
+
 TEST(Cli, HelpExitsZero) {
     EXPECT_EQ(run("--help").code, 0);
     const Result r = run("render --help");
@@ -104,6 +118,8 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --tf nopreset -o " + out.string(), "nopreset"},
         {"render -o " + (dir / "x.unknownext").string(), "unknownext"},
         {"render --magnify -1 -o " + out.string(), "--magnify"}, {"render --zoom 0.5 -o " + out.string(), "--zoom"}, {"render --step 0 -o " + out.string(), "--step"}, {"render --window foo -o " + out.string(), "--window"},
+        {"render --method spatial --filter sinc -o " + out.string(), "sinc"},
+        {"render --method classic --filter linear -o " + out.string(), "--filter"},
         {"render --no-such-option", "no-such-option"},
         {"info " + bad.string(), "bad.nrrd"},
     };

@@ -26,6 +26,7 @@ struct RenderArgs {
     std::string lookup = "nearest", buffer = "slice", opacityCorrection = "on";
     int tableSize = 256;
     std::string classify = "point";
+    std::string filter;  // spatial only; empty: do-c3-4ef
     double iso = 0;
     CLI::Option* isoOption = nullptr;  // given when count() > 0
     std::string tf;                    // preset or file; default depends on the volume
@@ -72,7 +73,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", a->output,
                     "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
-    sub->add_option("--method", a->method, "Renderer: fourier, classic or preintegrated")
+    sub->add_option("--method", a->method, "Renderer: fourier, classic, preintegrated or spatial (the Fourier "
+                    "pipeline with spatial filters, --filter)")
         ->capture_default_str();
     sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
     sub->add_option("--azimuth", a->azimuth, "Rotation about the vertical axis, degrees")
@@ -102,6 +104,9 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                     "fourier: point (transfer function at each sample) or preintegrated (table "
                     "of the slab between consecutive slices)")
         ->capture_default_str();
+    sub->add_option("--filter", a->filter,
+                    "spatial: reconstruction filter do-c0-1ef (linear), do-c1-3ef (catmull-rom), "
+                    "dn-c2-2ef (b-spline), do-c2-2ef, do-c3-4ef (default) or dn-c3-4ef");
     sub->add_option("--lookup", a->lookup, "preintegrated: table lookup nearest or bilinear")
         ->capture_default_str();
     sub->add_option("--buffer", a->buffer,
@@ -160,6 +165,11 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                                  ? FourierOptions::Classify::Preintegrated
                                  : FourierOptions::Classify::Point;
         o.fourier.progress = !a->quiet;
+        if (!a->filter.empty()) {
+            if (o.method != Method::Spatial)
+                throw InputError("--filter " + a->filter + ": only for --method spatial");
+            o.fourier.filter = parseFilter(a->filter);
+        }
         if (a->lookup != "nearest" && a->lookup != "bilinear")
             throw InputError("--lookup: '" + a->lookup + "' (expected nearest or bilinear)");
         o.preintegrated.lookup =

@@ -23,6 +23,7 @@
 #include "render/fourier_opencl.hpp"
 #include "render/fourier_slices.hpp"
 #include "render/fourier_volume.hpp"
+#include "render/spatial_slices.hpp"
 #include "render/warp.hpp"
 #include "util/memory.hpp"
 #include "util/parallel.hpp"
@@ -41,6 +42,9 @@ struct State {
     std::vector<float> previous;  // pre-integrated classification: last sample per pixel
     // The pruned slice inverse (FFTW_MEASURE plans), rebuilt only when the slice size changes.
     std::unique_ptr<spectral::PrunedSliceInverse<T>> inverse;
+    // The spatial method: the volume re-indexed to the principal axis `orientedPerm`.
+    std::vector<T> oriented;
+    std::array<int, 3> orientedPerm{-1, -1, -1};
 };
 
 int64_t roundUp16(int64_t n) {
@@ -117,6 +121,17 @@ State<double>& FourierRenderer::Impl::state<double>() {
 uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOptions& opt,
                                          bool haveVolume) const {
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
+    const bool shade = opt.shading.enabled;
+    const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
+    const uint64_t slots = batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) *
+                           (c / 2);
+    const uint64_t image = uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
+    if (opt.method == Method::Spatial) {  // oriented volume, per-thread planes and rows
+        const uint64_t volume = uint64_t(fr.I) * uint64_t(fr.J) * uint64_t(fr.K) * (c / 2);
+        const uint64_t perSource = (uint64_t(fr.I + 8) * uint64_t(fr.J) * 2 +
+                                    uint64_t(fr.J) * uint64_t(fr.Iz) * 3) * (c / 2);
+        return volume + slots + batch * perSource + image;
+    }
     const uint64_t b = uint64_t(opt.fourier.border);
     const uint64_t Px = uint64_t(dims[0]) + 2 * b, Py = uint64_t(dims[1]) + 2 * b,
                    Pz = uint64_t(dims[2]) + 2 * b;
@@ -127,13 +142,11 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
     else
         bytes += spectrum;
     if (fr.sw.perm != std::array<int, 3>{0, 1, 2}) bytes += spectrum;  // re-indexed copy
-    const bool shade = opt.shading.enabled;
     const uint64_t mixed = uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Pj) * uint64_t(fr.Kr) * c;
     bytes += mixed * (shade ? 2 : 1);
-    const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
-    bytes += batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
+    bytes += slots;
     bytes += batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c;
-    bytes += uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
+    bytes += image;
     return bytes;
 }
 
@@ -149,12 +162,13 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     const FourierFrame& fr = frame;
     hits.clear();
     State<T>& st = state<T>();
-    const bool rebuild =
-        !st.volume || st.volume->border() != fo.border || st.volume->window() != fo.window;
+    const bool spatial = opt.method == Method::Spatial;
+    const bool rebuild = !spatial && (!st.volume || st.volume->border() != fo.border ||
+                                      st.volume->window() != fo.window);
     {
         const uint64_t need = estimate(fr, opt, !rebuild);
         std::ostringstream what;
-        what << "fourier render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
+        what << (spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
              << fo.step << ", zoom " << fr.zi << ", " << fr.Kr << " slices of " << fr.Iz << "x"
              << fr.Jz << ")";
         checkMemory(need, what.str());
@@ -167,7 +181,12 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         stages.preprocessMs = st.volume->preprocessMs();
     }
     Timer tr;
-    const spectral::Spectrum<T>& S = st.volume->oriented(sw.perm, threads);
+    static const spectral::Spectrum<T> kNone;
+    const spectral::Spectrum<T>& S = spatial ? kNone : st.volume->oriented(sw.perm, threads);
+    if (spatial && st.orientedPerm != sw.perm) {
+        st.oriented = orientVolume<T>(normalized, dims, sw.perm, threads);
+        st.orientedPerm = sw.perm;
+    }
     stages.reindexMs = tr.ms();
 
     const bool shade = opt.shading.enabled;
@@ -206,22 +225,37 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
             return result;
         }
     }
-    KResampleTimes kt;
-    kResample(S, fr.Kr, false, st.density, threads, &kt);
-    if (shade)
-        kResample(S, fr.Kr, true, st.dk, threads, &kt);
-    else
+    const int B = batchSize(threads);
+    // One slice source per batch slot: spectral (K-resampled mixed volumes, pruned inverse)
+    // or spatial (separable filtering of the oriented volume).
+    std::vector<std::unique_ptr<SliceSource<T>>> synth;
+    ZoomMap map;
+    if (spatial) {
+        st.density = spectral::Spectrum<T>();
         st.dk = spectral::Spectrum<T>();
-    stages.kPadMs = kt.padMs;
-    stages.kDeriveMs = kt.deriveMs;
-    stages.kInverseMs = kt.inverseMs;
-
-    const ZoomMap map = ZoomMap::make(fr);
-    if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
-        st.inverse->cols() != map.cols)
-        st.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
-    const spectral::PrunedSliceInverse<T>& inv = *st.inverse;
-    const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
+        for (int s = 0; s < B; ++s)
+            synth.push_back(std::make_unique<SpatialSliceSynthesizer<T>>(
+                fr, fo.filter, st.oriented.data(), shade));
+    } else {
+        KResampleTimes kt;
+        kResample(S, fr.Kr, false, st.density, threads, &kt);
+        if (shade)
+            kResample(S, fr.Kr, true, st.dk, threads, &kt);
+        else
+            st.dk = spectral::Spectrum<T>();
+        stages.kPadMs = kt.padMs;
+        stages.kDeriveMs = kt.deriveMs;
+        stages.kInverseMs = kt.inverseMs;
+        map = ZoomMap::make(fr);
+        if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
+            st.inverse->cols() != map.cols)
+            st.inverse =
+                std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
+        const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
+        for (int s = 0; s < B; ++s)
+            synth.push_back(std::make_unique<SliceSynthesizer<T>>(
+                fr, map, *st.inverse, scale, st.density.ptr(), shade ? st.dk.ptr() : nullptr));
+    }
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
     const bool terminate = opt.ertThreshold < 1.0;
     const float ert = float(opt.ertThreshold);
@@ -255,7 +289,6 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     const int channels = shade ? 4 : 1;
     const int64_t stride = roundUp16(fr.Iz);
     const int64_t channelSize = fr.Jz * stride;
-    const int B = batchSize(threads);
     spectral::AlignedVector<T>& store = st.store;
     store.resize(std::size_t(B * channels * channelSize));  // rows are written before use
     // Per slot and zoomed row t: the runs of samples the transfer function may show, as
@@ -271,14 +304,10 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         for (int64_t v = v0; v < v1; ++v)
             std::iota(links.begin() + v * (W + 1), links.begin() + (v + 1) * (W + 1), 0);
     });
-    std::vector<std::unique_ptr<SliceSynthesizer<T>>> synth;
-    for (int s = 0; s < B; ++s)
-        synth.push_back(std::make_unique<SliceSynthesizer<T>>(fr, map, inv, scale));
-    const int64_t sliceBins = map.cols * fr.Pj;
     auto out = [&](int slot, int c) { return store.data() + (slot * channels + c) * channelSize; };
 
     auto synthesize = [&](int slot, const FourierSlice& sl) {
-        SliceSynthesizer<T>& sy = *synth[std::size_t(slot)];
+        SliceSource<T>& sy = *synth[std::size_t(slot)];
         std::vector<int32_t>& rr = runs[std::size_t(slot)];
         int32_t* rowRun = &rowRuns[std::size_t(slot * fr.Jz) * 2];
         rr.clear();
@@ -291,12 +320,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
             rows.push_back(t);
         }
         if (rows.empty()) return;
-        sy.setShift(sl);
-        sy.pad(st.density.ptr() + sl.index * sliceBins, SliceSynthesizer<T>::Density);
-        sy.phaseShift(SliceSynthesizer<T>::Density);
-        if (shade) sy.derive();
+        sy.begin(sl);
         T* d0 = out(slot, 0);
-        sy.inverse(SliceSynthesizer<T>::Density, rows, d0, stride);
+        sy.density(rows, d0, stride);
         // Runs of samples the transfer function may show; rows without one need neither
         // gradients nor compositing.
         std::vector<int> visible;
@@ -326,11 +352,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
             rowRun[2 * t + 1] = int32_t(rr.size());
         }
         if (!shade || visible.empty()) return;
-        sy.inverse(SliceSynthesizer<T>::DI, visible, out(slot, 1), stride);
-        sy.inverse(SliceSynthesizer<T>::DJ, visible, out(slot, 2), stride);
-        sy.pad(st.dk.ptr() + sl.index * sliceBins, SliceSynthesizer<T>::DK);
-        sy.phaseShift(SliceSynthesizer<T>::DK);
-        sy.inverse(SliceSynthesizer<T>::DK, visible, out(slot, 3), stride);
+        sy.gradients(visible, out(slot, 1), out(slot, 2), out(slot, 3), stride);
     };
 
     std::atomic<int64_t> samples{0};
@@ -413,11 +435,12 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         compositeMs += tc.ms();
         if (fo.progress && progressTimer.ms() - lastProgress > 500) {
             lastProgress = progressTimer.ms();
-            std::fprintf(stderr, "\rfourier: slice %d/%d", b0 + nb, n);
+            std::fprintf(stderr, "\r%s: slice %d/%d", spatial ? "spatial" : "fourier", b0 + nb, n);
             std::fflush(stderr);
         }
     }
-    if (fo.progress && lastProgress > 0) std::fprintf(stderr, "\rfourier: slice %d/%d\n", n, n);
+    if (fo.progress && lastProgress > 0)
+        std::fprintf(stderr, "\r%s: slice %d/%d\n", spatial ? "spatial" : "fourier", n, n);
 
     SliceStageTimes sum;
     for (const auto& sy : synth) sum.add(sy->times);
@@ -434,7 +457,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     stages.sliceCount = fr.Kr;
     stages.Iz = fr.Iz;
     stages.Jz = fr.Jz;
-    stages.bytes = st.volume->bytes() +
+    stages.bytes = (st.volume ? st.volume->bytes() : st.oriented.size() * sizeof(T)) +
                    (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
                    store.size() * sizeof(T);
 
@@ -469,6 +492,8 @@ FourierRenderer::~FourierRenderer() = default;
 
 Image FourierRenderer::render(const TransferFunction& tf, const View& view,
                               const RenderOptions& options, RenderStats* stats) {
+    if (options.method == Method::Spatial && options.backend == Backend::OpenCL)
+        throw InputError("--method spatial: not yet on OpenCL (use --backend cpu)");
     if (options.backend == Backend::OpenCL && options.fourier.doublePrecision)
         throw InputError("--precision double: the Fourier method on OpenCL runs in float only");
     if (options.backend == Backend::OpenCL &&
@@ -508,11 +533,11 @@ const std::vector<SurfaceHit>& FourierRenderer::surfaceHits() const {
     return impl_->hits;
 }
 
-AngularError FourierRenderer::gradientError(const Field& field) const {
+std::vector<float> FourierRenderer::surfaceAngles(const Field& field) const {
     const FourierFrame& fr = impl_->frame;
     const ShearWarp& sw = fr.sw;
     const auto& hits = impl_->hits;
-    std::vector<double> angles;
+    std::vector<float> angles(hits.size(), std::nanf(""));
     for (std::size_t q = 0; q < hits.size(); ++q) {
         const SurfaceHit& h = hits[q];
         if (h.k < 0) continue;
@@ -525,13 +550,20 @@ AngularError FourierRenderer::gradientError(const Field& field) const {
         const double nb = std::sqrt(dot(b, b));
         if (na < 1e-12 || nb < 1e-12) continue;
         const double c = std::clamp(dot(a, b) / (na * nb), -1.0, 1.0);
-        angles.push_back(std::acos(c) * 57.29577951308232);
+        angles[q] = float(std::acos(c) * 57.29577951308232);
     }
+    return angles;
+}
+
+AngularError FourierRenderer::gradientError(const Field& field) const {
+    std::vector<float> angles = surfaceAngles(field);
+    angles.erase(std::remove_if(angles.begin(), angles.end(), [](float x) { return std::isnan(x); }),
+                 angles.end());
     AngularError e;
     e.count = int64_t(angles.size());
     if (angles.empty()) return e;
     double sum = 0;
-    for (double x : angles) sum += x;
+    for (float x : angles) sum += x;
     e.mean = sum / double(angles.size());
     std::sort(angles.begin(), angles.end());
     e.max = angles.back();

@@ -56,8 +56,9 @@ ZoomMap ZoomMap::make(const FourierFrame& f) {
 
 template <typename T>
 SliceSynthesizer<T>::SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
-                                      const spectral::PrunedSliceInverse<T>& inverse, double scale)
-    : f_(f), map_(map), inv_(inverse), scale_(scale) {
+                                      const spectral::PrunedSliceInverse<T>& inverse, double scale,
+                                      const std::complex<T>* density, const std::complex<T>* dk)
+    : f_(f), map_(map), inv_(inverse), scale_(scale), density_(density), dk_(dk) {
     phI_.resize(std::size_t(map.cols));
     phJ_.resize(map.rows.size());
     for (auto& b : buf_) b.resize(std::size_t(map.cols * f.Jz));
@@ -131,6 +132,30 @@ void SliceSynthesizer<T>::inverse(Channel c, const std::vector<int>& rows, T* ou
     times.inverseMs += t.ms();
     times.columnPasses += 1;
     times.rows += int64_t(rows.size());
+}
+
+template <typename T>
+void SliceSynthesizer<T>::begin(const FourierSlice& s) {
+    index_ = s.index;
+    setShift(s);
+    pad(density_ + int64_t(s.index) * map_.cols * f_.Pj, Density);
+    phaseShift(Density);
+    if (dk_) derive();
+}
+
+template <typename T>
+void SliceSynthesizer<T>::density(const std::vector<int>& rows, T* out, int64_t rowStride) {
+    inverse(Density, rows, out, rowStride);
+}
+
+template <typename T>
+void SliceSynthesizer<T>::gradients(const std::vector<int>& rows, T* di, T* dj, T* dk,
+                                    int64_t rowStride) {
+    inverse(DI, rows, di, rowStride);
+    inverse(DJ, rows, dj, rowStride);
+    pad(dk_ + int64_t(index_) * map_.cols * f_.Pj, DK);
+    phaseShift(DK);
+    inverse(DK, rows, dk, rowStride);
 }
 
 template class SliceSynthesizer<float>;

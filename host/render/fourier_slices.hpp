@@ -12,18 +12,11 @@
 #include <vector>
 
 #include "render/fourier_frame.hpp"
+#include "render/slice_source.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 
 namespace fsw {
-
-// Thread time spent in each per-slice stage, and the transforms run.
-struct SliceStageTimes {
-    double padMs = 0, phaseMs = 0, deriveMs = 0, inverseMs = 0;
-    int64_t columnPasses = 0;  // each: cols backward C2C of length Jz
-    int64_t rows = 0;          // C2R of length Iz
-    void add(const SliceStageTimes& o);
-};
 
 // The frame-constant bin maps: where each source bin of a Pi x Pj slice spectrum (half
 // along i) lands in the zoomed Iz x Jz spectrum, with the even-length Nyquist split, and
@@ -42,13 +35,23 @@ struct ZoomMap {
 };
 
 template <typename T>
-class SliceSynthesizer {
+class SliceSynthesizer : public SliceSource<T> {
   public:
     enum Channel { Density = 0, DI = 1, DJ = 2, DK = 3 };
 
     // `scale`: the factor that turns the mixed volume's bins into samples (1 / (Kr Pi Pj)).
+    // `density`, `dk`: the K-resampled mixed volumes (cols x Pj per slice, half along i);
+    // dk may be null when no gradients are wanted.
     SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
-                     const spectral::PrunedSliceInverse<T>& inverse, double scale);
+                     const spectral::PrunedSliceInverse<T>& inverse, double scale,
+                     const std::complex<T>* density, const std::complex<T>* dk);
+
+    // SliceSource: setShift + pad + phaseShift (+ derive); inverse of the density; the
+    // gradient channels (the k derivative padded and shifted on demand).
+    void begin(const FourierSlice& s) override;
+    void density(const std::vector<int>& rows, T* out, int64_t rowStride) override;
+    void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk,
+                   int64_t rowStride) override;
 
     // Sets the slice's phase factors (per column and per target row).
     void setShift(const FourierSlice& s);
@@ -62,13 +65,15 @@ class SliceSynthesizer {
     // out + t * rowStride, each row Iz samples.
     void inverse(Channel c, const std::vector<int>& rows, T* out, int64_t rowStride);
 
-    SliceStageTimes times;
+    using SliceSource<T>::times;
 
   private:
     const FourierFrame& f_;
     const ZoomMap& map_;
     const spectral::PrunedSliceInverse<T>& inv_;
     double scale_;
+    const std::complex<T>*density_, *dk_;
+    int index_ = 0;  // the current slice
     std::vector<std::complex<T>> phI_, phJ_;  // per column, per target
     spectral::AlignedVector<std::complex<T>> buf_[4];
     spectral::AlignedVector<std::complex<T>> scratch_;

@@ -12,12 +12,9 @@ Method parseMethod(const std::string& name) {
     if (name == "classic") return Method::Classic;
     if (name == "fourier") return Method::Fourier;
     if (name == "preintegrated") return Method::Preintegrated;
-    if (name == "spatial")
-        throw InputError("--method " + name +
-                         ": not yet implemented in this version of fsw (available: fourier, "
-                         "classic, preintegrated)");
+    if (name == "spatial") return Method::Spatial;
     throw InputError("--method: unknown method '" + name +
-                     "' (expected fourier, classic or preintegrated; spatial is planned)");
+                     "' (expected fourier, classic, preintegrated or spatial)");
 }
 
 SpectralWindow parseSpectralWindow(const std::string& name) {
@@ -42,7 +39,8 @@ Image render(const Volume& volume, const TransferFunction& tf, const View& view,
             ClassicRenderer r(volume);
             return r.render(tf, view, options, stats);
         }
-        case Method::Fourier: {
+        case Method::Fourier:
+        case Method::Spatial: {
             FourierRenderer r(volume);
             return r.render(tf, view, options, stats);
         }

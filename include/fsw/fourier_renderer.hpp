@@ -45,6 +45,9 @@ struct AngularError {
     int64_t count = 0;
 };
 
+// Also renders Method::Spatial: the same pipeline with the Fourier-domain resampling and
+// gradients replaced by separable spatial filtering (FourierOptions::filter), the thesis's
+// comparison (Table 6.4); CPU only.
 class FourierRenderer {
   public:
     explicit FourierRenderer(const Volume& volume);
@@ -70,6 +73,8 @@ class FourierRenderer {
     // The analytic gradient at each recorded hit against the Fourier-domain one: the
     // thesis's gradient quality measure (Fig. 6.12). `field` must be the rendered volume's.
     AngularError gradientError(const Field& field) const;
+    // The same per intermediate pixel (row major, degrees; NaN: no hit or a zero gradient).
+    std::vector<float> surfaceAngles(const Field& field) const;
 
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fsw/backend.hpp"
+#include "fsw/filters.hpp"
 #include "fsw/image.hpp"
 #include "fsw/preintegration.hpp"
 #include "fsw/transfer_function.hpp"
@@ -13,11 +14,13 @@
 
 namespace fsw {
 
-enum class Method { Classic, Fourier, Preintegrated };
+// Spatial: the Fourier pipeline with its K resampling, zoom, shear and gradients done by
+// separable spatial filtering (FourierOptions::filter) instead, the thesis's comparison.
+enum class Method { Classic, Fourier, Preintegrated, Spatial };
 enum class WarpFilter { Bilinear, CatmullRom };
 
-// Parses "classic", "fourier" or "preintegrated" (a later issue adds "spatial"); throws
-// InputError naming the option for unknown or not-yet-implemented methods.
+// Parses "classic", "fourier", "preintegrated" or "spatial"; throws InputError naming the
+// option and the choices for unknown methods.
 Method parseMethod(const std::string& name);
 WarpFilter parseWarpFilter(const std::string& name);
 
@@ -54,6 +57,10 @@ struct FourierOptions {
     // slices (table settings from RenderOptions::preintegrated: lookup, size, integration).
     enum class Classify { Point, Preintegrated };
     Classify classify = Classify::Point;
+    // Method::Spatial only: the reconstruction filter (and its derivative) that replaces
+    // zero padding, phase shift and the derivative theorem. The border still sets the
+    // frame geometry, so both methods sample the same positions.
+    Filter filter = Filter::DoC3_4EF;
 };
 
 // Settings of the pre-integrated shear-warp (Schulze et al. 2003): slabs between adjacent
