@@ -1,19 +1,18 @@
 // fsw-bench zoom-error and shift-error: the thesis's slice-resampling quality figures (Figs.
 // 6.6 and 6.9) on the z = 0 slice of ML extended, every Möller filter vs the Fourier method
 // (host/filters/experiments.hpp). CSV on stdout, --json FILE, --plot FILE.png (matplotlib).
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
 #include "filters/experiments.hpp"
 #include "fsw/error.hpp"
+#include "plot.hpp"
 
 namespace fsw::bench {
 
@@ -72,55 +71,21 @@ void writeJsonFile(const std::string& path, const ErrorTable& t, const nlohmann:
     std::fprintf(stderr, "wrote %s\n", path.c_str());
 }
 
-std::string shellQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// Draws the table with python3-matplotlib (x: image length for zoom, shift for shift) from a
-// temporary CSV; skips with a note on stderr when matplotlib is missing.
+// Draws the table with python3-matplotlib (x: image length for zoom, shift for shift);
+// skips with a note on stderr when matplotlib is missing.
 void plot(const std::string& png, const ErrorTable& t, const std::string& title) {
     if (png.empty()) return;
-    // The python3 on PATH first; Debian's python3-matplotlib lives under /usr/bin/python3,
-    // which a PATH python (pyenv, venv) may hide.
-    std::string python;
-    for (const char* candidate : {"python3", "/usr/bin/python3"}) {
-        const std::string probe =
-            std::string(candidate) + " -c 'import matplotlib' >/dev/null 2>&1";
-        if (std::system(probe.c_str()) == 0) {
-            python = candidate;
-            break;
-        }
-    }
-    if (python.empty()) {
-        std::fprintf(stderr, "fsw-bench: python3-matplotlib not available: no plot written (%s)\n",
-                     png.c_str());
-        return;
-    }
-    char csvPath[] = "/tmp/fsw-filter-experiment-XXXXXX.csv";
-    const int fd = mkstemps(csvPath, 4);
-    if (fd < 0) throw Error("cannot create a temporary file for the plot data");
-    close(fd);
-    {
-        std::ofstream f(csvPath);
-        const bool zoom = t.parameter == "zoom";
-        f << (zoom ? "Image Length" : "Samples Shifted");
-        for (const auto& l : t.labels) f << "," << l;
+    std::ostringstream f;
+    const bool zoom = t.parameter == "zoom";
+    f << (zoom ? "Image Length" : "Samples Shifted");
+    for (const auto& l : t.labels) f << "," << l;
+    f << "\n";
+    for (std::size_t r = 0; r < t.rms.size(); ++r) {
+        f << (zoom ? double(t.lengths[r]) : t.parameters[r]);
+        for (double v : t.rms[r]) f << "," << v;
         f << "\n";
-        for (std::size_t r = 0; r < t.rms.size(); ++r) {
-            f << (zoom ? double(t.lengths[r]) : t.parameters[r]);
-            for (double v : t.rms[r]) f << "," << v;
-            f << "\n";
-        }
     }
-    const std::string cmd = python + " - " + shellQuote(csvPath) + " " + shellQuote(png) + " " +
-                            shellQuote(title) + R"( <<'FSW_PLOT_EOF'
-import csv, sys
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.reader(open(sys.argv[1])))
+    plotPng(png, f.str(), R"(rows = list(csv.reader(open(sys.argv[1])))
 head, data = rows[0], [[float(v) for v in r] for r in rows[1:]]
 x = [r[0] for r in data]
 fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -133,12 +98,8 @@ ax.set_title(sys.argv[3])
 ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=120)
-FSW_PLOT_EOF)";
-    const int rc = std::system(cmd.c_str());
-    std::remove(csvPath);
-    if (rc != 0) throw Error("the plot script failed (exit status " + std::to_string(rc) + ")");
-    std::fprintf(stderr, "wrote %s\n", png.c_str());
+fig.savefig(sys.argv[2], dpi=120))",
+            {title});
 }
 
 // Runs an experiment; its argument errors (a frame that leaves no samples, too few steps)

@@ -12,35 +12,17 @@
 #include "commands.hpp"
 #include "fsw/backend.hpp"
 #include "fsw/fourier_renderer.hpp"
-#include "fsw/generators.hpp"
-#include "fsw/math.hpp"
 #include "fsw/volume_io.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/spectrum.hpp"
+#include "standard_setup.hpp"
 #include "util/parallel.hpp"
 #include "util/timer.hpp"
 
 namespace fsw::bench {
 
 namespace {
-
-// A view whose direction in object space is (1, 1, 1).
-View diagonalView(int size) {
-    const Vec3 z = normalize({1, 1, 1});
-    const Vec3 x = normalize(cross({0, 1, 0}, z));
-    const Vec3 y = cross(z, x);
-    Mat4 r = Mat4::identity();
-    for (int c = 0; c < 3; ++c) {
-        r.m[0][c] = x[c];
-        r.m[1][c] = y[c];
-        r.m[2][c] = z[c];
-    }
-    View v;
-    v.matrix = r;
-    v.width = v.height = size;
-    return v;
-}
 
 // The frame's transforms alone: the K inverse (lines along k of the mixed volumes) and the
 // pruned slice inverses (column passes and rows), with the pipeline's threading.
@@ -208,20 +190,11 @@ BenchAction addFourierStandardBench(CLI::App& app) {
     sub->add_option("--step", a->step, "Ray sampling distance (voxels)")->capture_default_str();
     sub->add_option("--zoom", a->zoom, "Zero-padding zoom")->capture_default_str();
     return [a]() {
-        RenderOptions o;
-        o.method = Method::Fourier;
-        o.shading.enabled = true;
-        o.threads = a->threads;
-        o.backend = parseBackend(a->backend);
-        o.fourier.step = a->step;
-        o.fourier.zoom = a->zoom;
-        char d[160];
-        std::snprintf(d, sizeof d,
-                      "ML-extended 41x41x80, direction (1,1,1), step %g, zoom %g, shading", a->step,
-                      a->zoom);
-        return runFourier({"fourier-standard", d, a->backend, a->json, a->frames},
-                          MarschnerLobbField::extended().sample(),
-                          TransferFunction::preset("ml-iso"), diagonalView(a->size), o);
+        BenchSetup s = fourierStandardSetup(a->size, a->step, a->zoom);
+        s.options.threads = a->threads;
+        s.options.backend = parseBackend(a->backend);
+        return runFourier({"fourier-standard", s.description, a->backend, a->json, a->frames},
+                          s.volume, s.tf, s.view, s.options);
     };
 }
 
