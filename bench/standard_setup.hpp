@@ -16,23 +16,6 @@ namespace fsw::bench {
 
 inline const char* kBrainsmallPath = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
 
-// A view whose direction in object space is (1, 1, 1).
-inline View diagonalView(int size) {
-    const Vec3 z = normalize({1, 1, 1});
-    const Vec3 x = normalize(cross({0, 1, 0}, z));
-    const Vec3 y = cross(z, x);
-    Mat4 r = Mat4::identity();
-    for (int c = 0; c < 3; ++c) {
-        r.m[0][c] = x[c];
-        r.m[1][c] = y[c];
-        r.m[2][c] = z[c];
-    }
-    View v;
-    v.matrix = r;
-    v.width = v.height = size;
-    return v;
-}
-
 // Opacity = normalized value, white.
 inline TransferFunction linearRamp() {
     return TransferFunction({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}});
@@ -56,7 +39,7 @@ inline BenchSetup fourierStandardSetup(int size = 512, double step = 0.1, double
     s.description = d;
     s.volume = MarschnerLobbField::extended().sample();
     s.tf = TransferFunction::preset("ml-iso");
-    s.view = diagonalView(size);
+    s.view = viewAlong({1, 1, 1}, size, size);
     s.options.method = Method::Fourier;
     s.options.shading.enabled = true;
     s.options.fourier.step = step;

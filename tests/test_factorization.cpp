@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 
+#include "fsw/error.hpp"
 #include "fsw/factorization.hpp"
 #include "fsw/view.hpp"
 
@@ -155,4 +156,24 @@ TEST(Factorization, IdentityViewLooksAlongMinusZ) {
     EXPECT_NEAR(c[1], 50, 1e-9);
     EXPECT_GT(M.apply({6, 10, 15})[0], c[0]);
     EXPECT_LT(M.apply({5, 11, 15})[1], c[1]);
+}
+
+TEST(View, ViewAlongTurnsTheDirectionTowardTheViewer) {
+    for (const Vec3& d : std::vector<Vec3>{{1, 1, 1}, {0, 1, 0}, {0, -2, 0}, {3, -1, 2}}) {
+        const View v = viewAlong(d, 64, 48);
+        EXPECT_EQ(v.width, 64);
+        EXPECT_EQ(v.height, 48);
+        const Mat4 r = viewRotation(v);
+        const Vec3 e = r.applyLinear(normalize(d));
+        EXPECT_NEAR(e[0], 0, 1e-12);
+        EXPECT_NEAR(e[1], 0, 1e-12);
+        EXPECT_NEAR(e[2], 1, 1e-12);
+        // A rotation: orthonormal rows, right-handed.
+        const Vec3 x = r.applyLinear({1, 0, 0}), y = r.applyLinear({0, 1, 0}),
+                   z = r.applyLinear({0, 0, 1});
+        EXPECT_NEAR(dot(x, x), 1, 1e-12);
+        EXPECT_NEAR(dot(x, y), 0, 1e-12);
+        EXPECT_NEAR(dot(cross(x, y), z), 1, 1e-12);
+    }
+    EXPECT_THROW(viewAlong({0, 0, 0}, 8, 8), InputError);
 }

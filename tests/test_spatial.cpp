@@ -124,7 +124,7 @@ TEST(Spatial, FourierGradientsHaveTheLowestAngularErrorOnMarschnerLobbExtended) 
     experiments::GradientErrorOptions o;
     o.step = 0.1;
     o.zoom = 4;
-    o.view = experiments::diagonalView(96);
+    o.view = viewAlong({1, 1, 1}, 96, 96);
     const MarschnerLobbField ml = MarschnerLobbField::extended();
     const auto rows = experiments::gradientError(ml, o);
     ASSERT_EQ(rows.size(), kAllFilters.size() + 1);

@@ -6,25 +6,9 @@
 
 namespace fsw::experiments {
 
-View diagonalView(int size) {
-    const Vec3 z = normalize({1, 1, 1});
-    const Vec3 x = normalize(cross({0, 1, 0}, z));
-    const Vec3 y = cross(z, x);
-    Mat4 r = Mat4::identity();
-    for (int c = 0; c < 3; ++c) {
-        r.m[0][c] = x[c];
-        r.m[1][c] = y[c];
-        r.m[2][c] = z[c];
-    }
-    View v;
-    v.matrix = r;
-    v.width = v.height = size;
-    return v;
-}
-
 std::vector<GradientErrorRow> gradientError(const Field& field,
                                             const GradientErrorOptions& options) {
-    const View view = options.view ? *options.view : diagonalView(256);
+    const View view = options.view ? *options.view : viewAlong({1, 1, 1}, 256, 256);
     // A thin opacity triangle around the iso value (the ml-iso preset at 0.5): hits lie on the
     // iso-surface, not on the faces of the volume where a solid would be cut.
     const double v = options.iso, w = 0.025;

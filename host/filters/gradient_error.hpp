@@ -22,7 +22,7 @@ struct GradientErrorOptions {
     double step = 0.05;  // ray sampling distance (voxels)
     double zoom = 10;    // intermediate pixels per voxel
     double iso = 0.5;
-    std::optional<View> view;  // default: direction (1, 1, 1) at 256 x 256 (diagonalView)
+    std::optional<View> view;  // default: direction (1, 1, 1) at 256 x 256 (viewAlong)
     int threads = 0;
     std::vector<Filter> filters{kAllFilters.begin(), kAllFilters.end()};
 };
@@ -36,9 +36,6 @@ struct GradientErrorRow {
     std::vector<float> degrees;
     int width = 0, height = 0;
 };
-
-// A view whose direction in object space is (1, 1, 1), size x size pixels.
-View diagonalView(int size);
 
 // The rows: every filter of options.filters, then FD (last).
 std::vector<GradientErrorRow> gradientError(const Field& field,

@@ -14,6 +14,28 @@ Mat4 viewRotation(const View& view) {
            Mat4::rotationY(view.azimuth);
 }
 
+View viewAlong(const Vec3& direction, int width, int height) {
+    const double n = std::sqrt(dot(direction, direction));
+    if (!(n > 0) || !std::isfinite(n))
+        throw InputError("view direction: expected a non-zero finite vector");
+    const Vec3 z = normalize(direction);
+    Vec3 x = cross({0, 1, 0}, z);
+    if (dot(x, x) < 1e-12) x = cross(z, {1, 0, 0});  // along y: object x stays horizontal
+    x = normalize(x);
+    const Vec3 y = cross(z, x);
+    Mat4 r = Mat4::identity();
+    for (int c = 0; c < 3; ++c) {
+        r.m[0][c] = x[c];
+        r.m[1][c] = y[c];
+        r.m[2][c] = z[c];
+    }
+    View v;
+    v.matrix = r;
+    v.width = width;
+    v.height = height;
+    return v;
+}
+
 Mat4 viewMatrix(const View& view, const Dims& dims, const Vec3d& spacing) {
     if (view.width <= 0 || view.height <= 0)
         throw InputError("view: image size must be positive (got " + std::to_string(view.width) +

@@ -28,4 +28,9 @@ Mat4 viewMatrix(const View& view, const Dims& dims, const Vec3d& spacing);
 // Rotation part alone (world -> eye, eye: x right, y up, z toward the viewer).
 Mat4 viewRotation(const View& view);
 
+// A view whose rotation turns the object-space `direction` toward the viewer (eye z), with
+// object y as close to up as it can be (object x when `direction` is along y); e.g. (1, 1, 1)
+// for the thesis's standard setup. Throws InputError for a zero or non-finite direction.
+View viewAlong(const Vec3& direction, int width, int height);
+
 }  // namespace fsw
