@@ -89,7 +89,19 @@ target_link_libraries(fsw-cli PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_j
 # ---- benchmarks ----
 if(FSW_BUILD_BENCH)
   file(GLOB FSW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  # fsw-bench volpack compares with Lacroute's VolPack (Debian libvolpack1-dev); without it
+  # that subcommand is left out.
+  find_path(VOLPACK_INCLUDE_DIR volpack.h)
+  find_library(VOLPACK_LIBRARY volpack)
+  if(NOT VOLPACK_INCLUDE_DIR OR NOT VOLPACK_LIBRARY)
+    message(STATUS "VolPack not found: fsw-bench without the volpack subcommand")
+    list(FILTER FSW_BENCH_SOURCES EXCLUDE REGEX "/bench/volpack_[^/]*\\.cpp$")
+  endif()
   add_executable(fsw-bench ${FSW_BENCH_SOURCES})
+  if(VOLPACK_INCLUDE_DIR AND VOLPACK_LIBRARY)
+    target_include_directories(fsw-bench SYSTEM PRIVATE ${VOLPACK_INCLUDE_DIR})
+    target_link_libraries(fsw-bench PRIVATE ${VOLPACK_LIBRARY})
+  endif()
   target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
   target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
   target_link_libraries(fsw-bench PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)

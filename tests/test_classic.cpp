@@ -214,3 +214,38 @@ TEST(Classic, HeadlightShadingBrightestWhereTheSurfaceFacesTheViewer) {
     ASSERT_GT(e[3], 0.5f);
     EXPECT_LT(e[0] / e[3], 0.6 * c[0] / c[3]);
 }
+
+TEST(Classic, RampFromZeroSkipsZeroVoxelsWithTheSameImage) {
+    // Zero background around a noisy block: a ramp from 0 (opacity = value) leaves exactly the
+    // zero voxels transparent, and skipping them (visible block runs) must change nothing.
+    Volume vol({37, 30, 23}, ScalarType::UInt8);
+    uint32_t seed = 7;
+    for (int64_t z = 6; z < 17; ++z)
+        for (int64_t y = 5; y < 24; ++y)
+            for (int64_t x = 9; x < 27; ++x) {
+                seed = seed * 1664525u + 1013904223u;
+                vol.setValueAt(vol.index(x, y, z), double(seed >> 24));
+            }
+    vol.setRange(0, 255);
+    ClassicRenderer r(vol);
+    const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}});
+    for (const auto& ae : {std::pair{0.0, 0.0}, {70.0, 10.0}, {20.0, 75.0}, {200.0, -30.0}}) {
+        View view;
+        view.azimuth = ae.first;
+        view.elevation = ae.second;
+        view.width = view.height = 80;
+        RenderOptions o;
+        o.threads = 1;
+        o.skipEmpty = false;
+        RenderStats all, skipped;
+        const Image ref = r.render(tf, view, o, &all);
+        o.skipEmpty = true;
+        for (int t : {1, 2, 3}) {
+            o.threads = t;
+            EXPECT_EQ(r.render(tf, view, o, &skipped).pixels(), ref.pixels())
+                << "az " << ae.first << " el " << ae.second << ", " << t << " threads";
+        }
+        EXPECT_LT(skipped.samples, all.samples / 2) << "az " << ae.first << " el " << ae.second;
+        EXPECT_GT(skipped.samples, 0);
+    }
+}

@@ -1,13 +1,18 @@
 // Classic shear-warp: bilinear slices composited front to back onto the intermediate
 // image, then warped. Rows of the intermediate image are independent (each thread owns
-// whole rows and walks all slices for them), so the image does not depend on the thread
-// count.
+// whole bands of rows and walks all slices for them), so the image does not depend on the
+// thread count. Transparent voxels are skipped in runs of min-max blocks (cached per stack
+// and transfer-function transparency), opaque pixels by skip links.
 #include "fsw/classic_renderer.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <numeric>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "classify/classification_lut.hpp"
 #include "classify/shading.hpp"
@@ -20,11 +25,70 @@
 
 namespace fsw {
 
+namespace {
+
+// True when every bilinear sample of scalars in [lo, hi] is certainly transparent: the table's
+// own interval test, or the interval lies outside the open interval of scalars that may be
+// visible (the inner loop's pre-test). A constant block samples to exactly its value; otherwise
+// a relative margin covers the rounding of the interpolation. Exact for a ramp from 0, whose
+// visible interval starts at 0 and which the table's one-entry margin never calls transparent.
+inline bool transparentBlock(const ClassificationLut& lut, float lo, float hi) {
+    if (lo == hi) return !lut.mayBeVisible(lo);
+    const float margin = 1e-6f * std::max(std::abs(lo), std::abs(hi));
+    return hi + margin <= lut.visibleLo() || lo - margin >= lut.visibleHi() ||
+           lut.transparent(lo, hi);
+}
+
+// ClassificationLut::lookup(s) composited front to back into the premultiplied pixel d, the
+// same arithmetic channel by channel (four lanes at once where SSE2 is there); a sample of
+// zero opacity leaves d as it is, as the shaded path's test does. Returns d's new opacity
+// (from the register: reading d[3] back right after the vector store would stall).
+inline float compositeUnshaded(const float* table, float s, float* d) {
+    constexpr int n = ClassificationLut::kEntries;
+    const float x = std::clamp(s, 0.0f, 1.0f) * float(n - 1);
+    const int i = std::min(int(x), n - 2);
+    const float w = x - float(i);
+    const float* a = table + std::size_t(i) * 4;
+#if defined(__SSE2__)
+    const __m128 lo = _mm_loadu_ps(a), hi = _mm_loadu_ps(a + 4);
+    const __m128 c = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(w), _mm_sub_ps(hi, lo)));
+    const __m128 dv = _mm_loadu_ps(d);
+    const float alpha = _mm_cvtss_f32(_mm_shuffle_ps(dv, dv, _MM_SHUFFLE(3, 3, 3, 3)));
+    if (!(_mm_cvtss_f32(_mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))) > 0)) return alpha;
+    const __m128 r = _mm_add_ps(dv, _mm_mul_ps(_mm_set1_ps(1.0f - alpha), c));
+    _mm_storeu_ps(d, r);
+    return _mm_cvtss_f32(_mm_shuffle_ps(r, r, _MM_SHUFFLE(3, 3, 3, 3)));
+#else
+    float c[4];
+    for (int ch = 0; ch < 4; ++ch) c[ch] = a[ch] + w * (a[ch + 4] - a[ch]);
+    if (!(c[3] > 0)) return d[3];
+    const float tr = 1.0f - d[3];
+    for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
+    return d[3];
+#endif
+}
+
+// What transparentBlock depends on: the visible interval and which entries are transparent.
+std::vector<uint8_t> transparencyKey(const ClassificationLut& lut) {
+    std::vector<uint8_t> key(2 * sizeof(float));
+    const float lo = lut.visibleLo(), hi = lut.visibleHi();
+    std::memcpy(key.data(), &lo, sizeof lo);
+    std::memcpy(key.data() + sizeof lo, &hi, sizeof hi);
+    const std::vector<float>& t = lut.table();
+    for (std::size_t i = 3; i < t.size(); i += 4) key.push_back(t[i] > 0);
+    return key;
+}
+
+}  // namespace
+
 struct ClassicRenderer::Impl {
     Dims dims;
     Vec3d spacing;
     std::vector<float> normalized;
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
+    // Visible block runs of each stack, for the transfer function's transparency `runsKey`.
+    std::array<VisibleBlockRuns, 3> runs;
+    std::array<std::vector<uint8_t>, 3> runsKey;
     Image inter;
     ShearWarp sw;
     std::unique_ptr<ClassicOpenCL> gpu;  // the OpenCL backend, created on first use
@@ -41,6 +105,17 @@ struct ClassicRenderer::Impl {
             s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
         if (gradients) s->buildGradients(threads);
         return *s;
+    }
+
+    const VisibleBlockRuns& visibleRuns(int axis, const SliceStack& s, const ClassificationLut& lut,
+                                        int threads) {
+        std::vector<uint8_t> key = transparencyKey(lut);
+        if (key != runsKey[std::size_t(axis)]) {
+            runs[std::size_t(axis)] = VisibleBlockRuns::build(
+                s, [&](float lo, float hi) { return transparentBlock(lut, lo, hi); }, threads);
+            runsKey[std::size_t(axis)] = std::move(key);
+        }
+        return runs[std::size_t(axis)];
     }
 };
 
@@ -74,7 +149,6 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     // Opacity is per unit length of the finest spacing.
     const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
     const ClassificationLut lut(tf, sw.sampleDistancePhysical() / dref);
-    const bool shade = opt.shading.enabled;
     const int W = sw.interWidth, H = sw.interHeight;
     const int I = S.I, J = S.J, K = S.K;
     const SlicePlacements placements(sw, K);
@@ -91,69 +165,99 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    const float ert = float(opt.ertThreshold);
-    const bool terminate = opt.ertThreshold < 1.0;
-    inter = Image(W, H);
+    // The intermediate image's buffer is kept between frames of the same size.
+    if (inter.width() != W || inter.height() != H)
+        inter = Image(W, H);
+    else
+        std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
     std::atomic<int64_t> samples{0};
+    // Without skipping every row pair is one run over all its blocks.
+    Timer runsTimer;
+    const VisibleBlockRuns* runs =
+        opt.skipEmpty ? &impl_->visibleRuns(sw.principalAxis, S, lut, threads) : nullptr;
+    const double runsMs = runsTimer.ms();
+    const uint16_t allBlocks[2] = {0, uint16_t(S.blocksPerRow)};
 
     Timer comp;
-    parallelFor(H, threads, 2, [&](int64_t v0, int64_t v1) {
-        OpaqueLinks links;
+    // Bands of rows, each walked slice by slice (front to back) so that a slice's rows are
+    // read in memory order; every pixel still sees the slices in the same order, so the image
+    // does not depend on the band size or the thread count.
+    constexpr int kBand = 8;
+    const int bands = (H + kBand - 1) / kBand;
+    parallelFor(bands, threads, 1, [&](int64_t b0, int64_t b1) {
+        // Locals, not captured references, so the inner loop keeps them in registers.
+        const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
+        const float ert = float(opt.ertThreshold);
+        const float* const lutTable = lut.table().data();
+        std::array<OpaqueLinks, kBand> bandLinks;
         int64_t localSamples = 0;
-        for (int64_t vv = v0; vv < v1; ++vv) {
-            const int v = int(vv);
-            float* row = inter.at(0, v);
-            links.reset(W);
+        for (int64_t band = b0; band < b1; ++band) {
+            const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
+            for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const AxisPlacement& PJ = pj[std::size_t(k)];
-                if (v < PJ.first(J) || v > PJ.last(J)) continue;
-                const int j0 = PJ.tap(v);
-                const float wj = PJ.w;
-                const AxisPlacement& PI = pi[std::size_t(k)];
-                const float wi = PI.w;
-                const int uEnd = PI.last(I);
-                const float* base = &S.values[std::size_t(S.index(0, j0, k))];
-                const std::size_t blockRow = S.blockIndex(k, j0, 0);
-                int u = links.find(PI.first(I));
-                while (u <= uEnd) {
-                    const int i0 = PI.tap(u);
-                    if (opt.skipEmpty) {
-                        const int b = i0 / SliceStack::kBlock;
-                        if (lut.transparent(S.blockMin[blockRow + std::size_t(b)],
-                                            S.blockMax[blockRow + std::size_t(b)])) {
-                            u = links.find(
-                                std::min(uEnd + 1, u + ((b + 1) * SliceStack::kBlock - i0)));
-                            continue;
-                        }
-                    }
-                    const float* p = base + i0;
-                    const float top = p[0] + wi * (p[1] - p[0]);
-                    const float* q = p + S.rowStride;
-                    const float bot = q[0] + wi * (q[1] - q[0]);
-                    const float s = top + wj * (bot - top);
-                    float c[4];
-                    lut.lookup(s, c);
-                    ++localSamples;
-                    if (c[3] > 0) {
-                        if (shade) {
-                            const std::size_t g00 = std::size_t(S.index(i0, j0, k)) * 3;
-                            const std::size_t g01 = g00 + std::size_t(S.rowStride) * 3;
-                            const float* G = S.gradients.data();
-                            float g[3];
-                            for (int a = 0; a < 3; ++a) {
-                                const float t = G[g00 + a] + wi * (G[g00 + 3 + a] - G[g00 + a]);
-                                const float b2 = G[g01 + a] + wi * (G[g01 + 3 + a] - G[g01 + a]);
-                                g[a] = t + wj * (b2 - t);
+                const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
+                for (int v = va; v <= vb; ++v) {
+                    OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
+                    float* row = inter.at(0, v);
+                    const int j0 = PJ.tap(v);
+                    const float wj = PJ.w;
+                    const AxisPlacement& PI = pi[std::size_t(k)];
+                    const float wi = PI.w;
+                    const int uEnd = PI.last(I);
+                    const int i0OfU0 = PI.tap(0);  // tap index i0 = u + i0OfU0
+                    const float* base = &S.values[std::size_t(S.index(0, j0, k))];
+                    const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
+                    const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
+                    const int nRuns = runs ? int(runs->count[rowPair]) : 1;
+                    int u = links.find(PI.first(I));
+                    for (int r = 0; r < nRuns && u <= uEnd; ++r) {
+                        // Pixels ua..runEnd tap the visible blocks [run[0], run[1]).
+                        const int ua = int(run[2 * r]) * SliceStack::kBlock - i0OfU0;
+                        const int runEnd =
+                            std::min(uEnd, int(run[2 * r + 1]) * SliceStack::kBlock - 1 - i0OfU0);
+                        if (runEnd < u) continue;
+                        if (u < ua) u = terminate ? links.find(ua) : ua;
+                        while (u <= runEnd) {
+                            const float* p = base + (u + i0OfU0);
+                            const float top = p[0] + wi * (p[1] - p[0]);
+                            const float* q = p + S.rowStride;
+                            const float bot = q[0] + wi * (q[1] - q[0]);
+                            const float s = top + wj * (bot - top);
+                            ++localSamples;
+                            if (!lut.mayBeVisible(s)) {
+                                // certainly transparent: nothing to composite
+                            } else if (!shade) {
+                                const float alpha =
+                                    compositeUnshaded(lutTable, s, row + std::size_t(u) * 4);
+                                if (terminate && alpha >= ert) links.markOpaque(u);
+                            } else {
+                                float c[4];
+                                lut.lookup(s, c);
+                                if (c[3] > 0) {
+                                    const std::size_t g00 =
+                                        std::size_t(S.index(u + i0OfU0, j0, k)) * 3;
+                                    const std::size_t g01 = g00 + std::size_t(S.rowStride) * 3;
+                                    const float* G = S.gradients.data();
+                                    float g[3];
+                                    for (int a = 0; a < 3; ++a) {
+                                        const float t =
+                                            G[g00 + a] + wi * (G[g00 + 3 + a] - G[g00 + a]);
+                                        const float b2 =
+                                            G[g01 + a] + wi * (G[g01 + 3 + a] - G[g01 + a]);
+                                        g[a] = t + wj * (b2 - t);
+                                    }
+                                    shader.shade(g, c);
+                                    float* d = row + std::size_t(u) * 4;
+                                    const float tr = 1.0f - d[3];
+                                    for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
+                                    if (terminate && d[3] >= ert) links.markOpaque(u);
+                                }
                             }
-                            shader.shade(g, c);
+                            u = terminate ? links.find(u + 1) : u + 1;
                         }
-                        float* d = row + std::size_t(u) * 4;
-                        const float tr = 1.0f - d[3];
-                        for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
-                        if (terminate && d[3] >= ert) links.markOpaque(u);
                     }
-                    u = terminate ? links.find(u + 1) : u + 1;
                 }
             }
         }
@@ -164,7 +268,7 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     Timer warp;
     Image out = warpImage(inter, sw, view.width, view.height, opt.warp, threads);
     if (stats) {
-        stats->preprocessMs = preMs;
+        stats->preprocessMs = preMs + runsMs;
         stats->compositeMs = compMs;
         stats->warpMs = warp.ms();
         stats->totalMs = total.ms();

@@ -53,6 +53,34 @@ SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
     return s;
 }
 
+VisibleBlockRuns VisibleBlockRuns::build(const SliceStack& s,
+                                         const std::function<bool(float, float)>& transparent,
+                                         int threads) {
+    VisibleBlockRuns r;
+    r.maxRuns = (s.blocksPerRow + 1) / 2;
+    const std::size_t rows = std::size_t(s.K) * std::size_t(s.J);
+    r.count.assign(rows, 0);
+    r.bounds.assign(rows * 2 * std::size_t(r.maxRuns), 0);
+    parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
+        for (int64_t row = r0; row < r1; ++row) {
+            const std::size_t b0 = std::size_t(row) * std::size_t(s.blocksPerRow);
+            uint16_t* out = &r.bounds[std::size_t(row) * 2 * std::size_t(r.maxRuns)];
+            int n = 0;
+            bool inRun = false;
+            for (int b = 0; b < s.blocksPerRow; ++b) {
+                const bool visible =
+                    !transparent(s.blockMin[b0 + std::size_t(b)], s.blockMax[b0 + std::size_t(b)]);
+                if (visible && !inRun) out[2 * n] = uint16_t(b);
+                if (!visible && inRun) out[2 * n++ + 1] = uint16_t(b);
+                inRun = visible;
+            }
+            if (inRun) out[2 * n++ + 1] = uint16_t(s.blocksPerRow);
+            r.count[std::size_t(row)] = uint16_t(n);
+        }
+    });
+    return r;
+}
+
 void SliceStack::buildGradients(int threads) {
     if (!gradients.empty()) return;
     gradients.assign(values.size() * 3, 0.0f);

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "fsw/volume.hpp"
@@ -34,6 +35,23 @@ struct SliceStack {
                             const std::array<int, 3>& perm, int threads);
     // Adds central-difference gradients (one-sided at the borders).
     void buildGradients(int threads);
+};
+
+// The runs of visible min-max blocks of every row pair (k, j0) of a slice stack for one
+// transfer function: a renderer walks these instead of testing every block (VolPack's
+// run-length skipping of transparent voxels, at block granularity).
+struct VisibleBlockRuns {
+    int maxRuns = 0;               // per row pair: (blocksPerRow + 1) / 2
+    std::vector<uint16_t> count;   // runs of row pair k * J + j0
+    std::vector<uint16_t> bounds;  // row pair r's runs at r * 2 maxRuns: [b0, b1) pairs
+
+    // `transparent(lo, hi)`: whether a block with that min and max is skipped.
+    static VisibleBlockRuns build(const SliceStack& s,
+                                  const std::function<bool(float, float)>& transparent,
+                                  int threads);
+    const uint16_t* runs(std::size_t rowPair) const {
+        return &bounds[rowPair * 2 * std::size_t(maxRuns)];
+    }
 };
 
 }  // namespace fsw
