@@ -97,14 +97,7 @@ TEST(Spatial, SmoothBlobMatchesReferenceAndOrderHelps) {
     ro.step = 0.05;
     const Image ref = renderReference(g, tf, view, ro);
     FourierRenderer r(vol);
-    auto rmse = [&](const Image& im) {
-        double s = 0;
-        for (std::size_t q = 0; q < im.pixels().size(); ++q) {
-            const double e = im.pixels()[q] - ref.pixels()[q];
-            s += e * e;
-        }
-        return std::sqrt(s / double(im.pixels().size()));
-    };
+    auto rmse = [&](const Image& im) { return compareImages(im, ref).rmse; };
     const double linear = rmse(r.render(tf, view, spatialOptions(Filter::DoC0_1EF)));
     const double c3 = rmse(r.render(tf, view, spatialOptions(Filter::DoC3_4EF)));
     RenderOptions fo = spatialOptions(Filter::DoC3_4EF);
