@@ -43,20 +43,23 @@ BenchAction addFdVsSpatialBench(CLI::App& app) {
             std::string method, label;
             int extent;
             double ms, sliceMs, compositeMs;
+            int64_t samples;
         };
         std::vector<Row> rows;
         auto time = [&](const RenderOptions& o, const std::string& method, const std::string& label,
                         int extent) {
             r.render(s.tf, s.view, o);  // warm-up: preprocessing, plans, buffers
             std::vector<double> ms, slices, comp;
+            RenderStats st;
             for (int f = 0; f < a->frames; ++f) {
                 Timer t;
-                r.render(s.tf, s.view, o);
+                r.render(s.tf, s.view, o, &st);
                 ms.push_back(t.ms());
                 slices.push_back(r.lastStages().slicesWallMs);
                 comp.push_back(r.lastStages().compositeMs);
             }
-            rows.push_back({method, label, extent, median(ms), median(slices), median(comp)});
+            rows.push_back(
+                {method, label, extent, median(ms), median(slices), median(comp), st.samples});
         };
         RenderOptions o = s.options;
         time(o, "fd", "FD Method", 0);
@@ -70,7 +73,8 @@ BenchAction addFdVsSpatialBench(CLI::App& app) {
             if (row.method == filterName(Filter::DoC3_4EF)) c3 = row.ms;
         const double ratio = rows[0].ms / c3;
         std::ostringstream csv;
-        csv << "bench,method,label,extent,frame_ms,slices_wall_ms,composite_ms,fd_over_this\n";
+        csv << "bench,method,label,extent,frame_ms,slices_wall_ms,composite_ms,samples,fd_over_"
+               "this\n";
         nlohmann::json j = {{"bench", "fd-vs-spatial"},
                             {"setup", s.description},
                             {"threads", resolveThreads(a->threads)},
@@ -78,16 +82,17 @@ BenchAction addFdVsSpatialBench(CLI::App& app) {
                             {"rows", nlohmann::json::array()}};
         for (const Row& row : rows) {
             char line[256];
-            std::snprintf(line, sizeof line, "fd-vs-spatial,%s,%s,%d,%.1f,%.1f,%.1f,%.3f\n",
+            std::snprintf(line, sizeof line, "fd-vs-spatial,%s,%s,%d,%.1f,%.1f,%.1f,%lld,%.3f\n",
                           row.method.c_str(), row.label.c_str(), row.extent, row.ms, row.sliceMs,
-                          row.compositeMs, rows[0].ms / row.ms);
+                          row.compositeMs, (long long)row.samples, rows[0].ms / row.ms);
             csv << line;
             j["rows"].push_back({{"method", row.method},
                                  {"label", row.label},
                                  {"extent", row.extent},
                                  {"frame_ms", row.ms},
                                  {"slices_wall_ms", row.sliceMs},
-                                 {"composite_ms", row.compositeMs}});
+                                 {"composite_ms", row.compositeMs},
+                                 {"samples", row.samples}});
         }
         j["fd_over_do_c3_4ef"] = ratio;
         j["goal_fd_over_do_c3_4ef"] = 0.5;
