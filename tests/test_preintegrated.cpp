@@ -463,3 +463,82 @@ TEST(Preintegrated, CommandLineOptions) {
     }
     fs::remove_all(dir);
 }
+
+namespace {
+
+// Transparent at both ends: [0, 0.3] and [0.7, 1]; visible in between.
+TransferFunction bothEndsTF() {
+    return TransferFunction({{0.0, 0.2, 0.4, 0.9, 0.0},
+                             {0.3, 0.2, 0.4, 0.9, 0.0},
+                             {0.5, 0.9, 0.7, 0.3, 0.5},
+                             {0.7, 1.0, 0.9, 0.8, 0.0},
+                             {1.0, 1.0, 1.0, 1.0, 0.0}});
+}
+
+// Mostly empty (0) with a solid ball of 255 (transparent too, but a slab from 0 into it
+// crosses the visible middle) and a smooth blob whose values pass through every range.
+Volume emptyBallAndBlob(int n) {
+    Volume v({n, n, n}, ScalarType::UInt8, {1, 1, 1});
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const double dx = x - 0.3 * n, dy = y - 0.35 * n, dz = z - 0.6 * n;
+                const double ex = x - 0.7 * n, ey = y - 0.65 * n, ez = z - 0.35 * n;
+                double val = 0;
+                if (dx * dx + dy * dy + dz * dz < 0.04 * n * n) val = 255;
+                const double r2 = (ex * ex + ey * ey + ez * ez) / (0.02 * n * n);
+                if (r2 < 4) val = std::max(val, 255 * std::exp(-0.5 * r2));
+                v.setValueAt(x + int64_t(n) * (y + int64_t(n) * z), std::round(val));
+            }
+    v.setRange(0, 255);
+    return v;
+}
+
+}  // namespace
+
+TEST(Preintegrated, SkippingIsExactWithTransparentRangesAtBothEnds) {
+    const Volume vol = emptyBallAndBlob(44);
+    PreintegratedRenderer r(vol);
+    const TransferFunction tf = bothEndsTF();
+    for (const bool shade : {false, true})
+        for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear})
+            for (const auto buffer :
+                 {PreintegratedOptions::Buffer::Slice, PreintegratedOptions::Buffer::Image})
+                for (const AzEl& ae : kViews) {
+                    View view;
+                    view.azimuth = ae.az;
+                    view.elevation = ae.el;
+                    view.width = view.height = 64;
+                    RenderOptions o;
+                    o.shading.enabled = shade;
+                    o.ertThreshold = ae.az == 0 ? 1.0 : 0.95;
+                    o.preintegrated.lookup = lk;
+                    o.preintegrated.buffer = buffer;
+                    o.threads = 2;
+                    RenderStats sSkip, sAll;
+                    const Image skip = r.render(tf, view, o, &sSkip);
+                    const Image skipInter = r.intermediate();
+                    o.skipEmpty = false;
+                    const Image all = r.render(tf, view, o, &sAll);
+                    EXPECT_GT(imageSum(skip), 10.0);
+                    EXPECT_TRUE(skip.pixels() == all.pixels())
+                        << "az " << ae.az << " el " << ae.el << " shade " << shade
+                        << ": max diff " << maxAbsDiff(skip, all);
+                    EXPECT_TRUE(skipInter.pixels() == r.intermediate().pixels());
+                    EXPECT_LT(sSkip.samples, sAll.samples / 2);
+                }
+    // The ball's boundary (0 against 255) is visible only through the slabs that cross it:
+    // an image of the ball alone is not empty.
+    const Volume ball = [] {
+        Volume v = emptyBallAndBlob(44);
+        for (int64_t i = 0; i < v.voxelCount(); ++i)
+            if (v.valueAt(i) != 255) v.setValueAt(i, 0);
+        v.setRange(0, 255);
+        return v;
+    }();
+    PreintegratedRenderer rb(ball);
+    View view;
+    view.width = view.height = 64;
+    RenderOptions o;
+    EXPECT_GT(imageSum(rb.render(tf, view, o)), 1.0);
+}
