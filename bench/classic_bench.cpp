@@ -54,12 +54,13 @@ BenchAction addClassicBench(CLI::App& app) {
         o.shading.enabled = a->shading;
         std::vector<double> ms, compMs, warpMs;
         RenderStats st;
+        Image image;  // kept between frames, as an animation loop would
         for (int f = 0; f < a->frames; ++f) {
             View view;
             view.azimuth = 2.0 * f;
             view.width = view.height = a->size;
             Timer t;
-            r.render(tf, view, o, &st);
+            r.render(tf, view, o, image, &st);
             if (f > 0) {
                 ms.push_back(t.ms());
                 compMs.push_back(st.compositeMs);

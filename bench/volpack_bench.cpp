@@ -213,6 +213,9 @@ BenchAction addVolpackBench(CLI::App& app) {
             setup.reset();
             PreintegratedRenderer pre(vol);
             sp.setupMs = setup.ms();
+            // Both render into images they keep (VolPack into its own buffer, fsw into ic and
+            // ip), so no frame pays for a fresh 512^2 allocation and its page faults.
+            Image ic, ip;
             // Warm-up, not timed: fsw builds the slice stacks of both principal axes the turn
             // uses (and the pre-integration table); VolPack has its three RLE volumes already.
             for (const double az : {0.0, 90.0}) {
@@ -220,10 +223,10 @@ BenchAction addVolpackBench(CLI::App& app) {
                 view.azimuth = az;
                 view.width = view.height = a->size;
                 Timer t;
-                classic.render(tf, view, opt);
+                classic.render(tf, view, opt, ic);
                 sc.setupMs += t.ms();
                 t.reset();
-                pre.render(tf, view, opt);
+                pre.render(tf, view, opt, ip);
                 sp.setupMs += t.ms();
                 vp.render(view);
             }
@@ -237,12 +240,12 @@ BenchAction addVolpackBench(CLI::App& app) {
                 sv.ms.push_back(t.ms());
                 RenderStats st;
                 t.reset();
-                const Image ic = classic.render(tf, view, opt, &st);
+                classic.render(tf, view, opt, ic, &st);
                 sc.ms.push_back(t.ms());
                 sc.compositeMs.push_back(st.compositeMs);
                 sc.warpMs.push_back(st.warpMs);
                 t.reset();
-                const Image ip = pre.render(tf, view, opt, &st);
+                pre.render(tf, view, opt, ip, &st);
                 sp.ms.push_back(t.ms());
                 sp.compositeMs.push_back(st.compositeMs);
                 sp.warpMs.push_back(st.warpMs);

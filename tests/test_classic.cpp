@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fsw/classic_renderer.hpp"
+#include "fsw/preintegrated_renderer.hpp"
 #include "fsw/generators.hpp"
 
 using namespace fsw;
@@ -247,5 +248,29 @@ TEST(Classic, RampFromZeroSkipsZeroVoxelsWithTheSameImage) {
         }
         EXPECT_LT(skipped.samples, all.samples / 2) << "az " << ae.first << " el " << ae.second;
         EXPECT_GT(skipped.samples, 0);
+    }
+}
+
+// Rendering into a kept image (the animation-loop form) gives the same pixels as the
+// returning form, for a frame after a different view and after a different size.
+TEST(Classic, RenderIntoAKeptImageEqualsTheReturnedImage) {
+    const Volume vol = MarschnerLobbField::standard(24).sample();
+    const TransferFunction tf = TransferFunction::preset("ml-iso");
+    ClassicRenderer r(vol);
+    PreintegratedRenderer p(vol);
+    RenderOptions o;
+    o.shading.enabled = true;
+    Image kept, keptPi;
+    for (const int size : {48, 48, 40}) {
+        for (const double az : {10.0, 75.0}) {
+            View v;
+            v.azimuth = az;
+            v.width = v.height = size;
+            r.render(tf, v, o, kept);
+            p.render(tf, v, o, keptPi);
+            EXPECT_EQ(kept.width(), size);
+            EXPECT_TRUE(kept.pixels() == r.render(tf, v, o).pixels()) << az << " " << size;
+            EXPECT_TRUE(keptPi.pixels() == p.render(tf, v, o).pixels()) << az << " " << size;
+        }
     }
 }

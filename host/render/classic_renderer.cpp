@@ -134,8 +134,8 @@ const ShearWarp& ClassicRenderer::lastFactorization() const {
     return impl_->sw;
 }
 
-Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
-                              const RenderOptions& opt, RenderStats* stats) {
+void ClassicRenderer::render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
+                             Image& out, RenderStats* stats) {
     Timer total;
     const int threads = resolveThreads(opt.threads);
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
@@ -156,12 +156,12 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     Image& inter = impl_->inter;
     if (gpu) {
         const std::vector<SlicePlacement> sp = placements.forDevice(I, J);
-        Image out = gpu->render(S, sp, sw, lut, view, opt, inter, stats);
+        out = gpu->render(S, sp, sw, lut, view, opt, inter, stats);
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
         }
-        return out;
+        return;
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
@@ -266,7 +266,7 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
     const double compMs = comp.ms();
 
     Timer warp;
-    Image out = warpImage(inter, sw, view.width, view.height, opt.warp, threads);
+    warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
     if (stats) {
         stats->preprocessMs = preMs + runsMs;
         stats->compositeMs = compMs;
@@ -277,6 +277,12 @@ Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
         stats->interWidth = W;
         stats->interHeight = H;
     }
+}
+
+Image ClassicRenderer::render(const TransferFunction& tf, const View& view,
+                              const RenderOptions& opt, RenderStats* stats) {
+    Image out;
+    render(tf, view, opt, out, stats);
     return out;
 }
 

@@ -287,8 +287,8 @@ const PreintegrationTable& PreintegratedRenderer::lastTable() const {
     return impl_->last ? *impl_->last : empty;
 }
 
-Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
-                                    const RenderOptions& opt, RenderStats* stats) {
+void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
+                                   const RenderOptions& opt, Image& out, RenderStats* stats) {
     Timer total;
     const int threads = resolveThreads(opt.threads);
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
@@ -312,13 +312,13 @@ Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view
     Image& inter = impl_->inter;
     if (gpu) {
         const std::vector<SlicePlacement> sp = placements.forDevice(I, J);
-        Image out = gpu->render(S, sp, sw, table, view, opt, inter, stats);
+        out = gpu->render(S, sp, sw, table, view, opt, inter, stats);
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
             stats->sampleDistance = sw.sampleDistanceVoxels();
         }
-        return out;
+        return;
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
@@ -347,7 +347,7 @@ Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view
     const double compMs = comp.ms();
 
     Timer warp;
-    Image out = warpImage(inter, sw, view.width, view.height, opt.warp, threads);
+    warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
     if (stats) {
         stats->preprocessMs = preMs;
         stats->compositeMs = compMs;
@@ -359,6 +359,12 @@ Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view
         stats->interHeight = H;
         stats->sampleDistance = sw.sampleDistanceVoxels();
     }
+}
+
+Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
+                                    const RenderOptions& opt, RenderStats* stats) {
+    Image out;
+    render(tf, view, opt, out, stats);
     return out;
 }
 

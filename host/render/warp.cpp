@@ -50,7 +50,18 @@ inline void clipSpan(double a, double c, double lo, double hi, int& xa, int& xb)
 
 Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, WarpFilter filter,
                 int threads, std::array<double, 2> uvScale) {
-    Image out(width, height);
+    Image out;
+    warpImageInto(out, inter, sw, width, height, filter, threads, uvScale);
+    return out;
+}
+
+void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int width, int height,
+                   WarpFilter filter, int threads, std::array<double, 2> uvScale) {
+    // Pixels no tap reaches stay zero.
+    if (out.width() != width || out.height() != height)
+        out = Image(width, height);
+    else
+        std::fill(out.pixels().begin(), out.pixels().end(), 0.0f);
     // Inverse warp is affine: (u, v) = A (x, y) + b, scaled for a zoomed intermediate image.
     const std::array<double, 6> A = sw.inverseWarpAffine();
     const double a00 = A[0] * uvScale[0], a01 = A[1] * uvScale[0];
@@ -127,7 +138,6 @@ Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, 
             }
         }
     });
-    return out;
 }
 
 }  // namespace fsw

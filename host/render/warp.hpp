@@ -11,5 +11,9 @@ namespace fsw {
 // sheared position (u' / uvScale[0], v' / uvScale[1]) (1 for the classic renderer).
 Image warpImage(const Image& intermediate, const ShearWarp& sw, int width, int height,
                 WarpFilter filter, int threads, std::array<double, 2> uvScale = {1.0, 1.0});
+// The same into `out`, reusing its buffer when it is width x height already.
+void warpImageInto(Image& out, const Image& intermediate, const ShearWarp& sw, int width,
+                   int height, WarpFilter filter, int threads,
+                   std::array<double, 2> uvScale = {1.0, 1.0});
 
 }  // namespace fsw

@@ -28,6 +28,10 @@ class PreintegratedRenderer {
     // Renders with options.preintegrated (options.method is not consulted).
     Image render(const TransferFunction& tf, const View& view, const RenderOptions& options,
                  RenderStats* stats = nullptr);
+    // The same into `out`, whose buffer is reused when it already has the view's size (no
+    // allocation and no fresh pages per frame: for animation loops).
+    void render(const TransferFunction& tf, const View& view, const RenderOptions& options,
+                Image& out, RenderStats* stats = nullptr);
     // The intermediate (sheared) image of the last render, premultiplied RGBA.
     const Image& intermediate() const;
     const ShearWarp& lastFactorization() const;
