@@ -120,23 +120,6 @@ def rows_backends(j):
     return out
 
 
-def rows_generic(j, prefix=""):
-    """Numeric top-level fields, and those of a `rows` list (labelled by its text fields)."""
-    out = []
-    skip = ("peak_rss_mb",)
-    for k, v in j.items():
-        if isinstance(v, (int, float)) and not isinstance(v, bool) and k not in skip:
-            out.append((prefix or j.get("bench", ""), k, v, ""))
-    for r in (j.get("rows") or [])[:16]:
-        if not isinstance(r, dict):
-            continue
-        label = ", ".join(str(v) for k, v in r.items() if isinstance(v, str))
-        for k, v in r.items():
-            if isinstance(v, (int, float)) and not isinstance(v, bool):
-                out.append((label, k, v, "ms" if k == "ms" or k.endswith("_ms") else ""))
-    return out[:40]
-
-
 def rows_volpack(j):
     out = []
     for r in j["rows"]:
@@ -152,6 +135,7 @@ def rows_gradient_error(j):
     for r in j["rows"]:
         s = f"{r['field']}, iso {j['iso']}, step {j['step']}, zoom {j['zoom']}, {r['label']}"
         out.append((s, "mean angular error", r["mean_deg"], "deg"))
+        out.append((s, "95th percentile angular error", r["p95_deg"], "deg"))
     return out
 
 
@@ -160,7 +144,13 @@ def rows_fd_vs_spatial(j):
     for r in j["rows"]:
         s = f"{j['setup']}, {r['label']}, {threads(j['threads'])}"
         out.append((s, "median frame", r["frame_ms"], "ms"))
+    out.append((j["setup"], "FD / DO C3 4EF (goal <= 0.5)", j["fd_over_do_c3_4ef"], "x"))
     return out
+
+
+def rows_images(j):
+    return [(f"{r['volume']}, {r['method']}, {j['size']}^2 (reference: {r['reference']})",
+             "rmse against the reference", r["rmse_vs_reference"], "") for r in j["rows"]]
 
 
 # name: (full arguments, quick arguments, extractor); JSON goes to out/bench/NAME.json
@@ -178,7 +168,7 @@ BENCHES = [
     ("volpack", ["--dataset", "brainsmall"], ["--dataset", "brainsmall", "--frames", "10"],
      rows_volpack),
     ("gradient-error", [], ["--fields", "ml-extended", "--step", "0.1"], rows_gradient_error),
-    ("images", [], [], rows_generic),
+    ("images", [], [], rows_images),
     ("fd-vs-spatial", [], ["--frames", "1"], rows_fd_vs_spatial),
 ]
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "fsw/classic_renderer.hpp"
-#include "fsw/preintegrated_renderer.hpp"
 #include "fsw/generators.hpp"
+#include "fsw/preintegrated_renderer.hpp"
 
 using namespace fsw;
 

@@ -58,8 +58,10 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
 TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
     const fs::path out = tempDir() / "fd.exr";
     const std::string common = " --size 64x64 --background none -q -o " + out.string();
-    const Result r = run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
-                         "--iso 0.5 --shading" + common);
+    const Result r =
+        run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+            "--iso 0.5 --shading" +
+            common);
     ASSERT_EQ(r.code, 0) << r.output;
     const fsw::Image a = fsw::readImage(out.string());
     double alpha = 0;
@@ -67,8 +69,10 @@ TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
         for (int x = 0; x < 64; ++x) alpha += a.at(x, y)[3];
     EXPECT_GT(alpha, 64 * 64 * 0.1) << "the iso-surface covers a good part of the image";
     // Double precision is the same image to float rounding (EXR: half floats).
-    const Result d = run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
-                         "--iso 0.5 --shading --precision double" + common);
+    const Result d =
+        run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+            "--iso 0.5 --shading --precision double" +
+            common);
     ASSERT_EQ(d.code, 0) << d.output;
     EXPECT_LE(fsw::compareImages(fsw::readImage(out.string()), a).maxError, 2e-3);
     for (const std::string bad : {"--iso 7", "--precision half", "--border -1", "--zoom 100"}) {
@@ -117,7 +121,10 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --tf " + tf.string() + " -o " + out.string(), "alpha"},
         {"render --tf nopreset -o " + out.string(), "nopreset"},
         {"render -o " + (dir / "x.unknownext").string(), "unknownext"},
-        {"render --magnify -1 -o " + out.string(), "--magnify"}, {"render --zoom 0.5 -o " + out.string(), "--zoom"}, {"render --step 0 -o " + out.string(), "--step"}, {"render --window foo -o " + out.string(), "--window"},
+        {"render --magnify -1 -o " + out.string(), "--magnify"},
+        {"render --zoom 0.5 -o " + out.string(), "--zoom"},
+        {"render --step 0 -o " + out.string(), "--step"},
+        {"render --window foo -o " + out.string(), "--window"},
         {"render --method spatial --filter sinc -o " + out.string(), "sinc"},
         {"render --method classic --filter linear -o " + out.string(), "--filter"},
         {"render --no-such-option", "no-such-option"},

@@ -522,8 +522,8 @@ TEST(Preintegrated, SkippingIsExactWithTransparentRangesAtBothEnds) {
                     const Image all = r.render(tf, view, o, &sAll);
                     EXPECT_GT(imageSum(skip), 10.0);
                     EXPECT_TRUE(skip.pixels() == all.pixels())
-                        << "az " << ae.az << " el " << ae.el << " shade " << shade
-                        << ": max diff " << maxAbsDiff(skip, all);
+                        << "az " << ae.az << " el " << ae.el << " shade " << shade << ": max diff "
+                        << maxAbsDiff(skip, all);
                     EXPECT_TRUE(skipInter.pixels() == r.intermediate().pixels());
                     EXPECT_LT(sSkip.samples, sAll.samples / 2);
                 }

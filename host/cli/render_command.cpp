@@ -73,7 +73,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
     sub->add_option("-o,--output", a->output,
                     "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
-    sub->add_option("--method", a->method, "Renderer: fourier, classic, preintegrated or spatial (the Fourier "
+    sub->add_option("--method", a->method,
+                    "Renderer: fourier, classic, preintegrated or spatial (the Fourier "
                     "pipeline with spatial filters, --filter)")
         ->capture_default_str();
     sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();

@@ -123,13 +123,14 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
     const bool shade = opt.shading.enabled;
     const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
-    const uint64_t slots = batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) *
-                           (c / 2);
+    const uint64_t slots =
+        batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
     const uint64_t image = uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
     if (opt.method == Method::Spatial) {  // oriented volume, per-thread planes and rows
         const uint64_t volume = uint64_t(fr.I) * uint64_t(fr.J) * uint64_t(fr.K) * (c / 2);
-        const uint64_t perSource = (uint64_t(fr.I + 8) * uint64_t(fr.J) * 2 +
-                                    uint64_t(fr.J) * uint64_t(fr.Iz) * 3) * (c / 2);
+        const uint64_t perSource =
+            (uint64_t(fr.I + 8) * uint64_t(fr.J) * 2 + uint64_t(fr.J) * uint64_t(fr.Iz) * 3) *
+            (c / 2);
         return volume + slots + batch * perSource + image;
     }
     const uint64_t b = uint64_t(opt.fourier.border);
@@ -168,9 +169,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     {
         const uint64_t need = estimate(fr, opt, !rebuild);
         std::ostringstream what;
-        what << (spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x" << dims[1] << "x" << dims[2] << ", step "
-             << fo.step << ", zoom " << fr.zi << ", " << fr.Kr << " slices of " << fr.Iz << "x"
-             << fr.Jz << ")";
+        what << (spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x" << dims[1] << "x"
+             << dims[2] << ", step " << fo.step << ", zoom " << fr.zi << ", " << fr.Kr
+             << " slices of " << fr.Iz << "x" << fr.Jz << ")";
         checkMemory(need, what.str());
     }
     stages = FourierStageTimes();
@@ -181,8 +182,8 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         stages.preprocessMs = st.volume->preprocessMs();
     }
     Timer tr;
-    static const spectral::Spectrum<T> kNone;
-    const spectral::Spectrum<T>& S = spatial ? kNone : st.volume->oriented(sw.perm, threads);
+    // The spectrum re-indexed to the principal axis (the spatial method has none).
+    const spectral::Spectrum<T>* S = spatial ? nullptr : &st.volume->oriented(sw.perm, threads);
     if (spatial && st.orientedPerm != sw.perm) {
         st.oriented = orientVolume<T>(normalized, dims, sw.perm, threads);
         st.orientedPerm = sw.perm;
@@ -195,7 +196,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     if constexpr (std::is_same_v<T, float>) {
         if (opt.backend == Backend::OpenCL) {
             FourierDeviceFrame df;
-            df.oriented = &S;
+            df.oriented = S;  // OpenCL is refused for the spatial method before this
             df.frame = &fr;
             df.lut = &lut;
             df.shading = opt.shading;
@@ -238,9 +239,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                 fr, fo.filter, st.oriented.data(), shade));
     } else {
         KResampleTimes kt;
-        kResample(S, fr.Kr, false, st.density, threads, &kt);
+        kResample(*S, fr.Kr, false, st.density, threads, &kt);
         if (shade)
-            kResample(S, fr.Kr, true, st.dk, threads, &kt);
+            kResample(*S, fr.Kr, true, st.dk, threads, &kt);
         else
             st.dk = spectral::Spectrum<T>();
         stages.kPadMs = kt.padMs;
@@ -249,8 +250,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         map = ZoomMap::make(fr);
         if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
             st.inverse->cols() != map.cols)
-            st.inverse =
-                std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
+            st.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
         const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
         for (int s = 0; s < B; ++s)
             synth.push_back(std::make_unique<SliceSynthesizer<T>>(
@@ -557,8 +557,9 @@ std::vector<float> FourierRenderer::surfaceAngles(const Field& field) const {
 
 AngularError FourierRenderer::gradientError(const Field& field) const {
     std::vector<float> angles = surfaceAngles(field);
-    angles.erase(std::remove_if(angles.begin(), angles.end(), [](float x) { return std::isnan(x); }),
-                 angles.end());
+    angles.erase(
+        std::remove_if(angles.begin(), angles.end(), [](float x) { return std::isnan(x); }),
+        angles.end());
     AngularError e;
     e.count = int64_t(angles.size());
     if (angles.empty()) return e;

@@ -50,8 +50,7 @@ class SliceSynthesizer : public SliceSource<T> {
     // gradient channels (the k derivative padded and shifted on demand).
     void begin(const FourierSlice& s) override;
     void density(const std::vector<int>& rows, T* out, int64_t rowStride) override;
-    void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk,
-                   int64_t rowStride) override;
+    void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk, int64_t rowStride) override;
 
     // Sets the slice's phase factors (per column and per target row).
     void setShift(const FourierSlice& s);
@@ -73,7 +72,7 @@ class SliceSynthesizer : public SliceSource<T> {
     const spectral::PrunedSliceInverse<T>& inv_;
     double scale_;
     const std::complex<T>*density_, *dk_;
-    int index_ = 0;  // the current slice
+    int index_ = 0;                           // the current slice
     std::vector<std::complex<T>> phI_, phJ_;  // per column, per target
     spectral::AlignedVector<std::complex<T>> buf_[4];
     spectral::AlignedVector<std::complex<T>> scratch_;

@@ -141,8 +141,7 @@ void SpatialSliceSynthesizer<T>::filterJ(const T* src, const std::vector<T>& w, 
 }
 
 template <typename T>
-void SpatialSliceSynthesizer<T>::density(const std::vector<int>& rows, T* out,
-                                         int64_t rowStride) {
+void SpatialSliceSynthesizer<T>::density(const std::vector<int>& rows, T* out, int64_t rowStride) {
     Timer t;
     for (int r : rows) filterJ(rowsV_.data(), aj_.w, r, out + r * rowStride);
     times.inverseMs += t.ms();

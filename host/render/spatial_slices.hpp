@@ -28,13 +28,11 @@ template <typename T>
 class SpatialSliceSynthesizer : public SliceSource<T> {
   public:
     // `volume`: the oriented volume (orientVolume), I x J x K of the frame.
-    SpatialSliceSynthesizer(const FourierFrame& f, Filter filter, const T* volume,
-                            bool gradients);
+    SpatialSliceSynthesizer(const FourierFrame& f, Filter filter, const T* volume, bool gradients);
 
     void begin(const FourierSlice& s) override;
     void density(const std::vector<int>& rows, T* out, int64_t rowStride) override;
-    void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk,
-                   int64_t rowStride) override;
+    void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk, int64_t rowStride) override;
 
     using SliceSource<T>::times;
 
@@ -56,8 +54,8 @@ class SpatialSliceSynthesizer : public SliceSource<T> {
     int taps_, margin_;
     const T* vol_;
     bool grad_;
-    int64_t planeStride_;  // padded row length of the k-resampled planes
-    spectral::AlignedVector<T> plane_, planeK_;       // k-resampled slice and its k derivative
+    int64_t planeStride_;                        // padded row length of the k-resampled planes
+    spectral::AlignedVector<T> plane_, planeK_;  // k-resampled slice and its k derivative
     spectral::AlignedVector<T> rowsV_, rowsD_, rowsK_;  // along i: k, k' of plane_, k of planeK_
     bool gradReady_ = false;
     Axis ai_, aj_;
