@@ -16,11 +16,13 @@
 
 #include "classify/classification_lut.hpp"
 #include "classify/shading.hpp"
+#include "render/classic_avx2.hpp"
 #include "render/classic_opencl.hpp"
 #include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
 #include "util/parallel.hpp"
+#include "util/simd.hpp"
 #include "util/timer.hpp"
 
 namespace fsw {
@@ -165,6 +167,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
+    // Unshaded frames take the AVX2 loop where there is one (the same image).
+    const bool vector = !opt.shading.enabled && avx2Enabled();
     // The intermediate image's buffer is kept between frames of the same size.
     if (inter.width() != W || inter.height() != H)
         inter = Image(W, H);
@@ -189,6 +193,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
         const float ert = float(opt.ertThreshold);
         const float* const lutTable = lut.table().data();
+        const float visLo = lut.visibleLo(), visHi = lut.visibleHi();
         std::array<OpaqueLinks, kBand> bandLinks;
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
@@ -219,6 +224,14 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                             std::min(uEnd, int(run[2 * r + 1]) * SliceStack::kBlock - 1 - i0OfU0);
                         if (runEnd < u) continue;
                         if (u < ua) u = terminate ? links.find(ua) : ua;
+                        if (vector) {
+                            localSamples += compositeRunUnshadedAvx2(
+                                base, i0OfU0, S.rowStride, wi, wj, lutTable, visLo, visHi,
+                                terminate, ert, links, u, runEnd, row);
+                            u = runEnd + 1;
+                            if (terminate) u = links.find(std::min(u, W));
+                            continue;
+                        }
                         while (u <= runEnd) {
                             const float* p = base + (u + i0OfU0);
                             const float top = p[0] + wi * (p[1] - p[0]);

@@ -71,10 +71,14 @@ struct SlicePlacements {
 // Skip links over a row: find(u) is the first pixel >= u that is not opaque.
 class OpaqueLinks {
   public:
+    // Entries past pixel n a vector loop may read (always "not opaque").
+    static constexpr int kPad = 8;
     void reset(int n) {
-        next_.resize(std::size_t(n) + 1);
+        next_.resize(std::size_t(n) + 1 + kPad);
         std::iota(next_.begin(), next_.end(), 0);
     }
+    // Pixel u is opaque when data()[u] != u; valid for u < n + 1 + kPad.
+    const int* data() const { return next_.data(); }
     int find(int u) {
         int r = u;
         while (next_[std::size_t(r)] != r) r = next_[std::size_t(r)];

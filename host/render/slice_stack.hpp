@@ -14,10 +14,12 @@ namespace fsw {
 
 struct SliceStack {
     static constexpr int kBlock = 8;  // voxels per min-max block along i
+    // Zero floats after the last slice, so vector loops may read a few taps past a row end.
+    static constexpr int kTailPad = 16;
 
     int I = 0, J = 0, K = 0;
     int64_t rowStride = 0, sliceStride = 0;  // (I + 1), (I + 1) (J + 1)
-    std::vector<float> values;               // padded, i fastest
+    std::vector<float> values;               // padded, i fastest, then kTailPad zeros
     int blocksPerRow = 0;
     // Block b of row pair (j0, j0 + 1) of slice k covers voxels i in [8b, 8b + 8]:
     // index (k * J + j0) * blocksPerRow + b.

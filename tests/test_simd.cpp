@@ -1,0 +1,100 @@
+// The AVX2 loops of the classic and pre-integrated renderers against their portable loops:
+// the same arithmetic, so the same images bit for bit and the same sample counts.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "fsw/classic_renderer.hpp"
+#include "fsw/generators.hpp"
+#include "fsw/preintegrated_renderer.hpp"
+#include "util/simd.hpp"
+
+using namespace fsw;
+
+namespace {
+
+// Restores the AVX2 switch at the end of a test.
+struct Avx2Switch {
+    bool saved = avx2Enabled();
+    ~Avx2Switch() { setAvx2Enabled(saved); }
+};
+
+bool cpuHasAvx2() {
+    Avx2Switch keep;
+    setAvx2Enabled(true);
+    return avx2Enabled();
+}
+
+// Zero background around a noisy block (transparent runs, opaque pixels, rows ending
+// mid-vector) and a smooth field, with ramps that leave some values transparent.
+struct Scene {
+    const char* name;
+    Volume volume;
+    TransferFunction tf;
+};
+
+std::vector<Scene> scenes() {
+    Volume noisy({37, 30, 23}, ScalarType::UInt8);
+    uint32_t seed = 11;
+    for (int64_t z = 5; z < 18; ++z)
+        for (int64_t y = 4; y < 25; ++y)
+            for (int64_t x = 7; x < 29; ++x) {
+                seed = seed * 1664525u + 1013904223u;
+                noisy.setValueAt(noisy.index(x, y, z), double(seed >> 24));
+            }
+    noisy.setRange(0, 255);
+    std::vector<Scene> s;
+    s.push_back({"noisy block, ramp from 0", noisy,
+                 TransferFunction({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}})});
+    s.push_back({"noisy block, coloured band", noisy,
+                 TransferFunction({{0.0, 0, 0, 0, 0.0},
+                                   {0.3, 0.9, 0.2, 0.1, 0.0},
+                                   {0.5, 0.2, 0.8, 0.3, 0.6},
+                                   {0.8, 0.1, 0.3, 0.9, 0.0},
+                                   {1.0, 0, 0, 0, 0.0}})});
+    s.push_back({"Marschner-Lobb, grey ramp", MarschnerLobbField::standard(33).sample(),
+                 TransferFunction::preset("grey-ramp")});
+    return s;
+}
+
+template <typename Renderer>
+void expectSameImages(const char* renderer) {
+    if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+    Avx2Switch keep;
+    for (const Scene& sc : scenes()) {
+        Renderer r(sc.volume);
+        for (const auto& ae :
+             {std::pair{0.0, 0.0}, {37.0, 21.0}, {100.0, -15.0}, {20.0, 75.0}, {215.0, -40.0}}) {
+            View view;
+            view.azimuth = ae.first;
+            view.elevation = ae.second;
+            view.width = view.height = 96;
+            for (const double ert : {0.9, 1.0})
+                for (const int threads : {1, 2}) {
+                    RenderOptions o;
+                    o.ertThreshold = ert;
+                    o.threads = threads;
+                    RenderStats portable, vector;
+                    setAvx2Enabled(false);
+                    const Image ref = r.render(sc.tf, view, o, &portable);
+                    const Image refInter = r.intermediate();
+                    setAvx2Enabled(true);
+                    const Image img = r.render(sc.tf, view, o, &vector);
+                    const std::string what =
+                        std::string(renderer) + ", " + sc.name + ", az " +
+                        std::to_string(ae.first) + " el " + std::to_string(ae.second) + ", ert " +
+                        std::to_string(ert) + ", " + std::to_string(threads) + " threads";
+                    EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
+                    EXPECT_TRUE(r.intermediate().pixels() == refInter.pixels()) << what;
+                    EXPECT_EQ(vector.samples, portable.samples) << what;
+                    EXPECT_GT(vector.samples, 0) << what;
+                }
+        }
+    }
+}
+
+}  // namespace
+
+TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
+    expectSameImages<ClassicRenderer>("classic");
+}
