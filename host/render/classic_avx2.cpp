@@ -1,7 +1,8 @@
 // AVX2 compositing of a slice row: eight samples interpolated, tested and indexed at once
 // (taps by unaligned loads, opaque pixels masked by the skip links and jumped in runs), then
 // the visible ones classified and composited one RGBA vector each. Gathering the table into
-// planar registers instead measured 1.7x slower: 8 gathers of 8 per 8 samples.
+// planar registers instead measured 1.7x slower (8 gathers of 8 per 8 samples), and 8-bit taps
+// through a palette gather 1.4x slower than float taps.
 #include "render/classic_avx2.hpp"
 
 #include "classify/classification_lut.hpp"
@@ -15,12 +16,28 @@ namespace fsw {
 
 #if defined(FSW_HAVE_AVX2_LOOPS)
 
-__attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(
-    const float* row, int off, int64_t rowStride, float wi, float wj, const float* table, float lo,
-    float hi, bool terminate, float ert, OpaqueLinks& links, int u, int end, float* dst) {
+namespace {
+
+// Eight consecutive taps of a float row.
+struct FloatTaps {
+    const float* row;
+    __attribute__((target("avx2"))) __m256 load(int64_t at) const {
+        return _mm256_loadu_ps(row + at);
+    }
+};
+
+template <typename Taps>
+__attribute__((target("avx2"))) int64_t compositeRun(const Taps& taps, const UnshadedRun& a,
+                                                     OpaqueLinks& links, int u, int end,
+                                                     float* dst) {
+    const int off = a.off;
+    const int64_t rowStride = a.rowStride;
+    const float* table = a.table;
+    const bool terminate = a.terminate;
     constexpr int n = ClassificationLut::kEntries;
-    const __m256 vwi = _mm256_set1_ps(wi), vwj = _mm256_set1_ps(wj);
-    const __m256 vlo = _mm256_set1_ps(lo), vhi = _mm256_set1_ps(hi);
+    const __m256 vwi = _mm256_set1_ps(a.wi), vwj = _mm256_set1_ps(a.wj);
+    const __m256 vlo = _mm256_set1_ps(a.lo), vhi = _mm256_set1_ps(a.hi);
+    const __m256 vert = _mm256_set1_ps(a.ert);
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 scale = _mm256_set1_ps(float(n - 1));
     const __m256i maxIndex = _mm256_set1_epi32(n - 2);
@@ -36,10 +53,9 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(
                 valid, _mm256_cmpeq_epi32(
                            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
         walked += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
-        const float* p = row + (u + off);
-        const float* q = p + rowStride;
-        const __m256 p0 = _mm256_loadu_ps(p), p1 = _mm256_loadu_ps(p + 1);
-        const __m256 q0 = _mm256_loadu_ps(q), q1 = _mm256_loadu_ps(q + 1);
+        const int64_t at = u + off;
+        const __m256 p0 = taps.load(at), p1 = taps.load(at + 1);
+        const __m256 q0 = taps.load(at + rowStride), q1 = taps.load(at + rowStride + 1);
         const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(vwi, _mm256_sub_ps(p1, p0)));
         const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(vwi, _mm256_sub_ps(q1, q0)));
         const __m256 s = _mm256_add_ps(top, _mm256_mul_ps(vwj, _mm256_sub_ps(bot, top)));
@@ -52,27 +68,43 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(
             const __m256 x = _mm256_mul_ps(_mm256_min_ps(_mm256_max_ps(s, zero), one), scale);
             const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), maxIndex);
             alignas(32) int at[8];
-            alignas(32) float w[8];
             _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
-            _mm256_store_ps(w, _mm256_sub_ps(x, _mm256_cvtepi32_ps(i)));
-            // Pixel by pixel: the table's two entries and the RGBA pixel are one vector each.
-            while (todo) {
-                const int l = __builtin_ctz(todo);
-                todo &= todo - 1;
-                const float* a = table + at[l];
-                const __m128 lo4 = _mm_loadu_ps(a), hi4 = _mm_loadu_ps(a + 4);
-                const __m128 c =
-                    _mm_add_ps(lo4, _mm_mul_ps(_mm_set1_ps(w[l]), _mm_sub_ps(hi4, lo4)));
-                if (!(_mm_cvtss_f32(_mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))) > 0)) continue;
+            const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+            // Two pixels per register: a 32-byte load at an entry holds it and the next one,
+            // and two adjacent RGBA pixels are 32 contiguous bytes. A pixel whose sample is
+            // not visible, or whose classified opacity is 0, keeps its value (blend).
+            for (int pair = 0; pair < 4; ++pair) {
+                const unsigned bits = (todo >> (2 * pair)) & 3u;
+                if (!bits) continue;
+                const int l = 2 * pair;
+                const __m256 e0 = _mm256_loadu_ps(table + at[l]);
+                // The pair's second pixel past `end` (outside the run, maybe outside the image)
+                // is neither read nor written: its half of the registers is masked off.
+                const bool both = u + l + 1 <= end;
+                const __m256 e1 = both ? _mm256_loadu_ps(table + at[l + 1]) : e0;
+                const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
+                const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
+                const __m256i sel = _mm256_setr_epi32(l, l, l, l, l + 1, l + 1, l + 1, l + 1);
+                const __m256 wp = _mm256_permutevar8x32_ps(w, sel);
+                const __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
+                const __m256 m =
+                    _mm256_and_ps(_mm256_permutevar8x32_ps(vis, sel),
+                                  _mm256_cmp_ps(_mm256_permute_ps(c, 0xFF), zero, _CMP_GT_OQ));
                 float* d = dst + std::size_t(u + l) * 4;
-                const __m128 dv = _mm_loadu_ps(d);
-                const __m128 tr =
-                    _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(dv, dv, _MM_SHUFFLE(3, 3, 3, 3)));
-                const __m128 r = _mm_add_ps(dv, _mm_mul_ps(tr, c));
-                _mm_storeu_ps(d, r);
-                if (terminate &&
-                    _mm_cvtss_f32(_mm_shuffle_ps(r, r, _MM_SHUFFLE(3, 3, 3, 3))) >= ert)
-                    links.markOpaque(u + l);
+                const __m256i half = _mm256_setr_epi32(-1, -1, -1, -1, -both, -both, -both, -both);
+                const __m256 dv = both ? _mm256_loadu_ps(d) : _mm256_maskload_ps(d, half);
+                const __m256 tr = _mm256_sub_ps(one, _mm256_permute_ps(dv, 0xFF));
+                const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c)), m);
+                if (both)
+                    _mm256_storeu_ps(d, r);
+                else
+                    _mm256_maskstore_ps(d, half, r);
+                if (terminate) {
+                    const unsigned op = unsigned(_mm256_movemask_ps(_mm256_and_ps(
+                        m, _mm256_cmp_ps(_mm256_permute_ps(r, 0xFF), vert, _CMP_GE_OQ))));
+                    if (op & 0x08u) links.markOpaque(u + l);
+                    if (op & 0x80u) links.markOpaque(u + l + 1);
+                }
             }
         }
         u += 8;
@@ -81,10 +113,16 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(
     return walked;
 }
 
+}  // namespace
+
+int64_t compositeRunUnshadedAvx2(const UnshadedRun& run, OpaqueLinks& links, int u, int end,
+                                 float* dst) {
+    return compositeRun(FloatTaps{run.row}, run, links, u, end, dst);
+}
+
 #else
 
-int64_t compositeRunUnshadedAvx2(const float*, int, int64_t, float, float, const float*, float,
-                                 float, bool, float, OpaqueLinks&, int, int, float*) {
+int64_t compositeRunUnshadedAvx2(const UnshadedRun&, OpaqueLinks&, int, int, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
 

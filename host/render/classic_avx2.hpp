@@ -8,17 +8,27 @@
 
 namespace fsw {
 
-// One run of a slice row composited onto a row of the intermediate image (premultiplied RGBA
-// per pixel at dst + 4 x). Pixel x of [u, end] samples the
-// taps row[x + off], row[x + off + 1] and the same one row (`rowStride`) below with the
-// bilinear weights wi, wj; a sample in (lo, hi) is classified by `table` (ClassificationLut's
-// layout: kEntries x premultiplied RGBA, linear between entries) and composited front to back.
-// Opaque pixels of `links` are skipped; with `terminate` a pixel reaching `ert` is marked
-// opaque. The taps are read 8 floats past row[end + off + 1] (SliceStack::kTailPad). Returns
-// the samples walked
-// (the pixels of [u, end] not opaque). Only call when avx2Enabled().
-int64_t compositeRunUnshadedAvx2(const float* row, int off, int64_t rowStride, float wi, float wj,
-                                 const float* table, float lo, float hi, bool terminate, float ert,
-                                 OpaqueLinks& links, int u, int end, float* dst);
+// One slice row's sampling and classification. Pixel x samples the taps row[x + off],
+// row[x + off + 1] and the same one row (`rowStride`) below with the bilinear weights wi, wj
+// (float taps); a sample in (lo, hi) is
+// classified by `table` (ClassificationLut's layout: kEntries x premultiplied RGBA, linear
+// between entries). With `terminate` a pixel reaching `ert` is marked opaque.
+struct UnshadedRun {
+    const float* row = nullptr;
+    int off = 0;
+    int64_t rowStride = 0;
+    float wi = 0, wj = 0;
+    const float* table = nullptr;
+    float lo = 0, hi = 0;
+    bool terminate = false;
+    float ert = 1;
+};
+
+// Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
+// (premultiplied RGBA per pixel at dst + 4 x), skipping the opaque pixels of `links`. The taps
+// are read 8 past row[end + off + 1] (SliceStack::kTailPad). Returns the samples walked (the
+// pixels of [u, end] not opaque). Only call when avx2Enabled().
+int64_t compositeRunUnshadedAvx2(const UnshadedRun& run, OpaqueLinks& links, int u, int end,
+                                 float* dst);
 
 }  // namespace fsw

@@ -144,6 +144,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     impl_->sw = sw;
     ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
+    // Unshaded frames take the AVX2 loop where there is one (the same image).
+    const bool vector = !opt.shading.enabled && !gpu && avx2Enabled();
     Timer pre;
     const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
     const double preMs = pre.ms();
@@ -167,8 +169,6 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    // Unshaded frames take the AVX2 loop where there is one (the same image).
-    const bool vector = !opt.shading.enabled && avx2Enabled();
     // The intermediate image's buffer is kept between frames of the same size.
     if (inter.width() != W || inter.height() != H)
         inter = Image(W, H);
@@ -216,6 +216,19 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
                     const int nRuns = runs ? int(runs->count[rowPair]) : 1;
+                    UnshadedRun vrun;
+                    if (vector) {
+                        vrun.row = base;
+                        vrun.off = i0OfU0;
+                        vrun.rowStride = S.rowStride;
+                        vrun.wi = wi;
+                        vrun.wj = wj;
+                        vrun.table = lutTable;
+                        vrun.lo = visLo;
+                        vrun.hi = visHi;
+                        vrun.terminate = terminate;
+                        vrun.ert = ert;
+                    }
                     int u = links.find(PI.first(I));
                     for (int r = 0; r < nRuns && u <= uEnd; ++r) {
                         // Pixels ua..runEnd tap the visible blocks [run[0], run[1]).
@@ -225,9 +238,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         if (runEnd < u) continue;
                         if (u < ua) u = terminate ? links.find(ua) : ua;
                         if (vector) {
-                            localSamples += compositeRunUnshadedAvx2(
-                                base, i0OfU0, S.rowStride, wi, wj, lutTable, visLo, visHi,
-                                terminate, ert, links, u, runEnd, row);
+                            localSamples += compositeRunUnshadedAvx2(vrun, links, u, runEnd, row);
                             u = runEnd + 1;
                             if (terminate) u = links.find(std::min(u, W));
                             continue;
