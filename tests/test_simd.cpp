@@ -57,8 +57,10 @@ std::vector<Scene> scenes() {
     return s;
 }
 
+// `sameSamples`: whether the sample counts must agree too (the pre-integrated AVX2 loop skips
+// transparent slabs eight pixels at a time, the portable loop pixel by pixel).
 template <typename Renderer>
-void expectSameImages(const char* renderer) {
+void expectSameImages(const char* renderer, bool sameSamples) {
     if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
     Avx2Switch keep;
     for (const Scene& sc : scenes()) {
@@ -86,7 +88,10 @@ void expectSameImages(const char* renderer) {
                         std::to_string(ert) + ", " + std::to_string(threads) + " threads";
                     EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
                     EXPECT_TRUE(r.intermediate().pixels() == refInter.pixels()) << what;
-                    EXPECT_EQ(vector.samples, portable.samples) << what;
+                    if (sameSamples)
+                        EXPECT_EQ(vector.samples, portable.samples) << what;
+                    else
+                        EXPECT_GE(vector.samples, portable.samples) << what;
                     EXPECT_GT(vector.samples, 0) << what;
                 }
         }
@@ -96,5 +101,9 @@ void expectSameImages(const char* renderer) {
 }  // namespace
 
 TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
-    expectSameImages<ClassicRenderer>("classic");
+    expectSameImages<ClassicRenderer>("classic", true);
+}
+
+TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
+    expectSameImages<PreintegratedRenderer>("pre-integrated", false);
 }

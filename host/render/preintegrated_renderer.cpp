@@ -16,12 +16,14 @@
 #include <numeric>
 
 #include "classify/shading.hpp"
+#include "render/preintegrated_avx2.hpp"
 #include "render/preintegrated_opencl.hpp"
 #include "render/preintegrated_table.hpp"
 #include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
 #include "util/parallel.hpp"
+#include "util/simd.hpp"
 #include "util/timer.hpp"
 
 namespace fsw {
@@ -59,7 +61,43 @@ struct Frame {
     float ert = 0.99f;
     const HeadlightShader* shader = nullptr;
     Image* inter = nullptr;
+    bool vector = false;  // unshaded, nearest: the AVX2 loop
+    // Blocks outside these runs hold only scalars whose slabs with any other such block are
+    // transparent (slabRuns); null: none known.
+    const VisibleBlockRuns* runs = nullptr;
 };
+
+// Calls fn(a, b) for each maximal pixel interval [a, b] of the union of the front and back
+// row pairs' visible block runs (block r of a row pair with tap offset t covers pixels
+// [8 r - t, 8 r + 7 - t]), in increasing order.
+template <typename Fn>
+void forUnionOfRuns(const uint16_t* rf, int nf, int tf, const uint16_t* rb, int nb, int tb,
+                    Fn&& fn) {
+    constexpr int kB = SliceStack::kBlock;
+    int i = 0, j = 0, a = 0, b = -2;
+    bool open = false;
+    while (i < nf || j < nb) {
+        int s, e;
+        if (j >= nb || (i < nf && kB * rf[2 * i] - tf <= kB * rb[2 * j] - tb)) {
+            s = kB * rf[2 * i] - tf;
+            e = kB * rf[2 * i + 1] - 1 - tf;
+            ++i;
+        } else {
+            s = kB * rb[2 * j] - tb;
+            e = kB * rb[2 * j + 1] - 1 - tb;
+            ++j;
+        }
+        if (open && s <= b + 1) {
+            b = std::max(b, e);
+        } else {
+            if (open) fn(a, b);
+            a = s;
+            b = e;
+            open = true;
+        }
+    }
+    if (open) fn(a, b);
+}
 
 // Per-thread buffer rows. Slice: two rows of I entries (slice order m in row m & 1, at the
 // slice's tap column); Image: one row of W entries at the pixel. tag = slice order held.
@@ -112,6 +150,48 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
             const std::size_t fRow = kImageBuffer ? 0 : n * std::size_t(kk & 1);
             const std::size_t bRow = kImageBuffer ? 0 : n * std::size_t((kk + 1) & 1);
             const int fOff = kImageBuffer ? 0 : tf0, bOff = kImageBuffer ? 0 : tb0;
+            if (!kShade && kLookup == TableLookup::Nearest && f.vector) {
+                SlabRun run;
+                run.front = baseF;
+                run.back = baseB;
+                run.offF = tf0;
+                run.offB = tb0;
+                run.rowStride = rs;
+                run.wiF = wif;
+                run.wjF = wjf;
+                run.wiB = wib;
+                run.wjB = wjb;
+                if (skipEmpty) {
+                    run.blockMinF = &S.blockMin[blockF];
+                    run.blockMaxF = &S.blockMax[blockF];
+                    run.blockMinB = &S.blockMin[blockB];
+                    run.blockMaxB = &S.blockMax[blockB];
+                    run.zero = f.zero;
+                }
+                run.table = table;
+                run.terminate = terminate;
+                run.ert = ert;
+                const int uBegin = std::max(PIf.first(), PIb.first());
+                auto composite = [&](int a, int b) {
+                    a = std::max(a, uBegin);
+                    b = std::min(b, uEnd);
+                    if (a > b) return;
+                    const int u = terminate ? links.find(a) : a;
+                    if (u <= b) samples += compositeSlabRunAvx2(run, links, u, b, row);
+                };
+                if (skipEmpty && f.runs) {
+                    // The union of the two row pairs' visible runs; the groups of eight inside
+                    // need no test of their own.
+                    run.zero = nullptr;
+                    const std::size_t pf = std::size_t(kf) * std::size_t(J) + std::size_t(j0f);
+                    const std::size_t pb = std::size_t(kb) * std::size_t(J) + std::size_t(j0b);
+                    forUnionOfRuns(f.runs->runs(pf), f.runs->count[pf], tf0, f.runs->runs(pb),
+                                   f.runs->count[pb], tb0, composite);
+                } else {
+                    composite(uBegin, uEnd);
+                }
+                continue;
+            }
             int runEnd = -1;  // the current pair of min-max blocks covers pixels < runEnd
             bool runVisible = true;
             int u = links.find(std::max(PIf.first(), PIb.first()));
@@ -219,8 +299,48 @@ struct PreintegratedRenderer::Impl {
         ZeroRanges zero;           // of base; conservative for the corrected copy
         double length = -1;
         PreintegrationTable corrected;
+        uint64_t generation = 0;  // counts rebuilds of base (and zero)
     } tables;
+    // Visible block runs of each stack for slabs (slabRuns), for tables.generation runsOf.
+    std::array<VisibleBlockRuns, 3> runs;
+    std::array<bool, 3> runsValid{};
+    std::array<uint64_t, 3> runsOf{};
     const PreintegrationTable* last = nullptr;
+
+    // Runs of the blocks of stack `axis` that are not skippable, where skippable means: the
+    // block's scalars together with a reference scalar g lie in a transparent range of the
+    // table. Two skippable blocks then lie in one transparent range (checked: the hull of all
+    // of them with g is transparent), so a slab between two skippable blocks is transparent
+    // and a pixel need only be walked where its front or back block is in a run. Null when no
+    // g in {0, 1} is transparent or the check fails: the loop then tests each group itself.
+    const VisibleBlockRuns* slabRuns(int axis, const SliceStack& S, int threads) {
+        const auto a = std::size_t(axis);
+        const ZeroRanges& z = tables.zero;
+        if (runsOf[a] != tables.generation) {
+            runsOf[a] = tables.generation;
+            runsValid[a] = false;
+            float g = 0;
+            if (z.transparent(0, 0))
+                g = 0;
+            else if (z.transparent(1, 1))
+                g = 1;
+            else
+                return nullptr;
+            auto skippable = [&](float lo, float hi) {
+                return z.transparent(std::min(lo, g), std::max(hi, g));
+            };
+            float hullLo = g, hullHi = g;
+            for (std::size_t b = 0; b < S.blockMin.size(); ++b)
+                if (skippable(S.blockMin[b], S.blockMax[b])) {
+                    hullLo = std::min(hullLo, S.blockMin[b]);
+                    hullHi = std::max(hullHi, S.blockMax[b]);
+                }
+            if (!z.transparent(hullLo, hullHi)) return nullptr;
+            runs[a] = VisibleBlockRuns::build(S, skippable, threads);
+            runsValid[a] = true;
+        }
+        return runsValid[a] ? &runs[a] : nullptr;
+    }
 
     PreintegratedOpenCL& openCL(int requestedDevice) {
         const int device = resolveOpenCLDevice(requestedDevice);
@@ -253,6 +373,7 @@ struct PreintegratedRenderer::Impl {
             t.length = -1;
             t.corrected = PreintegrationTable{};
             t.valid = true;
+            ++t.generation;
         }
         if (!o.opacityCorrection) {
             last = &t.base;
@@ -334,6 +455,10 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     f.terminate = opt.ertThreshold < 1.0;
     f.ert = float(opt.ertThreshold);
     f.shader = &shader;
+    f.vector = !shade && opt.preintegrated.lookup == TableLookup::Nearest && avx2Enabled();
+    Timer runsTimer;
+    if (f.vector && opt.skipEmpty) f.runs = impl_->slabRuns(sw.principalAxis, S, threads);
+    const double runsMs = runsTimer.ms();
     inter = Image(W, H);
     f.inter = &inter;
     const bool image = opt.preintegrated.buffer == PreintegratedOptions::Buffer::Image;
@@ -349,7 +474,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     Timer warp;
     warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
     if (stats) {
-        stats->preprocessMs = preMs;
+        stats->preprocessMs = preMs + runsMs;
         stats->compositeMs = compMs;
         stats->warpMs = warp.ms();
         stats->totalMs = total.ms();

@@ -1,0 +1,127 @@
+// AVX2 slabs: eight pixels' front and back scalars interpolated and their table entries
+// indexed at once, then the entries composited two pixels per register.
+#include "render/preintegrated_avx2.hpp"
+
+#include <algorithm>
+
+#include "render/slice_stack.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define FSW_HAVE_AVX2_LOOPS 1
+#endif
+
+namespace fsw {
+
+#if defined(FSW_HAVE_AVX2_LOOPS)
+
+namespace {
+
+// bilerp of preintegrated_renderer.cpp for eight consecutive pixels.
+__attribute__((target("avx2"))) inline __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi,
+                                                      __m256 wj) {
+    const __m256 p0 = _mm256_loadu_ps(p), p1 = _mm256_loadu_ps(p + 1);
+    const __m256 q0 = _mm256_loadu_ps(p + rowStride), q1 = _mm256_loadu_ps(p + rowStride + 1);
+    const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(wi, _mm256_sub_ps(p1, p0)));
+    const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(wi, _mm256_sub_ps(q1, q0)));
+    return _mm256_add_ps(top, _mm256_mul_ps(wj, _mm256_sub_ps(bot, top)));
+}
+
+// TableView::nearest's index: int(clamp01(s) * scale + 0.5f).
+__attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) {
+    const __m256 c = _mm256_and_ps(_mm256_cmp_ps(s, _mm256_setzero_ps(), _CMP_GT_OQ),
+                                   _mm256_min_ps(s, _mm256_set1_ps(1.0f)));
+    return _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(c, scale), _mm256_set1_ps(0.5f)));
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, OpaqueLinks& links,
+                                                             int u, int end, float* dst) {
+    constexpr int kB = SliceStack::kBlock;
+    const __m256 wiF = _mm256_set1_ps(a.wiF), wjF = _mm256_set1_ps(a.wjF);
+    const __m256 wiB = _mm256_set1_ps(a.wiB), wjB = _mm256_set1_ps(a.wjB);
+    const __m256 scale = _mm256_set1_ps(a.table.scale);
+    const __m256i size = _mm256_set1_epi32(a.table.size);
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256 vert = _mm256_set1_ps(a.ert);
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i past = _mm256_set1_epi32(end + 1);
+    const float* rgba = a.table.rgba;
+    const int* next = links.data();
+    const bool terminate = a.terminate;
+    int64_t walked = 0;
+    while (u <= end) {
+        const int last = std::min(u + 7, end);
+        if (a.zero) {
+            // Every tap of pixels u..last lies in these blocks (at most two per slice).
+            const int f0 = (u + a.offF) / kB, f1 = (last + a.offF) / kB;
+            const int b0 = (u + a.offB) / kB, b1 = (last + a.offB) / kB;
+            const float lo = std::min(std::min(a.blockMinF[f0], a.blockMinF[f1]),
+                                      std::min(a.blockMinB[b0], a.blockMinB[b1]));
+            const float hi = std::max(std::max(a.blockMaxF[f0], a.blockMaxF[f1]),
+                                      std::max(a.blockMaxB[b0], a.blockMaxB[b1]));
+            if (a.zero->transparent(lo, hi)) {
+                u = last + 1;
+                if (terminate && u <= end) u = links.find(u);
+                continue;
+            }
+        }
+        const __m256i lane = _mm256_add_epi32(_mm256_set1_epi32(u), iota);
+        __m256i valid = _mm256_cmpgt_epi32(past, lane);
+        if (terminate)
+            valid = _mm256_and_si256(
+                valid, _mm256_cmpeq_epi32(
+                           _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
+        const unsigned todo = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+        walked += __builtin_popcount(todo);
+        const __m256 sf = bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
+        const __m256 sb = bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
+        const __m256i q =
+            _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, scale), size), nearest8(sf, scale));
+        alignas(32) int at[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+        const __m256 vis = _mm256_castsi256_ps(valid);
+        for (int pair = 0; pair < 4; ++pair) {
+            if (!((todo >> (2 * pair)) & 3u)) continue;
+            const int l = 2 * pair;
+            // The pair's second pixel past `end` is neither read nor written.
+            const bool both = u + l + 1 <= end;
+            const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
+            const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
+            const __m256 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
+            const __m256i sel = _mm256_setr_epi32(l, l, l, l, l + 1, l + 1, l + 1, l + 1);
+            const __m256 m =
+                _mm256_and_ps(_mm256_permutevar8x32_ps(vis, sel),
+                              _mm256_cmp_ps(_mm256_permute_ps(c, 0xFF), zero, _CMP_GT_OQ));
+            float* d = dst + std::size_t(u + l) * 4;
+            const __m256i half = _mm256_setr_epi32(-1, -1, -1, -1, -both, -both, -both, -both);
+            const __m256 dv = both ? _mm256_loadu_ps(d) : _mm256_maskload_ps(d, half);
+            const __m256 tr = _mm256_sub_ps(one, _mm256_permute_ps(dv, 0xFF));
+            const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c)), m);
+            if (both)
+                _mm256_storeu_ps(d, r);
+            else
+                _mm256_maskstore_ps(d, half, r);
+            if (terminate) {
+                const unsigned op = unsigned(_mm256_movemask_ps(
+                    _mm256_and_ps(m, _mm256_cmp_ps(_mm256_permute_ps(r, 0xFF), vert, _CMP_GE_OQ))));
+                if (op & 0x08u) links.markOpaque(u + l);
+                if (op & 0x80u) links.markOpaque(u + l + 1);
+            }
+        }
+        u += 8;
+        if (terminate && u <= end) u = links.find(u);
+    }
+    return walked;
+}
+
+#else
+
+int64_t compositeSlabRunAvx2(const SlabRun&, OpaqueLinks&, int, int, float*) {
+    return -1;  // never called: avx2Enabled() is false here
+}
+
+#endif
+
+}  // namespace fsw

@@ -1,0 +1,39 @@
+// The pre-integrated renderer's unshaded inner loop with nearest table lookup, eight slabs at
+// a time (AVX2): the portable loop's arithmetic operation for operation, so both give
+// bit-identical images. Both scalars of a slab are interpolated afresh (the portable loop's
+// buffer slices hold the very same values).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "render/preintegrated_table.hpp"
+#include "render/slice_placement.hpp"
+
+namespace fsw {
+
+// One slab row: pixel x's front scalar interpolates front[x + offF], front[x + offF + 1] and
+// the same one row (`rowStride`) below with weights wiF, wjF; the back scalar likewise. The
+// min-max blocks of the front and back row pairs (blockMinF, ...; block b covers taps
+// [8b, 8b + 8]) skip eight pixels at once where `zero` says every slab they hold is
+// transparent (no skipping when zero is null).
+struct SlabRun {
+    const float* front = nullptr;
+    const float* back = nullptr;
+    int offF = 0, offB = 0;
+    int64_t rowStride = 0;
+    float wiF = 0, wjF = 0, wiB = 0, wjB = 0;
+    const float *blockMinF = nullptr, *blockMaxF = nullptr;
+    const float *blockMinB = nullptr, *blockMaxB = nullptr;
+    const ZeroRanges* zero = nullptr;
+    TableView table;
+    bool terminate = false;
+    float ert = 1;
+};
+
+// Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
+// (premultiplied RGBA at dst + 4 x), skipping the opaque pixels of `links`. Taps are read 8
+// past the last (SliceStack::kTailPad). Returns the slabs looked up: the pixels not opaque in
+// the groups of eight not skipped. Only call when avx2Enabled().
+int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst);
+
+}  // namespace fsw
