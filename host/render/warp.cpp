@@ -1,13 +1,27 @@
 // Intermediate image -> final image; output pixels that cannot reach the intermediate image, or
 // whose filter taps all fall on its zero parts, are left zero without filtering.
+//
+// Per output row, the span of pixels whose (u, v) can reach the intermediate image is computed
+// first (clipSpan); pixels outside it are zeroed (only when `out` is reused: a fresh image is
+// zero already). Inside it each pixel's floor(v) selects a precomputed, conservative range of
+// floor(u) whose taps can touch nonzero texels (the per-row extents dilated by the filter's
+// footprint); pixels outside that range are zero, the others are filtered. Filtering a pixel
+// whose taps are all zero gives +0 exactly, so the conservative test changes no result. The
+// filter sums run in the same order as a plain per-pixel loop (w = wu[dx] * wv[dy],
+// acc += w * t, dy outer, dx inner), four channels at a time with SSE2 where available.
 #include "render/warp.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "util/parallel.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace fsw {
 
@@ -46,6 +60,317 @@ inline void clipSpan(double a, double c, double lo, double hi, int& xa, int& xb)
     xb = std::min(xb, int(std::ceil(t1)) + 1);
 }
 
+// floor(t) for t in [-2, W + 1] (no libm call without SSE4.1).
+inline int floorInt(double t) {
+    const int i = int(t);
+    return i - (double(i) > t ? 1 : 0);
+}
+
+// RGBA filter accumulator: acc += w * t per channel, then the clamps (Catmull-Rom overshoots:
+// premultiplied colour within [0, alpha], alpha within [0, 1]).
+#if defined(__SSE2__)
+struct Acc {
+    __m128 v = _mm_setzero_ps();
+    void add(float w, const float* t) {
+        v = _mm_add_ps(v, _mm_mul_ps(_mm_set1_ps(w), _mm_loadu_ps(t)));
+    }
+    void store(float* p) const {
+        // std::clamp(x, lo, hi) is (x < lo ? lo : hi < x ? hi : x) = minps(hi, maxps(lo, x)),
+        // NaN and signed zeros included.
+        const __m128 zero = _mm_setzero_ps();
+        const __m128 a = _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3));
+        const __m128 alpha = _mm_min_ps(_mm_set1_ps(1.0f), _mm_max_ps(zero, a));
+        // Upper bounds (alpha, alpha, alpha, 1): the alpha lane's own clamp gives alpha again.
+        const __m128 lane3 = _mm_castsi128_ps(_mm_set_epi32(-1, 0, 0, 0));
+        const __m128 hi =
+            _mm_or_ps(_mm_andnot_ps(lane3, alpha), _mm_and_ps(lane3, _mm_set1_ps(1.0f)));
+        _mm_storeu_ps(p, _mm_min_ps(hi, _mm_max_ps(zero, v)));
+    }
+};
+inline void storeZero(float* p) {
+    _mm_storeu_ps(p, _mm_setzero_ps());
+}
+#else
+struct Acc {
+    float v[4] = {0, 0, 0, 0};
+    void add(float w, const float* t) {
+        for (int c = 0; c < 4; ++c) v[c] += w * t[c];
+    }
+    void store(float* p) const {
+        p[3] = std::clamp(v[3], 0.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) p[c] = std::clamp(v[c], 0.0f, p[3]);
+    }
+};
+inline void storeZero(float* p) {
+    p[0] = p[1] = p[2] = p[3] = 0.0f;
+}
+#endif
+
+// The first x in [xa, xb + 1] where pred holds, for a predicate false then true on [xa, xb].
+template <class Pred>
+int firstTrue(int xa, int xb, Pred pred) {
+    int lo = xa, hi = xb + 1;
+    while (lo < hi) {
+        const int m = lo + (hi - lo) / 2;
+        if (pred(m))
+            hi = m;
+        else
+            lo = m + 1;
+    }
+    return lo;
+}
+
+// Narrows [xa, xb] to the x with lo <= g(x) < hi, where g(x) = (a x + c) + d as computed per
+// pixel (monotone in x: each rounding step is).
+inline void narrowSpan(double a, double c, double d, double lo, double hi, int& xa, int& xb) {
+    if (xa > xb) return;
+    auto g = [=](int x) { return a * x + c + d; };
+    int s, e;
+    if (a >= 0) {
+        s = firstTrue(xa, xb, [&](int x) { return g(x) >= lo; });
+        e = firstTrue(xa, xb, [&](int x) { return g(x) >= hi; }) - 1;
+    } else {
+        s = firstTrue(xa, xb, [&](int x) { return g(x) < hi; });
+        e = firstTrue(xa, xb, [&](int x) { return g(x) < lo; }) - 1;
+    }
+    xa = s;
+    xb = e;
+}
+
+// What one row of the warp needs.
+struct WarpRow {
+    const float* inter;  // intermediate image, W x H
+    const Image* interImage;
+    int W, H;
+    std::size_t stride;               // floats per intermediate row
+    const std::array<int, 2>* reach;  // see warpImageInto
+    int reachPad;
+    // u = (a00 x + cu) + b0, v = (a10 x + cv) + b1, with cu = a01 y, cv = a11 y.
+    double a00, a10, cu, cv, b0, b1;
+    bool reused;
+};
+
+// Output pixels [x0, x1] of a row. Interior: every tap of every pixel lies inside the
+// intermediate image (0 <= u, v, so floor is truncation, and no bounds checks).
+template <bool Bilinear, bool Interior>
+void warpSpan(const WarpRow& r, float* orow, int x0, int x1) {
+    const double a00 = r.a00, a10 = r.a10, cu = r.cu, cv = r.cv, b0 = r.b0, b1 = r.b1;
+    const double uMax = r.W + 1, vMax = r.H + 1;
+    const int W = r.W, H = r.H;
+    const std::size_t stride = r.stride;
+    const float* const inter = r.inter;
+    const std::array<int, 2>* const reach = r.reach + r.reachPad;
+    const bool reused = r.reused;
+    for (int x = x0; x <= x1; ++x) {
+        const double u = a00 * x + cu + b0;
+        const double v = a10 * x + cv + b1;
+        float* const p = orow + std::size_t(x) * 4;
+        if (!Interior && (u < -2 || v < -2 || u > uMax || v > vMax)) {
+            if (reused) storeZero(p);
+            continue;
+        }
+        const int iu = Interior ? int(u) : floorInt(u), iv = Interior ? int(v) : floorInt(v);
+        const std::array<int, 2> rc = reach[iv];
+        if (iu < rc[0] || iu > rc[1]) {  // every tap on zero texels
+            if (reused) storeZero(p);
+            continue;
+        }
+        const float fu = float(u - iu), fv = float(v - iv);
+        Acc acc;
+        if (Bilinear) {
+            const float wu[2] = {1 - fu, fu}, wv[2] = {1 - fv, fv};
+            if (Interior || (iu >= 0 && iv >= 0 && iu + 1 < W && iv + 1 < H)) {
+                const float* t = inter + std::size_t(iv) * stride + std::size_t(iu) * 4;
+                acc.add(wu[0] * wv[0], t);
+                acc.add(wu[1] * wv[0], t + 4);
+                acc.add(wu[0] * wv[1], t + stride);
+                acc.add(wu[1] * wv[1], t + stride + 4);
+            } else {
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx)
+                        acc.add(wu[dx] * wv[dy], texel(*r.interImage, iu + dx, iv + dy));
+            }
+        } else {
+            float wu[4], wv[4];
+            catmullRom(fu, wu);
+            catmullRom(fv, wv);
+            if (Interior || (iu >= 1 && iv >= 1 && iu + 2 < W && iv + 2 < H)) {
+                const float* t = inter + std::size_t(iv - 1) * stride + std::size_t(iu - 1) * 4;
+                for (int dy = 0; dy < 4; ++dy, t += stride)
+                    for (int dx = 0; dx < 4; ++dx) acc.add(wu[dx] * wv[dy], t + dx * 4);
+            } else {
+                for (int dy = 0; dy < 4; ++dy)
+                    for (int dx = 0; dx < 4; ++dx)
+                        acc.add(wu[dx] * wv[dy], texel(*r.interImage, iu + dx - 1, iv + dy - 1));
+            }
+        }
+        acc.store(p);
+    }
+}
+
+#if defined(__SSE2__)
+// acc += w * t with the weight in lane `L` of `w`.
+template <int L>
+inline __m128 addTap(__m128 acc, __m128 w, const float* t) {
+    return _mm_add_ps(acc,
+                      _mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(L, L, L, L)), _mm_loadu_ps(t)));
+}
+
+// Bilinear: wts = {wu0 wv0, wu1 wv0, wu0 wv1, wu1 wv1}, taps in that order.
+inline __m128 bilinearSum(__m128 wts, const float* t, std::size_t stride) {
+    __m128 acc = addTap<0>(_mm_setzero_ps(), wts, t);
+    acc = addTap<1>(acc, wts, t + 4);
+    acc = addTap<2>(acc, wts, t + stride);
+    return addTap<3>(acc, wts, t + stride + 4);
+}
+
+// Catmull-Rom: taps from t (offset (-1, -1)); wu = {wu0..wu3}, wv likewise.
+inline __m128 catmullRomSum(__m128 wu, __m128 wv, const float* t, std::size_t stride) {
+    __m128 acc = _mm_setzero_ps();
+    for (int dy = 0; dy < 4; ++dy, t += stride) {
+        const float wvy =
+            _mm_cvtss_f32(dy == 0   ? wv
+                          : dy == 1 ? _mm_shuffle_ps(wv, wv, _MM_SHUFFLE(1, 1, 1, 1))
+                          : dy == 2 ? _mm_shuffle_ps(wv, wv, _MM_SHUFFLE(2, 2, 2, 2))
+                                    : _mm_shuffle_ps(wv, wv, _MM_SHUFFLE(3, 3, 3, 3)));
+        const __m128 w = _mm_mul_ps(wu, _mm_set1_ps(wvy));  // wu[dx] * wv[dy]
+        acc = addTap<0>(acc, w, t);
+        acc = addTap<1>(acc, w, t + 4);
+        acc = addTap<2>(acc, w, t + 8);
+        acc = addTap<3>(acc, w, t + 12);
+    }
+    return acc;
+}
+
+// Two Catmull-Rom sums at once (independent chains, each in catmullRomSum's order).
+inline void catmullRomSum2(__m128 wuA, __m128 wvA, const float* tA, __m128 wuB, __m128 wvB,
+                           const float* tB, std::size_t stride, __m128& accA, __m128& accB) {
+    __m128 a = _mm_setzero_ps(), b = _mm_setzero_ps();
+    alignas(16) float wvs[8];
+    _mm_store_ps(wvs, wvA);
+    _mm_store_ps(wvs + 4, wvB);
+    for (int dy = 0; dy < 4; ++dy, tA += stride, tB += stride) {
+        const __m128 wa = _mm_mul_ps(wuA, _mm_set1_ps(wvs[dy]));
+        const __m128 wb = _mm_mul_ps(wuB, _mm_set1_ps(wvs[4 + dy]));
+        a = addTap<0>(a, wa, tA);
+        b = addTap<0>(b, wb, tB);
+        a = addTap<1>(a, wa, tA + 4);
+        b = addTap<1>(b, wb, tB + 4);
+        a = addTap<2>(a, wa, tA + 8);
+        b = addTap<2>(b, wb, tB + 8);
+        a = addTap<3>(a, wa, tA + 12);
+        b = addTap<3>(b, wb, tB + 12);
+    }
+    accA = a;
+    accB = b;
+}
+
+// Interior pixels [x0, x1], two at a time: the coordinates in double lanes, the weights of
+// both pixels together; the same operations per value as warpSpan<Bilinear, true>.
+template <bool Bilinear>
+void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
+    const __m128d a00 = _mm_set1_pd(r.a00), a10 = _mm_set1_pd(r.a10);
+    const __m128d cu = _mm_set1_pd(r.cu), cv = _mm_set1_pd(r.cv);
+    const __m128d b0 = _mm_set1_pd(r.b0), b1 = _mm_set1_pd(r.b1);
+    const std::size_t stride = r.stride;
+    const float* const inter = r.inter;
+    const std::array<int, 2>* const reach = r.reach + r.reachPad;
+    const bool reused = r.reused;
+    const __m128 one = _mm_set1_ps(1.0f);
+    int x = x0;
+    for (; x + 1 <= x1; x += 2) {
+        const __m128d xv = _mm_set_pd(double(x + 1), double(x));
+        const __m128d u = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a00, xv), cu), b0);
+        const __m128d v = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a10, xv), cv), b1);
+        const __m128i iu = _mm_cvttpd_epi32(u), iv = _mm_cvttpd_epi32(v);  // floor: u, v >= 0
+        const __m128 fu = _mm_cvtpd_ps(_mm_sub_pd(u, _mm_cvtepi32_pd(iu)));
+        const __m128 fv = _mm_cvtpd_ps(_mm_sub_pd(v, _mm_cvtepi32_pd(iv)));
+        const __m128 f = _mm_movelh_ps(fu, fv);  // fu_a, fu_b, fv_a, fv_b
+        alignas(16) int ii[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(ii), _mm_unpacklo_epi64(iu, iv));
+        __m128 w[4];  // Bilinear: weights of pixel a, b; Catmull-Rom: wu_a, wu_b, wv_a, wv_b
+        if (Bilinear) {
+            const __m128 g = _mm_sub_ps(one, f);      // 1 - f
+            const __m128 lo = _mm_unpacklo_ps(g, f);  // 1-fu_a, fu_a, 1-fu_b, fu_b
+            const __m128 hi = _mm_unpackhi_ps(g, f);  // 1-fv_a, fv_a, 1-fv_b, fv_b
+            w[0] = _mm_mul_ps(_mm_shuffle_ps(lo, lo, _MM_SHUFFLE(1, 0, 1, 0)),
+                              _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(1, 1, 0, 0)));
+            w[1] = _mm_mul_ps(_mm_shuffle_ps(lo, lo, _MM_SHUFFLE(3, 2, 3, 2)),
+                              _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(3, 3, 2, 2)));
+        } else {
+            // catmullRom() on the four lanes, then a transpose to per-pixel weight vectors.
+            const __m128 half = _mm_set1_ps(0.5f);
+            const __m128 t2 = _mm_mul_ps(f, f), t3 = _mm_mul_ps(t2, f);
+            const __m128 negT3 = _mm_xor_ps(t3, _mm_set1_ps(-0.0f));  // -t3
+            w[0] = _mm_mul_ps(half,
+                              _mm_sub_ps(_mm_add_ps(negT3, _mm_mul_ps(_mm_set1_ps(2.0f), t2)), f));
+            w[1] = _mm_mul_ps(half, _mm_add_ps(_mm_sub_ps(_mm_mul_ps(_mm_set1_ps(3.0f), t3),
+                                                          _mm_mul_ps(_mm_set1_ps(5.0f), t2)),
+                                               _mm_set1_ps(2.0f)));
+            w[2] = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(-3.0f), t3),
+                                                          _mm_mul_ps(_mm_set1_ps(4.0f), t2)),
+                                               f));
+            w[3] = _mm_mul_ps(half, _mm_sub_ps(t3, t2));
+            _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);
+        }
+        if (!Bilinear) {
+            const std::array<int, 2> ra = reach[ii[2]], rb = reach[ii[3]];
+            if (ii[0] >= ra[0] && ii[0] <= ra[1] && ii[1] >= rb[0] && ii[1] <= rb[1]) {
+                Acc accA, accB;
+                catmullRomSum2(w[0], w[2],
+                               inter + std::size_t(ii[2] - 1) * stride + std::size_t(ii[0] - 1) * 4,
+                               w[1], w[3],
+                               inter + std::size_t(ii[3] - 1) * stride + std::size_t(ii[1] - 1) * 4,
+                               stride, accA.v, accB.v);
+                accA.store(orow + std::size_t(x) * 4);
+                accB.store(orow + std::size_t(x + 1) * 4);
+                continue;
+            }
+        }
+        for (int k = 0; k < 2; ++k) {
+            float* const p = orow + std::size_t(x + k) * 4;
+            const int pu = ii[k], pv = ii[2 + k];
+            const std::array<int, 2> rc = reach[pv];
+            if (pu < rc[0] || pu > rc[1]) {  // every tap on zero texels
+                if (reused) storeZero(p);
+                continue;
+            }
+            Acc acc;
+            if (Bilinear)
+                acc.v = bilinearSum(w[k], inter + std::size_t(pv) * stride + std::size_t(pu) * 4,
+                                    stride);
+            else
+                acc.v = catmullRomSum(
+                    w[k], w[2 + k], inter + std::size_t(pv - 1) * stride + std::size_t(pu - 1) * 4,
+                    stride);
+            acc.store(p);
+        }
+    }
+    if (x <= x1) warpSpan<Bilinear, true>(r, orow, x, x1);
+}
+#endif
+
+template <bool Bilinear>
+void warpRow(const WarpRow& r, float* orow, int xa, int xb) {
+    // Interior pixels: taps iu + tapLo..tapHi inside [0, W), i.e. -tapLo <= u < W - tapHi.
+    const double lo = Bilinear ? 0 : 1, hiU = r.W - (Bilinear ? 1 : 2),
+                 hiV = r.H - (Bilinear ? 1 : 2);
+    int ia = xa, ib = xb;
+    narrowSpan(r.a00, r.cu, r.b0, lo, hiU, ia, ib);
+    narrowSpan(r.a10, r.cv, r.b1, lo, hiV, ia, ib);
+    if (ia > ib) {
+        warpSpan<Bilinear, false>(r, orow, xa, xb);
+        return;
+    }
+    warpSpan<Bilinear, false>(r, orow, xa, ia - 1);
+#if defined(__SSE2__)
+    warpSpanInterior2<Bilinear>(r, orow, ia, ib);
+#else
+    warpSpan<Bilinear, true>(r, orow, ia, ib);
+#endif
+    warpSpan<Bilinear, false>(r, orow, ib + 1, xb);
+}
+
 }  // namespace
 
 Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, WarpFilter filter,
@@ -57,11 +382,9 @@ Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, 
 
 void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int width, int height,
                    WarpFilter filter, int threads, std::array<double, 2> uvScale) {
-    // Pixels no tap reaches stay zero.
-    if (out.width() != width || out.height() != height)
-        out = Image(width, height);
-    else
-        std::fill(out.pixels().begin(), out.pixels().end(), 0.0f);
+    // A fresh image is zero; a reused one gets its unreached pixels zeroed row by row.
+    const bool reused = out.width() == width && out.height() == height;
+    if (!reused) out = Image(width, height);
     // Inverse warp is affine: (u, v) = A (x, y) + b, scaled for a zoomed intermediate image.
     const std::array<double, 6> A = sw.inverseWarpAffine();
     const double a00 = A[0] * uvScale[0], a01 = A[1] * uvScale[0];
@@ -69,8 +392,7 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
     const double b0 = A[4] * uvScale[0], b1 = A[5] * uvScale[1];
     const int W = inter.width(), H = inter.height();
     const bool bilinear = filter == WarpFilter::Bilinear;
-    // Columns [lo, hi] of each intermediate row outside which it is all zero: output pixels
-    // whose taps all fall there stay zero (as the full filter sum of zeros would leave them).
+    // Columns [lo, hi] of each intermediate row outside which it is all zero.
     std::vector<std::array<int, 2>> extent(std::size_t(H), {W, -1});
     parallelFor(H, threads, 16, [&](int64_t r0, int64_t r1) {
         for (int64_t r = r0; r < r1; ++r) {
@@ -86,56 +408,60 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
         }
     });
     const int tapLo = bilinear ? 0 : -1, tapHi = bilinear ? 1 : 2;  // taps iu + tapLo..tapHi
-    auto allZero = [&](int iu, int iv) {
+    // reach[iv + kPad]: the floor(u) whose taps (rows iv + tapLo..tapHi) can touch a nonzero
+    // texel lie in [lo, hi] (the hull of the dilated extents; empty when lo > hi).
+    // floor(v) lies in [-2, H + 1] for the pixels tested.
+    constexpr int kPad = 3;
+    std::vector<std::array<int, 2>> reach(std::size_t(H + 2 * kPad));
+    for (int iv = -kPad; iv < H + kPad; ++iv) {
+        int lo = W + 8, hi = -8;
         for (int r = std::max(0, iv + tapLo); r <= std::min(H - 1, iv + tapHi); ++r) {
             const auto& e = extent[std::size_t(r)];
-            if (iu + tapHi >= e[0] && iu + tapLo <= e[1]) return false;
+            if (e[0] > e[1]) continue;
+            lo = std::min(lo, e[0] - tapHi);
+            hi = std::max(hi, e[1] - tapLo);
         }
-        return true;
-    };
+        reach[std::size_t(iv + kPad)] = {lo, hi};
+    }
+    WarpRow base{};
+    base.inter = inter.pixels().data();
+    base.interImage = &inter;
+    base.W = W;
+    base.H = H;
+    base.stride = std::size_t(W) * 4;
+    base.reach = reach.data();
+    base.reachPad = kPad;
+    base.a00 = a00;
+    base.a10 = a10;
+    base.b0 = b0;
+    base.b1 = b1;
+    base.reused = reused;
+    float* const outData = out.pixels().data();
     parallelFor(height, threads, 4, [&](int64_t y0, int64_t y1) {
+        WarpRow r = base;
         for (int64_t y = y0; y < y1; ++y) {
+            float* const orow = outData + std::size_t(y) * std::size_t(width) * 4;
+            r.cu = a01 * double(y);
+            r.cv = a11 * double(y);
             // Pixels whose (u, v) can reach the intermediate image, widened by one pixel
-            // against rounding (the per-pixel test below decides).
+            // against rounding (the per-pixel tests decide).
             int xa = 0, xb = width - 1;
-            clipSpan(a00, a01 * double(y) + b0, -2, W + 1, xa, xb);
-            clipSpan(a10, a11 * double(y) + b1, -2, H + 1, xa, xb);
-            for (int x = xa; x <= xb; ++x) {
-                const double u = a00 * x + a01 * double(y) + b0;
-                const double v = a10 * x + a11 * double(y) + b1;
-                if (u < -2 || v < -2 || u > W + 1 || v > H + 1) continue;
-                const int iu = int(std::floor(u)), iv = int(std::floor(v));
-                if (allZero(iu, iv)) continue;
-                const float fu = float(u - iu), fv = float(v - iv);
-                float acc[4] = {0, 0, 0, 0};
-                if (bilinear) {
-                    const float wu[2] = {1 - fu, fu}, wv[2] = {1 - fv, fv};
-                    const bool inside = iu >= 0 && iv >= 0 && iu + 1 < W && iv + 1 < H;
-                    for (int dy = 0; dy < 2; ++dy)
-                        for (int dx = 0; dx < 2; ++dx) {
-                            const float* t = inside ? inter.at(iu + dx, iv + dy)
-                                                    : texel(inter, iu + dx, iv + dy);
-                            const float w = wu[dx] * wv[dy];
-                            for (int c = 0; c < 4; ++c) acc[c] += w * t[c];
-                        }
-                } else {
-                    float wu[4], wv[4];
-                    catmullRom(fu, wu);
-                    catmullRom(fv, wv);
-                    const bool inside = iu >= 1 && iv >= 1 && iu + 2 < W && iv + 2 < H;
-                    for (int dy = 0; dy < 4; ++dy)
-                        for (int dx = 0; dx < 4; ++dx) {
-                            const float* t = inside ? inter.at(iu + dx - 1, iv + dy - 1)
-                                                    : texel(inter, iu + dx - 1, iv + dy - 1);
-                            const float w = wu[dx] * wv[dy];
-                            for (int c = 0; c < 4; ++c) acc[c] += w * t[c];
-                        }
+            clipSpan(a00, r.cu + b0, -2, W + 1, xa, xb);
+            clipSpan(a10, r.cv + b1, -2, H + 1, xa, xb);
+            if (reused) {
+                if (xa > xb) {
+                    std::memset(orow, 0, std::size_t(width) * 4 * sizeof(float));
+                    continue;
                 }
-                // Catmull-Rom overshoots: keep premultiplied colour within [0, alpha].
-                float* p = out.at(x, int(y));
-                p[3] = std::clamp(acc[3], 0.0f, 1.0f);
-                for (int c = 0; c < 3; ++c) p[c] = std::clamp(acc[c], 0.0f, p[3]);
+                std::memset(orow, 0, std::size_t(xa) * 4 * sizeof(float));
+                std::memset(orow + std::size_t(xb + 1) * 4, 0,
+                            std::size_t(width - 1 - xb) * 4 * sizeof(float));
             }
+            if (xa > xb) continue;
+            if (bilinear)
+                warpRow<true>(r, orow, xa, xb);
+            else
+                warpRow<false>(r, orow, xa, xb);
         }
     });
 }
