@@ -11,6 +11,7 @@
 #include "fsw/preintegrated_renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numeric>
@@ -150,48 +151,6 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
             const std::size_t fRow = kImageBuffer ? 0 : n * std::size_t(kk & 1);
             const std::size_t bRow = kImageBuffer ? 0 : n * std::size_t((kk + 1) & 1);
             const int fOff = kImageBuffer ? 0 : tf0, bOff = kImageBuffer ? 0 : tb0;
-            if (!kShade && kLookup == TableLookup::Nearest && f.vector) {
-                SlabRun run;
-                run.front = baseF;
-                run.back = baseB;
-                run.offF = tf0;
-                run.offB = tb0;
-                run.rowStride = rs;
-                run.wiF = wif;
-                run.wjF = wjf;
-                run.wiB = wib;
-                run.wjB = wjb;
-                if (skipEmpty) {
-                    run.blockMinF = &S.blockMin[blockF];
-                    run.blockMaxF = &S.blockMax[blockF];
-                    run.blockMinB = &S.blockMin[blockB];
-                    run.blockMaxB = &S.blockMax[blockB];
-                    run.zero = f.zero;
-                }
-                run.table = table;
-                run.terminate = terminate;
-                run.ert = ert;
-                const int uBegin = std::max(PIf.first(), PIb.first());
-                auto composite = [&](int a, int b) {
-                    a = std::max(a, uBegin);
-                    b = std::min(b, uEnd);
-                    if (a > b) return;
-                    const int u = terminate ? links.find(a) : a;
-                    if (u <= b) samples += compositeSlabRunAvx2(run, links, u, b, row);
-                };
-                if (skipEmpty && f.runs) {
-                    // The union of the two row pairs' visible runs; the groups of eight inside
-                    // need no test of their own.
-                    run.zero = nullptr;
-                    const std::size_t pf = std::size_t(kf) * std::size_t(J) + std::size_t(j0f);
-                    const std::size_t pb = std::size_t(kb) * std::size_t(J) + std::size_t(j0b);
-                    forUnionOfRuns(f.runs->runs(pf), f.runs->count[pf], tf0, f.runs->runs(pb),
-                                   f.runs->count[pb], tb0, composite);
-                } else {
-                    composite(uBegin, uEnd);
-                }
-                continue;
-            }
             int runEnd = -1;  // the current pair of min-max blocks covers pixels < runEnd
             bool runVisible = true;
             int u = links.find(std::max(PIf.first(), PIb.first()));
@@ -249,6 +208,80 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
                     if (terminate && d[3] >= ert) links.markOpaque(u);
                 }
                 u = terminate ? links.find(u + 1) : u + 1;
+            }
+        }
+    }
+    return samples;
+}
+
+// The AVX2 path (unshaded, nearest): bands of eight rows walked slab by slab, so that a slice's
+// rows are read in memory order (every pixel still sees the slabs in the same order: the image
+// is that of compositeRows). Needs no buffer slices: both scalars are interpolated afresh.
+constexpr int kBand = 8;
+
+int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
+    const SliceStack& S = *f.S;
+    const int I = S.I, J = S.J, K = S.K, W = f.W;
+    const int H = f.inter->height();
+    const bool terminate = f.terminate;
+    std::array<OpaqueLinks, kBand> bandLinks;
+    int64_t samples = 0;
+    for (int band = band0; band < band1; ++band) {
+        const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
+        for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
+        for (int kk = 0; kk + 1 < K; ++kk) {
+            const int kf = f.frontIsK0 ? kk : K - 1 - kk;
+            const int kb = f.frontIsK0 ? kk + 1 : K - 2 - kk;
+            const AxisPlacement &PJf = f.pj[kf], &PJb = f.pj[kb];
+            const AxisPlacement &PIf = f.pi[kf], &PIb = f.pi[kb];
+            const int va = std::max({vBegin, PJf.first(), PJb.first()});
+            const int vb = std::min({vEnd - 1, PJf.last(J), PJb.last(J)});
+            const int tf0 = PIf.tap(0), tb0 = PIb.tap(0);  // tap column = u + t0
+            const int uBegin = std::max(PIf.first(), PIb.first());
+            const int uEnd = std::min(PIf.last(I), PIb.last(I));
+            for (int v = va; v <= vb; ++v) {
+                OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
+                float* row = f.inter->at(0, v);
+                const int j0f = PJf.tap(v), j0b = PJb.tap(v);
+                SlabRun run;
+                run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
+                run.back = &S.values[std::size_t(S.index(0, j0b, kb))];
+                run.offF = tf0;
+                run.offB = tb0;
+                run.rowStride = S.rowStride;
+                run.wiF = PIf.w;
+                run.wjF = PJf.w;
+                run.wiB = PIb.w;
+                run.wjB = PJb.w;
+                run.table = f.table;
+                run.terminate = terminate;
+                run.ert = f.ert;
+                if (f.skipEmpty && !f.runs) {
+                    const std::size_t blockF = S.blockIndex(kf, j0f, 0);
+                    const std::size_t blockB = S.blockIndex(kb, j0b, 0);
+                    run.blockMinF = &S.blockMin[blockF];
+                    run.blockMaxF = &S.blockMax[blockF];
+                    run.blockMinB = &S.blockMin[blockB];
+                    run.blockMaxB = &S.blockMax[blockB];
+                    run.zero = f.zero;
+                }
+                auto composite = [&](int a, int b) {
+                    a = std::max(a, uBegin);
+                    b = std::min(b, uEnd);
+                    if (a > b) return;
+                    const int u = terminate ? links.find(a) : a;
+                    if (u <= b) samples += compositeSlabRunAvx2(run, links, u, b, row);
+                };
+                if (f.skipEmpty && f.runs) {
+                    // The union of the two row pairs' visible runs; the groups of eight inside
+                    // need no test of their own.
+                    const std::size_t pf = std::size_t(kf) * std::size_t(J) + std::size_t(j0f);
+                    const std::size_t pb = std::size_t(kb) * std::size_t(J) + std::size_t(j0b);
+                    forUnionOfRuns(f.runs->runs(pf), f.runs->count[pf], tf0, f.runs->runs(pb),
+                                   f.runs->count[pb], tb0, composite);
+                } else {
+                    composite(uBegin, uEnd);
+                }
             }
         }
     }
@@ -467,8 +500,13 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     std::atomic<int64_t> samples{0};
 
     Timer comp;
-    parallelFor(H, threads, 2,
-                [&](int64_t v0, int64_t v1) { samples += rows(f, int(v0), int(v1)); });
+    if (f.vector)
+        parallelFor((H + kBand - 1) / kBand, threads, 1, [&](int64_t b0, int64_t b1) {
+            samples += compositeBandsAvx2(f, int(b0), int(b1));
+        });
+    else
+        parallelFor(H, threads, 2,
+                    [&](int64_t v0, int64_t v1) { samples += rows(f, int(v0), int(v1)); });
     const double compMs = comp.ms();
 
     Timer warp;
