@@ -6,6 +6,7 @@
 #include "render/classic_avx2.hpp"
 
 #include "classify/classification_lut.hpp"
+#include "render/avx2_composite.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -70,41 +71,28 @@ __attribute__((target("avx2"))) int64_t compositeRun(const Taps& taps, const Uns
             alignas(32) int at[8];
             _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
             const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-            // Two pixels per register: a 32-byte load at an entry holds it and the next one,
-            // and two adjacent RGBA pixels are 32 contiguous bytes. A pixel whose sample is
-            // not visible, or whose classified opacity is 0, keeps its value (blend).
+            // Two pixels per register: a 32-byte load at an entry holds it and the next one.
+            // A full group (the common case) needs no test of the run's end per pair.
+            const bool full = u + 7 <= end;
             for (int pair = 0; pair < 4; ++pair) {
-                const unsigned bits = (todo >> (2 * pair)) & 3u;
-                if (!bits) continue;
+                if (!((todo >> (2 * pair)) & 3u)) continue;
                 const int l = 2 * pair;
-                const __m256 e0 = _mm256_loadu_ps(table + at[l]);
                 // The pair's second pixel past `end` (outside the run, maybe outside the image)
-                // is neither read nor written: its half of the registers is masked off.
-                const bool both = u + l + 1 <= end;
+                // is neither read nor written.
+                const bool both = full || u + l + 1 <= end;
+                const __m256 e0 = _mm256_loadu_ps(table + at[l]);
                 const __m256 e1 = both ? _mm256_loadu_ps(table + at[l + 1]) : e0;
                 const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
                 const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
-                const __m256i sel = _mm256_setr_epi32(l, l, l, l, l + 1, l + 1, l + 1, l + 1);
+                const __m256i sel = avx2::pairLanes(l);
                 const __m256 wp = _mm256_permutevar8x32_ps(w, sel);
                 const __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
-                const __m256 m =
-                    _mm256_and_ps(_mm256_permutevar8x32_ps(vis, sel),
-                                  _mm256_cmp_ps(_mm256_permute_ps(c, 0xFF), zero, _CMP_GT_OQ));
+                const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
                 float* d = dst + std::size_t(u + l) * 4;
-                const __m256i half = _mm256_setr_epi32(-1, -1, -1, -1, -both, -both, -both, -both);
-                const __m256 dv = both ? _mm256_loadu_ps(d) : _mm256_maskload_ps(d, half);
-                const __m256 tr = _mm256_sub_ps(one, _mm256_permute_ps(dv, 0xFF));
-                const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c)), m);
                 if (both)
-                    _mm256_storeu_ps(d, r);
+                    avx2::compositePair<true>(c, vp, d, terminate, vert, links, u + l);
                 else
-                    _mm256_maskstore_ps(d, half, r);
-                if (terminate) {
-                    const unsigned op = unsigned(_mm256_movemask_ps(_mm256_and_ps(
-                        m, _mm256_cmp_ps(_mm256_permute_ps(r, 0xFF), vert, _CMP_GE_OQ))));
-                    if (op & 0x08u) links.markOpaque(u + l);
-                    if (op & 0x80u) links.markOpaque(u + l + 1);
-                }
+                    avx2::compositePair<false>(c, vp, d, terminate, vert, links, u + l);
             }
         }
         u += 8;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "render/avx2_composite.hpp"
 #include "render/slice_stack.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -43,7 +44,6 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
     const __m256 wiB = _mm256_set1_ps(a.wiB), wjB = _mm256_set1_ps(a.wjB);
     const __m256 scale = _mm256_set1_ps(a.table.scale);
     const __m256i size = _mm256_set1_epi32(a.table.size);
-    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 vert = _mm256_set1_ps(a.ert);
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i past = _mm256_set1_epi32(end + 1);
@@ -82,33 +82,21 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
         alignas(32) int at[8];
         _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
         const __m256 vis = _mm256_castsi256_ps(valid);
+        const bool full = u + 7 <= end;
         for (int pair = 0; pair < 4; ++pair) {
             if (!((todo >> (2 * pair)) & 3u)) continue;
             const int l = 2 * pair;
             // The pair's second pixel past `end` is neither read nor written.
-            const bool both = u + l + 1 <= end;
+            const bool both = full || u + l + 1 <= end;
             const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
             const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
             const __m256 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
-            const __m256i sel = _mm256_setr_epi32(l, l, l, l, l + 1, l + 1, l + 1, l + 1);
-            const __m256 m =
-                _mm256_and_ps(_mm256_permutevar8x32_ps(vis, sel),
-                              _mm256_cmp_ps(_mm256_permute_ps(c, 0xFF), zero, _CMP_GT_OQ));
+            const __m256 vp = _mm256_permutevar8x32_ps(vis, avx2::pairLanes(l));
             float* d = dst + std::size_t(u + l) * 4;
-            const __m256i half = _mm256_setr_epi32(-1, -1, -1, -1, -both, -both, -both, -both);
-            const __m256 dv = both ? _mm256_loadu_ps(d) : _mm256_maskload_ps(d, half);
-            const __m256 tr = _mm256_sub_ps(one, _mm256_permute_ps(dv, 0xFF));
-            const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c)), m);
             if (both)
-                _mm256_storeu_ps(d, r);
+                avx2::compositePair<true>(c, vp, d, terminate, vert, links, u + l);
             else
-                _mm256_maskstore_ps(d, half, r);
-            if (terminate) {
-                const unsigned op = unsigned(_mm256_movemask_ps(
-                    _mm256_and_ps(m, _mm256_cmp_ps(_mm256_permute_ps(r, 0xFF), vert, _CMP_GE_OQ))));
-                if (op & 0x08u) links.markOpaque(u + l);
-                if (op & 0x80u) links.markOpaque(u + l + 1);
-            }
+                avx2::compositePair<false>(c, vp, d, terminate, vert, links, u + l);
         }
         u += 8;
         if (terminate && u <= end) u = links.find(u);
