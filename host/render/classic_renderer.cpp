@@ -215,7 +215,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const float* base = &S.values[std::size_t(S.index(0, j0, k))];
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
-                    const int nRuns = runs ? int(runs->count[rowPair]) : 1;
+                    const int nRuns = runs ? runs->count(rowPair) : 1;
                     UnshadedRun vrun;
                     if (vector) {
                         vrun.row = base;

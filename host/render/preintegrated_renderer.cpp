@@ -277,8 +277,8 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     // need no test of their own.
                     const std::size_t pf = std::size_t(kf) * std::size_t(J) + std::size_t(j0f);
                     const std::size_t pb = std::size_t(kb) * std::size_t(J) + std::size_t(j0b);
-                    forUnionOfRuns(f.runs->runs(pf), f.runs->count[pf], tf0, f.runs->runs(pb),
-                                   f.runs->count[pb], tb0, composite);
+                    forUnionOfRuns(f.runs->runs(pf), f.runs->count(pf), tf0, f.runs->runs(pb),
+                                   f.runs->count(pb), tb0, composite);
                 } else {
                     composite(uBegin, uEnd);
                 }

@@ -57,25 +57,39 @@ VisibleBlockRuns VisibleBlockRuns::build(const SliceStack& s,
                                          const std::function<bool(float, float)>& transparent,
                                          int threads) {
     VisibleBlockRuns r;
-    r.maxRuns = (s.blocksPerRow + 1) / 2;
     const std::size_t rows = std::size_t(s.K) * std::size_t(s.J);
-    r.count.assign(rows, 0);
-    r.bounds.assign(rows * 2 * std::size_t(r.maxRuns), 0);
+    // Pass 1: which blocks are visible, and the runs per row pair; pass 2: the runs in place.
+    std::vector<uint8_t> visible(s.blockMin.size());
+    std::vector<uint32_t> count(rows + 1, 0);
     parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
         for (int64_t row = r0; row < r1; ++row) {
             const std::size_t b0 = std::size_t(row) * std::size_t(s.blocksPerRow);
-            uint16_t* out = &r.bounds[std::size_t(row) * 2 * std::size_t(r.maxRuns)];
+            uint32_t n = 0;
+            bool inRun = false;
+            for (std::size_t b = b0; b < b0 + std::size_t(s.blocksPerRow); ++b) {
+                visible[b] = !transparent(s.blockMin[b], s.blockMax[b]);
+                if (visible[b] && !inRun) ++n;
+                inRun = visible[b];
+            }
+            count[std::size_t(row)] = n;
+        }
+    });
+    r.offsets.assign(rows + 1, 0);
+    for (std::size_t row = 0; row < rows; ++row) r.offsets[row + 1] = r.offsets[row] + count[row];
+    r.bounds.assign(2 * std::size_t(r.offsets[rows]), 0);
+    parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
+        for (int64_t row = r0; row < r1; ++row) {
+            const std::size_t b0 = std::size_t(row) * std::size_t(s.blocksPerRow);
+            uint16_t* out = &r.bounds[2 * std::size_t(r.offsets[std::size_t(row)])];
             int n = 0;
             bool inRun = false;
             for (int b = 0; b < s.blocksPerRow; ++b) {
-                const bool visible =
-                    !transparent(s.blockMin[b0 + std::size_t(b)], s.blockMax[b0 + std::size_t(b)]);
-                if (visible && !inRun) out[2 * n] = uint16_t(b);
-                if (!visible && inRun) out[2 * n++ + 1] = uint16_t(b);
-                inRun = visible;
+                const bool vis = visible[b0 + std::size_t(b)] != 0;
+                if (vis && !inRun) out[2 * n] = uint16_t(b);
+                if (!vis && inRun) out[2 * n++ + 1] = uint16_t(b);
+                inRun = vis;
             }
             if (inRun) out[2 * n++ + 1] = uint16_t(s.blocksPerRow);
-            r.count[std::size_t(row)] = uint16_t(n);
         }
     });
     return r;

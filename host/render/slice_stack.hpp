@@ -43,17 +43,17 @@ struct SliceStack {
 // transfer function: a renderer walks these instead of testing every block (VolPack's
 // run-length skipping of transparent voxels, at block granularity).
 struct VisibleBlockRuns {
-    int maxRuns = 0;               // per row pair: (blocksPerRow + 1) / 2
-    std::vector<uint16_t> count;   // runs of row pair k * J + j0
-    std::vector<uint16_t> bounds;  // row pair r's runs at r * 2 maxRuns: [b0, b1) pairs
+    // Row pair r = k * J + j0 has runs offsets[r] .. offsets[r + 1] - 1, each a [b0, b1) pair in
+    // bounds, stored contiguously in row-pair order (a band's rows share cache lines).
+    std::vector<uint32_t> offsets;
+    std::vector<uint16_t> bounds;
 
     // `transparent(lo, hi)`: whether a block with that min and max is skipped.
     static VisibleBlockRuns build(const SliceStack& s,
                                   const std::function<bool(float, float)>& transparent,
                                   int threads);
-    const uint16_t* runs(std::size_t rowPair) const {
-        return &bounds[rowPair * 2 * std::size_t(maxRuns)];
-    }
+    const uint16_t* runs(std::size_t rowPair) const { return &bounds[2 * offsets[rowPair]]; }
+    int count(std::size_t rowPair) const { return int(offsets[rowPair + 1] - offsets[rowPair]); }
 };
 
 }  // namespace fsw
