@@ -1,4 +1,5 @@
-// Transfer functions: evaluation, presets, the JSON format and its error messages.
+// Transfer functions: evaluation, presets, the JSON format and its error messages; the
+// classification table built from them.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -6,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "classify/classification_lut.hpp"
 #include "fsw/error.hpp"
 #include "fsw/transfer_function.hpp"
 
@@ -235,4 +237,27 @@ TEST_F(TransferFunctionFiles, ErrorsNameTheFileAndField) {
 
     expectInputError([] { TransferFunction::fromSpec("no-such-preset"); },
                      {"no-such-preset", "grey-ramp", "ct-bone", "iso-peak", "ml-iso"});
+}
+
+// The classification table from kept samples (the renderers' per-frame form, on threads) is the
+// table built from the transfer function, bit for bit, with the same interval answers.
+TEST(ClassificationLut, FromSamplesEqualsFromTransferFunction) {
+    const TransferFunction tf({{0.0, 0.1, 0.2, 0.3, 0.0},
+                               {0.25, 0.9, 0.5, 0.1, 0.0},
+                               {0.5, 0.2, 0.8, 0.4, 0.7},
+                               {0.75, 0.6, 0.1, 0.9, 1.0},
+                               {1.0, 0.3, 0.3, 0.3, 0.2}});
+    const ClassificationLut::Samples samples = ClassificationLut::sample(tf);
+    for (const double d : {0.3, 1.0, 1.73, 4.0})
+        for (const int threads : {1, 2, 3}) {
+            const ClassificationLut a(tf, d), b(samples, d, threads);
+            EXPECT_TRUE(a.table() == b.table()) << d << " " << threads;
+            EXPECT_EQ(a.visibleLo(), b.visibleLo());
+            EXPECT_EQ(a.visibleHi(), b.visibleHi());
+            for (const float lo : {0.0f, 0.1f, 0.24f, 0.3f, 0.9f})
+                EXPECT_EQ(a.transparent(lo, lo + 0.05f), b.transparent(lo, lo + 0.05f));
+        }
+    // The opacity correction is there: a longer distance, a larger opacity.
+    const ClassificationLut shortStep(samples, 0.5), longStep(samples, 2.0);
+    EXPECT_GT(longStep.table()[std::size_t(2048) * 4 + 3], shortStep.table()[2048 * 4 + 3]);
 }

@@ -15,9 +15,16 @@ class ClassificationLut {
   public:
     static constexpr int kEntries = 4096;
 
+    // The transfer function at the entries' scalars (RGBA, alpha clamped to [0, 1]): what a
+    // table depends on besides the distance, to keep across frames of one transfer function.
+    using Samples = std::vector<std::array<double, 4>>;
+    static Samples sample(const TransferFunction& tf);
+
     // `distance`: the sample distance in units of the TF's reference length (opacity is
     // given per unit length): a' = 1 - (1 - a)^distance, premultiplied colour c a'.
     ClassificationLut(const TransferFunction& tf, double distance);
+    // The same table from sample(tf); `threads` share the corrections.
+    ClassificationLut(const Samples& samples, double distance, int threads = 1);
 
     // Premultiplied RGBA at normalized scalar s (clamped to [0, 1]).
     void lookup(float s, float out[4]) const {

@@ -91,6 +91,9 @@ struct ClassicRenderer::Impl {
     // Visible block runs of each stack, for the transfer function's transparency `runsKey`.
     std::array<VisibleBlockRuns, 3> runs;
     std::array<std::vector<uint8_t>, 3> runsKey;
+    // The transfer function of the last frame, sampled for its tables.
+    std::vector<TFPoint> tfPoints;
+    ClassificationLut::Samples tfSamples;
     Image inter;
     ShearWarp sw;
     std::unique_ptr<ClassicOpenCL> gpu;  // the OpenCL backend, created on first use
@@ -152,7 +155,11 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
 
     // Opacity is per unit length of the finest spacing.
     const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
-    const ClassificationLut lut(tf, sw.sampleDistancePhysical() / dref);
+    if (impl_->tfSamples.empty() || impl_->tfPoints != tf.points()) {
+        impl_->tfSamples = ClassificationLut::sample(tf);
+        impl_->tfPoints = tf.points();
+    }
+    const ClassificationLut lut(impl_->tfSamples, sw.sampleDistancePhysical() / dref, threads);
     const int W = sw.interWidth, H = sw.interHeight;
     const int I = S.I, J = S.J, K = S.K;
     const SlicePlacements placements(sw, K);
@@ -169,11 +176,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    // The intermediate image's buffer is kept between frames of the same size.
-    if (inter.width() != W || inter.height() != H)
-        inter = Image(W, H);
-    else
-        std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
+    // The intermediate image's memory is kept between frames (its size changes with the view).
+    inter.reset(W, H);
     std::atomic<int64_t> samples{0};
     // Without skipping every row pair is one run over all its blocks.
     Timer runsTimer;

@@ -301,15 +301,6 @@ RowFn pickLookup(TableLookup lookup, bool image) {
                                           : pickBuffer<kShade, TableLookup::Bilinear>(image);
 }
 
-bool samePoints(const std::vector<TFPoint>& a, const std::vector<TFPoint>& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        if (a[i].position != b[i].position || a[i].r != b[i].r || a[i].g != b[i].g ||
-            a[i].b != b[i].b || a[i].alpha != b[i].alpha)
-            return false;
-    return true;
-}
-
 }  // namespace
 
 struct PreintegratedRenderer::Impl {
@@ -395,7 +386,7 @@ struct PreintegratedRenderer::Impl {
                                      double length, int threads) {
         Tables& t = tables;
         if (!t.valid || t.size != o.tableSize || t.method != o.integration ||
-            !samePoints(t.points, tf.points())) {
+            t.points != tf.points()) {
             t.valid = false;
             t.base = buildPreintegrationTable(tf, 1.0, o.tableSize, o.integration, threads);
             t.logT = logTransmittance(t.base);
@@ -492,7 +483,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     Timer runsTimer;
     if (f.vector && opt.skipEmpty) f.runs = impl_->slabRuns(sw.principalAxis, S, threads);
     const double runsMs = runsTimer.ms();
-    inter = Image(W, H);
+    inter.reset(W, H);  // its memory is kept between frames
     f.inter = &inter;
     const bool image = opt.preintegrated.buffer == PreintegratedOptions::Buffer::Image;
     const RowFn rows = shade ? pickLookup<true>(opt.preintegrated.lookup, image)

@@ -12,6 +12,14 @@ class Image {
     Image(int width, int height)
         : w_(width), h_(height), px_(std::size_t(width) * height * 4, 0.f) {}
 
+    // Makes the image width x height and all zero (transparent black), reusing its memory
+    // where it has room: for frames whose size changes a little, no allocation, no page faults.
+    void reset(int width, int height) {
+        w_ = width;
+        h_ = height;
+        px_.assign(std::size_t(width) * std::size_t(height) * 4, 0.f);
+    }
+
     int width() const { return w_; }
     int height() const { return h_; }
     // Pixel (x, y), y down; 4 floats: premultiplied r, g, b and alpha.

@@ -14,6 +14,13 @@ struct TFPoint {
     double alpha;     // opacity per unit length, in [0, 1]
 };
 
+inline bool operator==(const TFPoint& a, const TFPoint& b) {
+    return a.position == b.position && a.r == b.r && a.g == b.g && a.b == b.b && a.alpha == b.alpha;
+}
+inline bool operator!=(const TFPoint& a, const TFPoint& b) {
+    return !(a == b);
+}
+
 class TransferFunction {
   public:
     TransferFunction() = default;
