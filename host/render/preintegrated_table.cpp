@@ -47,23 +47,44 @@ void correctForLength(const PreintegrationTable& t, const std::vector<double>& l
     out.rgba.resize(t.rgba.size());
     const double ratio = newLength / t.length;
     const int64_t N = t.size;
-    // correctEntryForLength (host/classify/preintegration.cpp) with log1p(-a) looked up.
-    parallelFor(N, threads, 16, [&](int64_t b0, int64_t b1) {
-        for (std::size_t e = std::size_t(b0 * N); e < std::size_t(b1 * N); ++e) {
-            const float* in = &t.rgba[e * 4];
-            float* o = &out.rgba[e * 4];
-            const double a = in[3];
-            if (!(a > 0.0)) {
-                o[0] = o[1] = o[2] = o[3] = 0.0f;
-            } else if (a >= 1.0) {
-                for (int c = 0; c < 4; ++c) o[c] = in[c];
-            } else {
-                const double a2 = -std::expm1(ratio * logT[e]);
-                const double f = a2 / a;
-                for (int c = 0; c < 3; ++c) o[c] = float(double(in[c]) * f);
-                o[3] = float(a2);
-            }
+    // correctEntryForLength (host/classify/preintegration.cpp) with log1p(-a) looked up. The
+    // opacity of a slab does not depend on its direction, so entries (f, b) and (b, f) mostly
+    // hold the same alpha: their correction factor is computed once (where the two alphas are
+    // equal as floats, so the result is the same bit for bit).
+    auto correct = [&](std::size_t e, double& a2, double& f) {
+        const float* in = &t.rgba[e * 4];
+        float* o = &out.rgba[e * 4];
+        const double a = in[3];
+        if (!(a > 0.0)) {
+            o[0] = o[1] = o[2] = o[3] = 0.0f;
+            return false;
         }
+        if (a >= 1.0) {
+            for (int c = 0; c < 4; ++c) o[c] = in[c];
+            return false;
+        }
+        a2 = -std::expm1(ratio * logT[e]);
+        f = a2 / a;
+        for (int c = 0; c < 3; ++c) o[c] = float(double(in[c]) * f);
+        o[3] = float(a2);
+        return true;
+    };
+    parallelFor(N, threads, 8, [&](int64_t i0, int64_t i1) {
+        for (int64_t i = i0; i < i1; ++i)
+            for (int64_t j = i; j < N; ++j) {
+                const std::size_t e = std::size_t(i * N + j), m = std::size_t(j * N + i);
+                double a2 = 0, f = 0;
+                const bool corrected = correct(e, a2, f);
+                if (m == e) continue;
+                if (corrected && t.rgba[m * 4 + 3] == t.rgba[e * 4 + 3]) {
+                    const float* in = &t.rgba[m * 4];
+                    float* o = &out.rgba[m * 4];
+                    for (int c = 0; c < 3; ++c) o[c] = float(double(in[c]) * f);
+                    o[3] = float(a2);
+                } else {
+                    correct(m, a2, f);
+                }
+            }
     });
 }
 
