@@ -6,6 +6,8 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 
+#include <cstdint>
+
 #include "render/slice_placement.hpp"
 
 #define FSW_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
@@ -20,6 +22,28 @@ alignas(32) constexpr int kPairLanes[4][8] = {{0, 0, 0, 0, 1, 1, 1, 1},
 
 FSW_AVX2_INLINE __m256i pairLanes(int l) {
     return _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairLanes[l / 2]));
+}
+
+// Bilinear interpolation of eight consecutive pixels, taps p[x], p[x + 1] and the same one row
+// below, weights wi, wj of the taps +1: the portable loops' expression, operation for operation.
+FSW_AVX2_INLINE __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi, __m256 wj) {
+    const __m256 p0 = _mm256_loadu_ps(p), p1 = _mm256_loadu_ps(p + 1);
+    const __m256 q0 = _mm256_loadu_ps(p + rowStride), q1 = _mm256_loadu_ps(p + rowStride + 1);
+    const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(wi, _mm256_sub_ps(p1, p0)));
+    const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(wi, _mm256_sub_ps(q1, q0)));
+    return _mm256_add_ps(top, _mm256_mul_ps(wj, _mm256_sub_ps(bot, top)));
+}
+
+// Lanes of pixels u..u + 7 that are <= end and, with `terminate`, not opaque (next: the skip
+// links' data).
+FSW_AVX2_INLINE __m256i openLanes(int u, int end, bool terminate, const int* next) {
+    const __m256i lane =
+        _mm256_add_epi32(_mm256_set1_epi32(u), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __m256i in = _mm256_cmpgt_epi32(_mm256_set1_epi32(end + 1), lane);
+    if (!terminate) return in;
+    return _mm256_and_si256(
+        in,
+        _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
 }
 
 // Composites c (pixel x in the low half, x + 1 in the high half) onto d = the image at pixel
@@ -44,6 +68,15 @@ FSW_AVX2_INLINE void compositePair(__m256 c, __m256 visible, float* d, bool term
         if (op & 0x08u) links.markOpaque(x);
         if (kBoth && (op & 0x80u)) links.markOpaque(x + 1);
     }
+}
+
+// compositePair for pixels x, x + 1 (`both`) or x alone.
+FSW_AVX2_INLINE void compositePairOrOne(bool both, __m256 c, __m256 visible, float* d,
+                                        bool terminate, __m256 ert, OpaqueLinks& links, int x) {
+    if (both)
+        compositePair<true>(c, visible, d, terminate, ert, links, x);
+    else
+        compositePair<false>(c, visible, d, terminate, ert, links, x);
 }
 
 }  // namespace fsw::avx2

@@ -17,22 +17,9 @@ namespace fsw {
 
 #if defined(FSW_HAVE_AVX2_LOOPS)
 
-namespace {
-
-// Eight consecutive taps of a float row.
-struct FloatTaps {
-    const float* row;
-    __attribute__((target("avx2"))) __m256 load(int64_t at) const {
-        return _mm256_loadu_ps(row + at);
-    }
-};
-
-template <typename Taps>
-__attribute__((target("avx2"))) int64_t compositeRun(const Taps& taps, const UnshadedRun& a,
-                                                     OpaqueLinks& links, int u, int end,
-                                                     float* dst) {
-    const int off = a.off;
-    const int64_t rowStride = a.rowStride;
+__attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedRun& a,
+                                                                 OpaqueLinks& links, int u, int end,
+                                                                 float* dst) {
     const float* table = a.table;
     const bool terminate = a.terminate;
     constexpr int n = ClassificationLut::kEntries;
@@ -42,24 +29,12 @@ __attribute__((target("avx2"))) int64_t compositeRun(const Taps& taps, const Uns
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 scale = _mm256_set1_ps(float(n - 1));
     const __m256i maxIndex = _mm256_set1_epi32(n - 2);
-    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i last = _mm256_set1_epi32(end);
     const int* next = links.data();
     int64_t walked = 0;
     while (u <= end) {
-        const __m256i lane = _mm256_add_epi32(_mm256_set1_epi32(u), iota);
-        __m256i valid = _mm256_cmpgt_epi32(_mm256_add_epi32(last, _mm256_set1_epi32(1)), lane);
-        if (terminate)
-            valid = _mm256_and_si256(
-                valid, _mm256_cmpeq_epi32(
-                           _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
+        const __m256i valid = avx2::openLanes(u, end, terminate, next);
         walked += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
-        const int64_t at = u + off;
-        const __m256 p0 = taps.load(at), p1 = taps.load(at + 1);
-        const __m256 q0 = taps.load(at + rowStride), q1 = taps.load(at + rowStride + 1);
-        const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(vwi, _mm256_sub_ps(p1, p0)));
-        const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(vwi, _mm256_sub_ps(q1, q0)));
-        const __m256 s = _mm256_add_ps(top, _mm256_mul_ps(vwj, _mm256_sub_ps(bot, top)));
+        const __m256 s = avx2::bilerp8(a.row + (u + a.off), a.rowStride, vwi, vwj);
         __m256 vis = _mm256_and_ps(
             _mm256_castsi256_ps(valid),
             _mm256_and_ps(_mm256_cmp_ps(s, vlo, _CMP_GT_OQ), _mm256_cmp_ps(s, vhi, _CMP_LT_OQ)));
@@ -88,24 +63,14 @@ __attribute__((target("avx2"))) int64_t compositeRun(const Taps& taps, const Uns
                 const __m256 wp = _mm256_permutevar8x32_ps(w, sel);
                 const __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
                 const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
-                float* d = dst + std::size_t(u + l) * 4;
-                if (both)
-                    avx2::compositePair<true>(c, vp, d, terminate, vert, links, u + l);
-                else
-                    avx2::compositePair<false>(c, vp, d, terminate, vert, links, u + l);
+                avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
+                                         links, u + l);
             }
         }
         u += 8;
         if (terminate && u <= end) u = links.find(u);
     }
     return walked;
-}
-
-}  // namespace
-
-int64_t compositeRunUnshadedAvx2(const UnshadedRun& run, OpaqueLinks& links, int u, int end,
-                                 float* dst) {
-    return compositeRun(FloatTaps{run.row}, run, links, u, end, dst);
 }
 
 #else

@@ -18,16 +18,6 @@ namespace fsw {
 
 namespace {
 
-// bilerp of preintegrated_renderer.cpp for eight consecutive pixels.
-__attribute__((target("avx2"))) inline __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi,
-                                                      __m256 wj) {
-    const __m256 p0 = _mm256_loadu_ps(p), p1 = _mm256_loadu_ps(p + 1);
-    const __m256 q0 = _mm256_loadu_ps(p + rowStride), q1 = _mm256_loadu_ps(p + rowStride + 1);
-    const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(wi, _mm256_sub_ps(p1, p0)));
-    const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(wi, _mm256_sub_ps(q1, q0)));
-    return _mm256_add_ps(top, _mm256_mul_ps(wj, _mm256_sub_ps(bot, top)));
-}
-
 // TableView::nearest's index: int(clamp01(s) * scale + 0.5f).
 __attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) {
     const __m256 c = _mm256_and_ps(_mm256_cmp_ps(s, _mm256_setzero_ps(), _CMP_GT_OQ),
@@ -45,8 +35,6 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
     const __m256 scale = _mm256_set1_ps(a.table.scale);
     const __m256i size = _mm256_set1_epi32(a.table.size);
     const __m256 vert = _mm256_set1_ps(a.ert);
-    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i past = _mm256_set1_epi32(end + 1);
     const float* rgba = a.table.rgba;
     const int* next = links.data();
     const bool terminate = a.terminate;
@@ -67,16 +55,11 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
                 continue;
             }
         }
-        const __m256i lane = _mm256_add_epi32(_mm256_set1_epi32(u), iota);
-        __m256i valid = _mm256_cmpgt_epi32(past, lane);
-        if (terminate)
-            valid = _mm256_and_si256(
-                valid, _mm256_cmpeq_epi32(
-                           _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
+        const __m256i valid = avx2::openLanes(u, end, terminate, next);
         const unsigned todo = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
         walked += __builtin_popcount(todo);
-        const __m256 sf = bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
-        const __m256 sb = bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
+        const __m256 sf = avx2::bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
+        const __m256 sb = avx2::bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
         const __m256i q =
             _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, scale), size), nearest8(sf, scale));
         alignas(32) int at[8];
@@ -92,11 +75,8 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
             const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
             const __m256 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
             const __m256 vp = _mm256_permutevar8x32_ps(vis, avx2::pairLanes(l));
-            float* d = dst + std::size_t(u + l) * 4;
-            if (both)
-                avx2::compositePair<true>(c, vp, d, terminate, vert, links, u + l);
-            else
-                avx2::compositePair<false>(c, vp, d, terminate, vert, links, u + l);
+            avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
+                                     links, u + l);
         }
         u += 8;
         if (terminate && u <= end) u = links.find(u);
