@@ -33,7 +33,15 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
     int64_t walked = 0;
     while (u <= end) {
         const __m256i valid = avx2::openLanes(u, end, terminate, next);
-        walked += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
+        const unsigned open = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+        if (!open) {
+            // Eight opaque pixels: jump the opaque run. Otherwise the next group is simply the
+            // next eight pixels (its opaque ones masked), so that its loads need not wait for
+            // a walk of the skip links.
+            u = links.find(u);
+            continue;
+        }
+        walked += __builtin_popcount(open);
         const __m256 s = avx2::bilerp8(a.row + (u + a.off), a.rowStride, vwi, vwj);
         __m256 vis = _mm256_and_ps(
             _mm256_castsi256_ps(valid),
@@ -68,7 +76,6 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
             }
         }
         u += 8;
-        if (terminate && u <= end) u = links.find(u);
     }
     return walked;
 }

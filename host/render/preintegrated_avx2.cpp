@@ -57,6 +57,10 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
         }
         const __m256i valid = avx2::openLanes(u, end, terminate, next);
         const unsigned todo = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+        if (!todo) {
+            u = links.find(u);  // eight opaque pixels: jump the opaque run (see classic_avx2)
+            continue;
+        }
         walked += __builtin_popcount(todo);
         const __m256 sf = avx2::bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
         const __m256 sb = avx2::bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
@@ -79,7 +83,6 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
                                      links, u + l);
         }
         u += 8;
-        if (terminate && u <= end) u = links.find(u);
     }
     return walked;
 }
