@@ -54,6 +54,13 @@ std::vector<Scene> scenes() {
                                    {1.0, 0, 0, 0, 0.0}})});
     s.push_back({"Marschner-Lobb, grey ramp", MarschnerLobbField::standard(33).sample(),
                  TransferFunction::preset("grey-ramp")});
+    // Visible at both ends, transparent between: the pre-integrated loop has no skippable
+    // blocks to run over (slabRuns) and tests each group of eight against the table instead.
+    s.push_back({"noisy block, transparent middle", noisy,
+                 TransferFunction({{0.0, 0.8, 0.8, 0.8, 0.05},
+                                   {0.35, 0.8, 0.8, 0.8, 0.0},
+                                   {0.65, 0.8, 0.8, 0.8, 0.0},
+                                   {1.0, 0.3, 0.6, 0.9, 0.5}})});
     return s;
 }
 
@@ -76,16 +83,18 @@ void expectSameImages(const char* renderer, bool sameSamples) {
                     RenderOptions o;
                     o.ertThreshold = ert;
                     o.threads = threads;
+                    o.skipEmpty = !(threads == 2 && ert == 1.0);  // once without skipping
                     RenderStats portable, vector;
                     setAvx2Enabled(false);
                     const Image ref = r.render(sc.tf, view, o, &portable);
                     const Image refInter = r.intermediate();
                     setAvx2Enabled(true);
                     const Image img = r.render(sc.tf, view, o, &vector);
-                    const std::string what =
-                        std::string(renderer) + ", " + sc.name + ", az " +
-                        std::to_string(ae.first) + " el " + std::to_string(ae.second) + ", ert " +
-                        std::to_string(ert) + ", " + std::to_string(threads) + " threads";
+                    const std::string what = std::string(renderer) + ", " + sc.name + ", az " +
+                                             std::to_string(ae.first) + " el " +
+                                             std::to_string(ae.second) + ", ert " +
+                                             std::to_string(ert) + ", " + std::to_string(threads) +
+                                             " threads" + (o.skipEmpty ? "" : ", no skipping");
                     EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
                     EXPECT_TRUE(r.intermediate().pixels() == refInter.pixels()) << what;
                     if (sameSamples)
