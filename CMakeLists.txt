@@ -69,6 +69,11 @@ target_include_directories(fsw
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_compile_options(fsw PRIVATE ${FSW_WARNINGS})
+# The AVX2 loops and the portable loops compute the same values operation for operation
+# (tests/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse them.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(fsw PRIVATE -ffp-contract=off)
+endif()
 target_link_libraries(fsw
   PUBLIC Threads::Threads
   PRIVATE PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY} PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB

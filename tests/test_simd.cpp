@@ -78,7 +78,7 @@ void expectSameImages(const char* renderer, bool sameSamples) {
             view.azimuth = ae.first;
             view.elevation = ae.second;
             view.width = view.height = 96;
-            for (const double ert : {0.9, 1.0})
+            for (const double ert : {0.0, 0.9, 1.0})
                 for (const int threads : {1, 2}) {
                     RenderOptions o;
                     o.ertThreshold = ert;

@@ -26,8 +26,8 @@ struct UnshadedRun {
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
 // (premultiplied RGBA per pixel at dst + 4 x), skipping the opaque pixels of `links`. The taps
-// are read 8 past row[end + off + 1] (SliceStack::kTailPad). Returns the samples walked (the
-// pixels of [u, end] not opaque). Only call when avx2Enabled().
+// are read up to 7 floats past row[end + off + 1] (SliceStack::kTailPad). Returns the samples
+// walked (the pixels of [u, end] not opaque). Only call when avx2Enabled().
 int64_t compositeRunUnshadedAvx2(const UnshadedRun& run, OpaqueLinks& links, int u, int end,
                                  float* dst);
 

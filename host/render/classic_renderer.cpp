@@ -44,7 +44,9 @@ inline bool transparentBlock(const ClassificationLut& lut, float lo, float hi) {
 // ClassificationLut::lookup(s) composited front to back into the premultiplied pixel d, the
 // same arithmetic channel by channel (four lanes at once where SSE2 is there); a sample of
 // zero opacity leaves d as it is, as the shaded path's test does. Returns d's new opacity
-// (from the register: reading d[3] back right after the vector store would stall).
+// (from the register: reading d[3] back right after the vector store would stall), or -1
+// where nothing was composited: only a composited pixel is tested for termination (also at
+// an ERT threshold of 0), as in the shaded and AVX2 loops.
 inline float compositeUnshaded(const float* table, float s, float* d) {
     constexpr int n = ClassificationLut::kEntries;
     const float x = std::clamp(s, 0.0f, 1.0f) * float(n - 1);
@@ -56,14 +58,14 @@ inline float compositeUnshaded(const float* table, float s, float* d) {
     const __m128 c = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(w), _mm_sub_ps(hi, lo)));
     const __m128 dv = _mm_loadu_ps(d);
     const float alpha = _mm_cvtss_f32(_mm_shuffle_ps(dv, dv, _MM_SHUFFLE(3, 3, 3, 3)));
-    if (!(_mm_cvtss_f32(_mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))) > 0)) return alpha;
+    if (!(_mm_cvtss_f32(_mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))) > 0)) return -1.0f;
     const __m128 r = _mm_add_ps(dv, _mm_mul_ps(_mm_set1_ps(1.0f - alpha), c));
     _mm_storeu_ps(d, r);
     return _mm_cvtss_f32(_mm_shuffle_ps(r, r, _MM_SHUFFLE(3, 3, 3, 3)));
 #else
     float c[4];
     for (int ch = 0; ch < 4; ++ch) c[ch] = a[ch] + w * (a[ch + 4] - a[ch]);
-    if (!(c[3] > 0)) return d[3];
+    if (!(c[3] > 0)) return -1.0f;
     const float tr = 1.0f - d[3];
     for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
     return d[3];

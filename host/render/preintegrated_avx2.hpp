@@ -31,9 +31,9 @@ struct SlabRun {
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
-// (premultiplied RGBA at dst + 4 x), skipping the opaque pixels of `links`. Taps are read 8
-// past the last (SliceStack::kTailPad). Returns the slabs looked up: the pixels not opaque in
-// the groups of eight not skipped. Only call when avx2Enabled().
+// (premultiplied RGBA at dst + 4 x), skipping the opaque pixels of `links`. Taps are read up to 7
+// floats past the last (SliceStack::kTailPad). Returns the slabs looked up: the pixels not opaque
+// in the groups of eight not skipped. Only call when avx2Enabled().
 int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst);
 
 }  // namespace fsw

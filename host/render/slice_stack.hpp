@@ -52,7 +52,9 @@ struct VisibleBlockRuns {
     static VisibleBlockRuns build(const SliceStack& s,
                                   const std::function<bool(float, float)>& transparent,
                                   int threads);
-    const uint16_t* runs(std::size_t rowPair) const { return &bounds[2 * offsets[rowPair]]; }
+    const uint16_t* runs(std::size_t rowPair) const {
+        return bounds.data() + 2 * std::size_t(offsets[rowPair]);
+    }
     int count(std::size_t rowPair) const { return int(offsets[rowPair + 1] - offsets[rowPair]); }
 };
 

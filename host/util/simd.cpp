@@ -10,7 +10,7 @@ namespace fsw {
 namespace {
 
 bool cpuHasAvx2() {
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)  // as the AVX2 loops
     return __builtin_cpu_supports("avx2");
 #else
     return false;
