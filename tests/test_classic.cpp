@@ -6,6 +6,7 @@
 #include "fsw/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
+#include "noisy_block.hpp"
 
 using namespace fsw;
 
@@ -219,15 +220,7 @@ TEST(Classic, HeadlightShadingBrightestWhereTheSurfaceFacesTheViewer) {
 TEST(Classic, RampFromZeroSkipsZeroVoxelsWithTheSameImage) {
     // Zero background around a noisy block: a ramp from 0 (opacity = value) leaves exactly the
     // zero voxels transparent, and skipping them (visible block runs) must change nothing.
-    Volume vol({37, 30, 23}, ScalarType::UInt8);
-    uint32_t seed = 7;
-    for (int64_t z = 6; z < 17; ++z)
-        for (int64_t y = 5; y < 24; ++y)
-            for (int64_t x = 9; x < 27; ++x) {
-                seed = seed * 1664525u + 1013904223u;
-                vol.setValueAt(vol.index(x, y, z), double(seed >> 24));
-            }
-    vol.setRange(0, 255);
+    const Volume vol = test::noisyBlock({37, 30, 23}, {9, 5, 6}, {27, 24, 17}, 7);
     ClassicRenderer r(vol);
     const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}});
     for (const auto& ae : {std::pair{0.0, 0.0}, {70.0, 10.0}, {20.0, 75.0}, {200.0, -30.0}}) {

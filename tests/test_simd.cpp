@@ -7,6 +7,7 @@
 #include "fsw/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
+#include "noisy_block.hpp"
 #include "util/simd.hpp"
 
 using namespace fsw;
@@ -34,15 +35,7 @@ struct Scene {
 };
 
 std::vector<Scene> scenes() {
-    Volume noisy({37, 30, 23}, ScalarType::UInt8);
-    uint32_t seed = 11;
-    for (int64_t z = 5; z < 18; ++z)
-        for (int64_t y = 4; y < 25; ++y)
-            for (int64_t x = 7; x < 29; ++x) {
-                seed = seed * 1664525u + 1013904223u;
-                noisy.setValueAt(noisy.index(x, y, z), double(seed >> 24));
-            }
-    noisy.setRange(0, 255);
+    const Volume noisy = test::noisyBlock({37, 30, 23}, {7, 4, 5}, {29, 25, 18}, 11);
     std::vector<Scene> s;
     s.push_back({"noisy block, ramp from 0", noisy,
                  TransferFunction({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}})});

@@ -199,7 +199,14 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
         const float ert = float(opt.ertThreshold);
         const float* const lutTable = lut.table().data();
-        const float visLo = lut.visibleLo(), visHi = lut.visibleHi();
+        // The AVX2 loop's frame-wide settings; each slice row sets its taps and weights.
+        UnshadedRun vrun;
+        vrun.rowStride = S.rowStride;
+        vrun.table = lutTable;
+        vrun.lo = lut.visibleLo();
+        vrun.hi = lut.visibleHi();
+        vrun.terminate = terminate;
+        vrun.ert = ert;
         std::array<OpaqueLinks, kBand> bandLinks;
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
@@ -222,18 +229,11 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
                     const int nRuns = runs ? runs->count(rowPair) : 1;
-                    UnshadedRun vrun;
                     if (vector) {
                         vrun.row = base;
                         vrun.off = i0OfU0;
-                        vrun.rowStride = S.rowStride;
                         vrun.wi = wi;
                         vrun.wj = wj;
-                        vrun.table = lutTable;
-                        vrun.lo = visLo;
-                        vrun.hi = visHi;
-                        vrun.terminate = terminate;
-                        vrun.ert = ert;
                     }
                     int u = links.find(PI.first(I));
                     for (int r = 0; r < nRuns && u <= uEnd; ++r) {
