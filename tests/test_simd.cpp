@@ -77,6 +77,9 @@ void expectSameImages(const char* renderer, bool sameSamples) {
                     o.ertThreshold = ert;
                     o.threads = threads;
                     o.skipEmpty = !(threads == 2 && ert == 1.0);  // once without skipping
+                    // The pre-integrated table's bilinear lookup in half of the frames.
+                    o.preintegrated.lookup =
+                        threads == 2 ? TableLookup::Bilinear : TableLookup::Nearest;
                     RenderStats portable, vector;
                     setAvx2Enabled(false);
                     const Image ref = r.render(sc.tf, view, o, &portable);
@@ -87,7 +90,8 @@ void expectSameImages(const char* renderer, bool sameSamples) {
                                              std::to_string(ae.first) + " el " +
                                              std::to_string(ae.second) + ", ert " +
                                              std::to_string(ert) + ", " + std::to_string(threads) +
-                                             " threads" + (o.skipEmpty ? "" : ", no skipping");
+                                             " threads" + (o.skipEmpty ? "" : ", no skipping") +
+                                             (threads == 2 ? ", bilinear lookup" : "");
                     EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
                     EXPECT_TRUE(r.intermediate().pixels() == refInter.pixels()) << what;
                     if (sameSamples)

@@ -18,22 +18,29 @@ namespace fsw {
 
 namespace {
 
-// TableView::nearest's index: int(clamp01(s) * scale + 0.5f).
-__attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) {
+// TableView::clamp01(s) * scale (NaN reads as 0).
+__attribute__((target("avx2"))) inline __m256 scaled8(__m256 s, __m256 scale) {
     const __m256 c = _mm256_and_ps(_mm256_cmp_ps(s, _mm256_setzero_ps(), _CMP_GT_OQ),
                                    _mm256_min_ps(s, _mm256_set1_ps(1.0f)));
-    return _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(c, scale), _mm256_set1_ps(0.5f)));
+    return _mm256_mul_ps(c, scale);
 }
 
-}  // namespace
+// TableView::nearest's index: int(clamp01(s) * scale + 0.5f).
+__attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) {
+    return _mm256_cvttps_epi32(_mm256_add_ps(scaled8(s, scale), _mm256_set1_ps(0.5f)));
+}
 
-__attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, OpaqueLinks& links,
-                                                             int u, int end, float* dst) {
+// kBilinear: TableView::bilinear's four entries and weights, else TableView::nearest.
+template <bool kBilinear>
+__attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, OpaqueLinks& links,
+                                                         int u, int end, float* dst) {
     constexpr int kB = SliceStack::kBlock;
     const __m256 wiF = _mm256_set1_ps(a.wiF), wjF = _mm256_set1_ps(a.wjF);
     const __m256 wiB = _mm256_set1_ps(a.wiB), wjB = _mm256_set1_ps(a.wjB);
     const __m256 scale = _mm256_set1_ps(a.table.scale);
     const __m256i size = _mm256_set1_epi32(a.table.size);
+    const __m256i sizeLess2 = _mm256_set1_epi32(a.table.size - 2);
+    const std::size_t rowEntries = std::size_t(a.table.size) * 4;  // floats per table row
     const __m256 vert = _mm256_set1_ps(a.ert);
     const float* rgba = a.table.rgba;
     const int* next = links.data();
@@ -64,10 +71,22 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
         walked += __builtin_popcount(todo);
         const __m256 sf = avx2::bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
         const __m256 sb = avx2::bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
-        const __m256i q =
-            _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, scale), size), nearest8(sf, scale));
         alignas(32) int at[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+        __m256 wf = _mm256_setzero_ps(), wb = _mm256_setzero_ps();
+        if (kBilinear) {
+            // qf = min(int(xf), size - 2), wf = xf - qf; likewise for the back scalar.
+            const __m256 xf = scaled8(sf, scale), xb = scaled8(sb, scale);
+            const __m256i qf = _mm256_min_epi32(_mm256_cvttps_epi32(xf), sizeLess2);
+            const __m256i qb = _mm256_min_epi32(_mm256_cvttps_epi32(xb), sizeLess2);
+            wf = _mm256_sub_ps(xf, _mm256_cvtepi32_ps(qf));
+            wb = _mm256_sub_ps(xb, _mm256_cvtepi32_ps(qb));
+            const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(qb, size), qf);
+            _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+        } else {
+            const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, scale), size),
+                                               nearest8(sf, scale));
+            _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+        }
         const __m256 vis = _mm256_castsi256_ps(valid);
         const bool full = u + 7 <= end;
         for (int pair = 0; pair < 4; ++pair) {
@@ -75,16 +94,44 @@ __attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& a, O
             const int l = 2 * pair;
             // The pair's second pixel past `end` is neither read nor written.
             const bool both = full || u + l + 1 <= end;
-            const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
-            const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
-            const __m256 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
-            const __m256 vp = _mm256_permutevar8x32_ps(vis, avx2::pairLanes(l));
+            const __m256i sel = avx2::pairLanes(l);
+            __m256 c;
+            if (kBilinear) {
+                // Entries (qf, qb), (qf + 1, qb) in one 32-byte load, the row qb + 1 in another;
+                // t = e0 + wf (e0' - e0), b likewise, c = t + wb (b - t) per channel.
+                const float* p0 = rgba + at[l];
+                const float* p1 = both ? rgba + at[l + 1] : p0;
+                const __m256 r0 = _mm256_loadu_ps(p0), s0 = _mm256_loadu_ps(p1);
+                const __m256 r1 = _mm256_loadu_ps(p0 + rowEntries),
+                             s1 = _mm256_loadu_ps(p1 + rowEntries);
+                const __m256 lo0 = _mm256_permute2f128_ps(r0, s0, 0x20);
+                const __m256 hi0 = _mm256_permute2f128_ps(r0, s0, 0x31);
+                const __m256 lo1 = _mm256_permute2f128_ps(r1, s1, 0x20);
+                const __m256 hi1 = _mm256_permute2f128_ps(r1, s1, 0x31);
+                const __m256 wfp = _mm256_permutevar8x32_ps(wf, sel);
+                const __m256 wbp = _mm256_permutevar8x32_ps(wb, sel);
+                const __m256 t = _mm256_add_ps(lo0, _mm256_mul_ps(wfp, _mm256_sub_ps(hi0, lo0)));
+                const __m256 b = _mm256_add_ps(lo1, _mm256_mul_ps(wfp, _mm256_sub_ps(hi1, lo1)));
+                c = _mm256_add_ps(t, _mm256_mul_ps(wbp, _mm256_sub_ps(b, t)));
+            } else {
+                const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
+                const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
+                c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
+            }
+            const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
             avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
                                      links, u + l);
         }
         u += 8;
     }
     return walked;
+}
+
+}  // namespace
+
+int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst) {
+    return run.bilinear ? compositeSlabRun<true>(run, links, u, end, dst)
+                        : compositeSlabRun<false>(run, links, u, end, dst);
 }
 
 #else

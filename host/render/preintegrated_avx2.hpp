@@ -1,5 +1,5 @@
-// The pre-integrated renderer's unshaded inner loop with nearest table lookup, eight slabs at
-// a time (AVX2): the portable loop's arithmetic operation for operation, so both give
+// The pre-integrated renderer's unshaded inner loop (nearest or bilinear table lookup), eight
+// slabs at a time (AVX2): the portable loop's arithmetic operation for operation, so both give
 // bit-identical images. Both scalars of a slab are interpolated afresh (the portable loop's
 // buffer slices hold the very same values).
 #pragma once
@@ -26,6 +26,7 @@ struct SlabRun {
     const float *blockMinB = nullptr, *blockMaxB = nullptr;
     const ZeroRanges* zero = nullptr;
     TableView table;
+    bool bilinear = false;  // TableView::bilinear, else nearest
     bool terminate = false;
     float ert = 1;
 };

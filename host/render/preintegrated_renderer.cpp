@@ -62,7 +62,8 @@ struct Frame {
     float ert = 0.99f;
     const HeadlightShader* shader = nullptr;
     Image* inter = nullptr;
-    bool vector = false;  // unshaded, nearest: the AVX2 loop
+    bool vector = false;    // unshaded: the AVX2 loop
+    bool bilinear = false;  // TableLookup::Bilinear
     // Blocks outside these runs hold only scalars whose slabs with any other such block are
     // transparent (slabRuns); null: none known.
     const VisibleBlockRuns* runs = nullptr;
@@ -214,7 +215,7 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
     return samples;
 }
 
-// The AVX2 path (unshaded, nearest): bands of eight rows walked slab by slab, so that a slice's
+// The AVX2 path (unshaded): bands of eight rows walked slab by slab, so that a slice's
 // rows are read in memory order (every pixel still sees the slabs in the same order: the image
 // is that of compositeRows). Needs no buffer slices: both scalars are interpolated afresh.
 constexpr int kBand = 8;
@@ -254,6 +255,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 run.wiB = PIb.w;
                 run.wjB = PJb.w;
                 run.table = f.table;
+                run.bilinear = f.bilinear;
                 run.terminate = terminate;
                 run.ert = f.ert;
                 if (f.skipEmpty && !f.runs) {
@@ -479,7 +481,8 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     f.terminate = opt.ertThreshold < 1.0;
     f.ert = float(opt.ertThreshold);
     f.shader = &shader;
-    f.vector = !shade && opt.preintegrated.lookup == TableLookup::Nearest && avx2Enabled();
+    f.vector = !shade && avx2Enabled();
+    f.bilinear = opt.preintegrated.lookup == TableLookup::Bilinear;
     Timer runsTimer;
     if (f.vector && opt.skipEmpty) f.runs = impl_->slabRuns(sw.principalAxis, S, threads);
     const double runsMs = runsTimer.ms();
