@@ -14,9 +14,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
-  # LeakSanitizer's exit-time tracer has crashed (signal 11) once after a passing OpenCL test
-  # on a loaded machine, with PoCL's worker threads still alive: a failed test runs once more.
-  # A real failure fails both times; ctest lists the retried tests.
+  # A failed test runs once more (a real failure fails both times; ctest lists the retries).
   repeat=(--repeat until-pass:2)
 else
   extra=(-DCMAKE_BUILD_TYPE=Release)
@@ -24,4 +22,14 @@ fi
 cmake -S "$root" -B "$build" "${extra[@]}" >/dev/null
 cmake --build "$build" -j"$(nproc)"
 cd "$build"
-ctest --output-on-failure -j"$(nproc)" "${repeat[@]}"
+if [ "${1:-}" = "--sanitize" ]; then
+  # LeakSanitizer's exit-time tracer crashes (signal 11) now and then after a passing OpenCL
+  # test, with PoCL's worker threads still alive: once in an earlier session, and for five
+  # OpenCL tests twice in a row on 2026-12-15 (every test itself had passed). So the OpenCL
+  # tests run under AddressSanitizer and UBSan without the leak check; all others with it.
+  ctest --output-on-failure -j"$(nproc)" "${repeat[@]}" -E OpenCL
+  ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+    ctest --output-on-failure -j"$(nproc)" "${repeat[@]}" -R OpenCL
+else
+  ctest --output-on-failure -j"$(nproc)"
+fi
