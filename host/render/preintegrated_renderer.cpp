@@ -226,6 +226,13 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     const int H = f.inter->height();
     const bool terminate = f.terminate;
     std::array<OpaqueLinks, kBand> bandLinks;
+    // The frame-wide settings of every slab row; each row sets its taps and weights.
+    SlabRun frameRun;
+    frameRun.rowStride = S.rowStride;
+    frameRun.table = f.table;
+    frameRun.bilinear = f.bilinear;
+    frameRun.terminate = terminate;
+    frameRun.ert = f.ert;
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
@@ -244,20 +251,15 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
                 float* row = f.inter->at(0, v);
                 const int j0f = PJf.tap(v), j0b = PJb.tap(v);
-                SlabRun run;
+                SlabRun run = frameRun;
                 run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
                 run.back = &S.values[std::size_t(S.index(0, j0b, kb))];
                 run.offF = tf0;
                 run.offB = tb0;
-                run.rowStride = S.rowStride;
                 run.wiF = PIf.w;
                 run.wjF = PJf.w;
                 run.wiB = PIb.w;
                 run.wjB = PJb.w;
-                run.table = f.table;
-                run.bilinear = f.bilinear;
-                run.terminate = terminate;
-                run.ert = f.ert;
                 if (f.skipEmpty && !f.runs) {
                     const std::size_t blockF = S.blockIndex(kf, j0f, 0);
                     const std::size_t blockB = S.blockIndex(kb, j0b, 0);
