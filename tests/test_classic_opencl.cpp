@@ -10,6 +10,7 @@
 #include "fsw/classic_renderer.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
+#include "test_views.hpp"
 
 using namespace fsw;
 
@@ -73,9 +74,7 @@ class OpenCLClassic : public ::testing::Test {
     }
 };
 
-struct AzEl {
-    double az, el;
-};
+using test::AzEl;
 // Principal axes z, x, y and two oblique views (both compositing orders).
 const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}};
 
@@ -91,11 +90,7 @@ TEST_F(OpenCLClassic, MarschnerLobbMatchesCpuOnEveryAxisWithAndWithoutShading) {
         for (const AzEl& ae : kViews)
             for (bool shading : {false, true})
                 for (WarpFilter wf : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
-                    View view;
-                    view.azimuth = ae.az;
-                    view.elevation = ae.el;
-                    view.width = 72;
-                    view.height = 64;
+                    const View view = test::viewOf(ae, 72, 64);
                     RenderOptions o;
                     o.shading.enabled = shading;
                     o.warp = wf;
@@ -158,10 +153,7 @@ TEST_F(OpenCLClassic, FloatOnlyPathMatchesCpu) {
     const TransferFunction tf = TransferFunction::preset("ml-iso");
     double worst = 0;
     for (const AzEl& ae : kViews) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 64;
+        const View view = test::viewOf(ae, 64, 64);
         RenderOptions o;
         o.shading.enabled = true;
         char what[120];

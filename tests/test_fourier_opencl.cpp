@@ -16,6 +16,7 @@
 #include "fsw/error.hpp"
 #include "fsw/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
+#include "test_views.hpp"
 
 using namespace fsw;
 
@@ -33,9 +34,7 @@ TransferFunction smoothTf() {
         {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
 }
 
-struct AzEl {
-    double az, el;
-};
+using test::AzEl;
 // Principal axes z, x, y and z seen from behind (the other compositing order), each 25-27
 // degrees off its axis (the same Kr for all).
 const AzEl kViews[] = {{25, 10}, {65, 10}, {10, 65}, {205, -10}};

@@ -16,6 +16,7 @@
 #include "fsw/preintegrated_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/preintegrated_table.hpp"
+#include "test_views.hpp"
 
 using namespace fsw;
 
@@ -77,9 +78,7 @@ int runCli(const std::string& args, std::string& out) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-struct AzEl {
-    double az, el;
-};
+using test::AzEl;
 // Principal axes z, x, y, oblique views, both compositing orders.
 const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}, {135, 45}};
 
@@ -152,10 +151,7 @@ TEST(Preintegrated, SliceAndImageBuffersGiveIdenticalImages) {
         for (const double ert : {1.0, 0.95})
             for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear})
                 for (const AzEl& ae : kViews) {
-                    View view;
-                    view.azimuth = ae.az;
-                    view.elevation = ae.el;
-                    view.width = view.height = 80;
+                    const View view = test::viewOf(ae, 80, 80);
                     RenderOptions o;
                     o.shading.enabled = shade;
                     o.ertThreshold = ert;
@@ -178,10 +174,7 @@ TEST(Preintegrated, IdenticalAcrossThreadCountsAndSkipping) {
     PreintegratedRenderer r(vol);
     const TransferFunction tf = rampTF();
     for (const AzEl& ae : kViews) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 72;
+        const View view = test::viewOf(ae, 72, 72);
         RenderOptions o;
         o.shading.enabled = true;
         o.threads = 1;
@@ -205,10 +198,7 @@ TEST(Preintegrated, NearestAndBilinearLookupsAreClose) {
     PreintegratedRenderer r(vol);
     const TransferFunction tf = rampTF();
     for (const AzEl& ae : kViews) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 96;
+        const View view = test::viewOf(ae, 96, 96);
         RenderOptions o;
         o.preintegrated.lookup = TableLookup::Nearest;
         const Image nn = r.render(tf, view, o);
@@ -276,10 +266,7 @@ TEST(Preintegrated, OpacityCorrectionIsTheIdentityForUnitSlabs) {
     const Volume vol = MarschnerLobbField::standard(41).sample();
     PreintegratedRenderer r(vol);
     for (const AzEl& ae : {AzEl{0, 0}, AzEl{90, 0}, AzEl{0, 90}, AzEl{180, 0}}) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 64;
+        const View view = test::viewOf(ae, 64, 64);
         RenderOptions o;
         const Image oc = r.render(rampTF(), view, o);
         o.preintegrated.opacityCorrection = false;
@@ -316,10 +303,7 @@ TEST(Preintegrated, EarlyTerminationChangesTheImageByLessThanItsThreshold) {
     PreintegratedRenderer r(vol);
     const TransferFunction tf = TransferFunction::preset("iso-solid");
     for (const AzEl& ae : kViews) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 96;
+        const View view = test::viewOf(ae, 96, 96);
         RenderOptions o;
         o.ertThreshold = 1.0;
         o.warp = WarpFilter::Bilinear;  // convex weights: the bound carries over
@@ -351,10 +335,7 @@ TEST(Preintegrated, ThinIsoShellIsClosedWhereTheClassicRendererHasHoles) {
     ClassicRenderer classic(vol);
     PreintegratedRenderer pre(vol);
     for (const AzEl& ae : {AzEl{0, 0}, AzEl{30, 20}, AzEl{-55, 40}}) {
-        View view;
-        view.azimuth = ae.az;
-        view.elevation = ae.el;
-        view.width = view.height = 128;
+        View view = test::viewOf(ae, 128, 128);
         view.zoom = 2;
         ReferenceOptions ro;
         ro.step = 0.02;
@@ -505,10 +486,7 @@ TEST(Preintegrated, SkippingIsExactWithTransparentRangesAtBothEnds) {
             for (const auto buffer :
                  {PreintegratedOptions::Buffer::Slice, PreintegratedOptions::Buffer::Image})
                 for (const AzEl& ae : kViews) {
-                    View view;
-                    view.azimuth = ae.az;
-                    view.elevation = ae.el;
-                    view.width = view.height = 64;
+                    const View view = test::viewOf(ae, 64, 64);
                     RenderOptions o;
                     o.shading.enabled = shade;
                     o.ertThreshold = ae.az == 0 ? 1.0 : 0.95;

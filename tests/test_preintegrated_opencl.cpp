@@ -11,6 +11,7 @@
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
+#include "test_views.hpp"
 
 using namespace fsw;
 
@@ -66,9 +67,7 @@ class OpenCLPreintegrated : public ::testing::Test {
     }
 };
 
-struct AzEl {
-    double az, el;
-};
+using test::AzEl;
 const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}};
 
 }  // namespace
@@ -87,11 +86,7 @@ TEST_F(OpenCLPreintegrated, MatchesCpuOnEveryAxisForEveryLookupAndCorrection) {
         for (const bool shading : {false, true})
             for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear})
                 for (const bool oc : {true, false}) {
-                    View view;
-                    view.azimuth = ae.az;
-                    view.elevation = ae.el;
-                    view.width = 72;
-                    view.height = 64;
+                    const View view = test::viewOf(ae, 72, 64);
                     RenderOptions o;
                     o.shading.enabled = shading;
                     o.warp = shading ? WarpFilter::CatmullRom : WarpFilter::Bilinear;

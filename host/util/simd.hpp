@@ -6,7 +6,7 @@
 namespace fsw {
 
 bool avx2Enabled();
-// Tests and benchmarks: `on` takes effect only where the CPU has AVX2.
+// For tests: `on` takes effect only where the CPU has AVX2.
 void setAvx2Enabled(bool on);
 
 }  // namespace fsw
