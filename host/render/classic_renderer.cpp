@@ -22,6 +22,7 @@
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
 #include "util/parallel.hpp"
+#include "util/prefetch.hpp"
 #include "util/simd.hpp"
 #include "util/timer.hpp"
 
@@ -199,6 +200,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
         const float ert = float(opt.ertThreshold);
         const float* const lutTable = lut.table().data();
+        const int64_t nextSlice = sw.frontIsK0 ? S.sliceStride : -S.sliceStride;
         // The AVX2 loop's frame-wide settings; each slice row sets its taps and weights.
         UnshadedRun vrun;
         vrun.rowStride = S.rowStride;
@@ -214,6 +216,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
+                const bool hasNext = kk + 1 < K;
                 const AxisPlacement& PJ = pj[std::size_t(k)];
                 const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
                 for (int v = va; v <= vb; ++v) {
@@ -243,6 +246,11 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                             std::min(uEnd, int(run[2 * r + 1]) * SliceStack::kBlock - 1 - i0OfU0);
                         if (runEnd < u) continue;
                         if (u < ua) u = terminate ? links.find(ua) : ua;
+                        // The next slice's taps for these pixels (those left open are a
+                        // subset): its row pairs are walked after this band's other rows.
+                        if (hasNext && u <= runEnd)
+                            prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
+                                            S.rowStride);
                         if (vector) {
                             localSamples += compositeRunUnshadedAvx2(vrun, links, u, runEnd, row);
                             u = runEnd + 1;

@@ -24,6 +24,7 @@
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
 #include "util/parallel.hpp"
+#include "util/prefetch.hpp"
 #include "util/simd.hpp"
 #include "util/timer.hpp"
 
@@ -233,6 +234,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     frameRun.bilinear = f.bilinear;
     frameRun.terminate = terminate;
     frameRun.ert = f.ert;
+    const int64_t nextSlice = f.frontIsK0 ? S.sliceStride : -S.sliceStride;
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
@@ -240,6 +242,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
         for (int kk = 0; kk + 1 < K; ++kk) {
             const int kf = f.frontIsK0 ? kk : K - 1 - kk;
             const int kb = f.frontIsK0 ? kk + 1 : K - 2 - kk;
+            const bool hasNext = kk + 2 < K;
             const AxisPlacement &PJf = f.pj[kf], &PJb = f.pj[kb];
             const AxisPlacement &PIf = f.pi[kf], &PIb = f.pi[kb];
             const int va = std::max({vBegin, PJf.first(), PJb.first()});
@@ -274,7 +277,12 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     b = std::min(b, uEnd);
                     if (a > b) return;
                     const int u = terminate ? links.find(a) : a;
-                    if (u <= b) samples += compositeSlabRunAvx2(run, links, u, b, row);
+                    if (u > b) return;
+                    // The next slab's back slice for these pixels (its front slice is this
+                    // slab's back one, already read).
+                    if (hasNext)
+                        prefetchTapRows(run.back, nextSlice + u + tb0, b - u + 2, S.rowStride);
+                    samples += compositeSlabRunAvx2(run, links, u, b, row);
                 };
                 if (f.skipEmpty && f.runs) {
                     // The union of the two row pairs' visible runs; the groups of eight inside
