@@ -41,11 +41,6 @@ double maxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
     return m;
 }
 
-double loadAverage() {
-    double l[3] = {0, 0, 0};
-    return getloadavg(l, 3) < 1 ? -1 : l[0];
-}
-
 // Renders frame 0 (untimed in the median: caches, tables, kernel builds) and `frames` more on
 // both backends, interleaved; the views turn by 2 degrees a frame when `turn`.
 template <typename Renderer>

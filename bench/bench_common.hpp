@@ -2,11 +2,15 @@
 #pragma once
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <string>
 #include <vector>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace fsw::bench {
 
@@ -35,6 +39,56 @@ inline double peakRssMb() {
     }
     return 0.0;
 }
+
+// The 1-minute load average (-1 where unknown).
+inline double loadAverage() {
+    double l[3] = {0, 0, 0};
+    return getloadavg(l, 3) < 1 ? -1 : l[0];
+}
+
+// The CPUs this process may run on ({-1}: unknown, no pinning).
+inline std::vector<int> allowedCpus() {
+    std::vector<int> cpus;
+#if defined(__linux__)
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+        for (int c = 0; c < CPU_SETSIZE; ++c)
+            if (CPU_ISSET(c, &set)) cpus.push_back(c);
+#endif
+    if (cpus.empty()) cpus.push_back(-1);
+    return cpus;
+}
+
+// Pins the calling thread to one CPU for its lifetime (cpu -1: does nothing), then restores
+// the thread's CPUs.
+class PinnedToCpu {
+  public:
+    explicit PinnedToCpu(int cpu) {
+#if defined(__linux__)
+        if (cpu < 0 || sched_getaffinity(0, sizeof old_, &old_) != 0) return;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(cpu, &one);
+        pinned_ = sched_setaffinity(0, sizeof one, &one) == 0;
+#else
+        (void)cpu;
+#endif
+    }
+    ~PinnedToCpu() {
+#if defined(__linux__)
+        if (pinned_) sched_setaffinity(0, sizeof old_, &old_);
+#endif
+    }
+    PinnedToCpu(const PinnedToCpu&) = delete;
+    PinnedToCpu& operator=(const PinnedToCpu&) = delete;
+
+  private:
+#if defined(__linux__)
+    cpu_set_t old_;
+    bool pinned_ = false;
+#endif
+};
 
 inline void writeJson(const std::string& path, const nlohmann::json& j) {
     if (path.empty()) return;

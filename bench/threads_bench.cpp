@@ -49,11 +49,6 @@ struct Series {
     std::vector<double> warmMs;           // the warm-up frame per thread count
 };
 
-double loadAverage() {
-    double l[3] = {0, 0, 0};
-    return getloadavg(l, 3) < 1 ? -1 : l[0];
-}
-
 }  // namespace
 
 BenchAction addThreadsBench(CLI::App& app) {

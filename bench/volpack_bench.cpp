@@ -4,7 +4,9 @@
 // matrices set from fsw's View: rotation, scale, pixel centres), the same thresholds
 // (VP_MIN_VOXEL_OPACITY / a TF cut at it, VP_MAX_RAY_OPACITY = ertThreshold), the same
 // image size and a bilinear warp like VolPack's: 180 degrees about the vertical axis in
-// 2-degree steps, frames interleaved round robin. VolPack's classification (vpClassifyVolume:
+// 2-degree steps. Each renderer renders the whole turn in a row (as an animation would), in
+// --rounds rounds whose order rotates; the images are compared in a pass of their own, not
+// timed. VolPack's classification (vpClassifyVolume:
 // classification and run-length encoding) is reported apart from its frames, as are fsw's
 // slice stacks and tables (warm-up frames at 0 and 90 degrees, not timed). Prints mean and
 // median ms/frame, fsw / VolPack ratios and the rmse of the alpha and grey channels against
@@ -88,11 +90,6 @@ Image sideBySide(const std::vector<const Image*>& imgs) {
     return overBackground(out, {0, 0, 0});
 }
 
-double loadAverage() {
-    double load[3] = {0, 0, 0};
-    return getloadavg(load, 3) < 1 ? -1 : load[0];
-}
-
 struct Series {
     std::vector<double> ms, compositeMs, warpMs;
     std::vector<Diff> diff;  // against VolPack
@@ -104,7 +101,7 @@ struct Series {
 BenchAction addVolpackBench(CLI::App& app) {
     struct Args {
         std::string json, data, only, images, warp = "bilinear";
-        int frames = 90, size = 512, threads = 0;
+        int frames = 90, rounds = 2, size = 512, threads = 0;
         double minOpacity = 0, ert = 0.99;
     };
     auto a = std::make_shared<Args>();
@@ -112,6 +109,9 @@ BenchAction addVolpackBench(CLI::App& app) {
         "volpack", "VolPack vs fsw classic and pre-integrated shear-warp: ms/frame, images");
     sub->add_option("--json", a->json, "Write the figures as JSON");
     sub->add_option("--frames", a->frames, "Frames (2-degree steps)")->capture_default_str();
+    sub->add_option("--rounds", a->rounds,
+                    "Timed turns per renderer (each renderer's turn in a row, the order rotating)")
+        ->capture_default_str();
     sub->add_option("--size", a->size, "Output width and height")->capture_default_str();
     sub->add_option("--threads", a->threads, "fsw threads (0 = all; VolPack uses one)")
         ->capture_default_str();
@@ -130,6 +130,7 @@ BenchAction addVolpackBench(CLI::App& app) {
     sub->add_option("--dataset", a->only, "Only datasets whose name contains this");
     return [a]() {
         if (a->frames < 1) throw InputError("--frames: at least 1");
+        if (a->rounds < 1 || a->rounds > 100) throw InputError("--rounds: 1 to 100");
         if (a->size < 16 || a->size > 8192) throw InputError("--size: 16 to 8192 pixels");
         if (!(a->minOpacity >= 0 && a->minOpacity < 1))
             throw InputError("--min-opacity: in [0, 1)");
@@ -141,6 +142,7 @@ BenchAction addVolpackBench(CLI::App& app) {
             if (ec) throw InputError("--images: cannot create " + a->images + ": " + ec.message());
         }
         const double loadStart = loadAverage();
+        const std::vector<int> cpus = allowedCpus();
 
         // Datasets; missing files are skipped with a message naming them.
         std::vector<Dataset> sets;
@@ -206,6 +208,7 @@ BenchAction addVolpackBench(CLI::App& app) {
             VolPackRenderer vp(std::move(voxels), vol.dims(), vol.spacing(), opacity, a->minOpacity,
                                a->ert);
             Series sv, sc, sp;
+            std::vector<Series> svOn(cpus.size());  // VolPack's frames by CPU
             sv.setupMs = vp.classifyMs();
             Timer setup;
             ClassicRenderer classic(vol);
@@ -231,24 +234,65 @@ BenchAction addVolpackBench(CLI::App& app) {
                 vp.render(view);
             }
             const double load = loadAverage();
-            for (int f = 0; f < a->frames; ++f) {
+            auto viewAt = [&](int f) {
                 View view;
                 view.azimuth = 2.0 * f;
                 view.width = view.height = a->size;
-                Timer t;
+                return view;
+            };
+            // Timed: each renderer renders the whole turn in a row, as an animation would (its
+            // own data warm from the frame before, the others' not in the way), in rounds
+            // whose order rotates so that the machine's drift falls on all three alike.
+            // VolPack (one thread) renders its turn on each CPU of the process in turn, pinned:
+            // this machine's CPUs need not be equally fast, and its reference is its fastest.
+            auto turnVolPack = [&] {
+                for (std::size_t c = 0; c < cpus.size(); ++c) {
+                    const PinnedToCpu pin(cpus[c]);
+                    for (int f = 0; f < a->frames; ++f) {
+                        Timer t;
+                        vp.render(viewAt(f));
+                        svOn[c].ms.push_back(t.ms());
+                    }
+                }
+            };
+            auto turnFsw = [&](auto& renderer, Image& img, Series& s) {
+                for (int f = 0; f < a->frames; ++f) {
+                    RenderStats st;
+                    Timer t;
+                    renderer.render(tf, viewAt(f), opt, img, &st);
+                    s.ms.push_back(t.ms());
+                    s.compositeMs.push_back(st.compositeMs);
+                    s.warpMs.push_back(st.warpMs);
+                }
+            };
+            for (int round = 0; round < a->rounds; ++round)
+                for (int r = 0; r < 3; ++r) switch ((round + r) % 3) {
+                        case 0:
+                            turnVolPack();
+                            break;
+                        case 1:
+                            turnFsw(classic, ic, sc);
+                            break;
+                        default:
+                            turnFsw(pre, ip, sp);
+                            break;
+                    }
+            // VolPack's reference: its figures on the CPU where its mean frame was fastest.
+            std::size_t fastest = 0;
+            for (std::size_t c = 1; c < cpus.size(); ++c)
+                if (mean(svOn[c].ms) < mean(svOn[fastest].ms)) fastest = c;
+            sv.ms = svOn[fastest].ms;
+            nlohmann::json volpackByCpu = nlohmann::json::array();
+            for (std::size_t c = 0; c < cpus.size(); ++c)
+                volpackByCpu.push_back({{"cpu", cpus[c]},
+                                        {"mean_ms", mean(svOn[c].ms)},
+                                        {"median_ms", median(svOn[c].ms)}});
+            // Not timed: the three images of every frame compared.
+            for (int f = 0; f < a->frames; ++f) {
+                const View view = viewAt(f);
                 vp.render(view);
-                sv.ms.push_back(t.ms());
-                RenderStats st;
-                t.reset();
-                classic.render(tf, view, opt, ic, &st);
-                sc.ms.push_back(t.ms());
-                sc.compositeMs.push_back(st.compositeMs);
-                sc.warpMs.push_back(st.warpMs);
-                t.reset();
-                pre.render(tf, view, opt, ip, &st);
-                sp.ms.push_back(t.ms());
-                sp.compositeMs.push_back(st.compositeMs);
-                sp.warpMs.push_back(st.warpMs);
+                classic.render(tf, view, opt, ic);
+                pre.render(tf, view, opt, ip);
                 const Image iv = vp.image();
                 sc.diff.push_back(difference(ic, iv));
                 sp.diff.push_back(difference(ip, iv));
@@ -297,15 +341,17 @@ BenchAction addVolpackBench(CLI::App& app) {
                                 {"load_1min", load}});
             };
             row("volpack", sv, 1);
+            rows.back()["cpu"] = cpus[fastest];
+            rows.back()["by_cpu"] = volpackByCpu;
             row("fsw-classic", sc, threads);
             row("fsw-preintegrated", sp, threads);
             std::fflush(stdout);
             std::fprintf(stderr,
                          "%s: VolPack vpClassifyVolume (classification, run-length encoding) "
-                         "%.1f ms; ms/frame VolPack %.3f, fsw classic %.3f (%.2fx), fsw "
-                         "pre-integrated %.3f (%.2fx); load %.2f\n",
-                         ds.name.c_str(), sv.setupMs, vMean, mean(sc.ms), mean(sc.ms) / vMean,
-                         mean(sp.ms), mean(sp.ms) / vMean, load);
+                         "%.1f ms; ms/frame VolPack %.3f (CPU %d, the fastest of %zu), fsw "
+                         "classic %.3f (%.2fx), fsw pre-integrated %.3f (%.2fx); load %.2f\n",
+                         ds.name.c_str(), sv.setupMs, vMean, cpus[fastest], cpus.size(),
+                         mean(sc.ms), mean(sc.ms) / vMean, mean(sp.ms), mean(sp.ms) / vMean, load);
         }
         // Goals: fsw classic <= 0.5 x VolPack, fsw pre-integrated <= 1.0 x VolPack (mean).
         bool classicGoal = true, piGoal = true;
