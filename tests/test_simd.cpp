@@ -4,27 +4,17 @@
 
 #include <cstdint>
 
+#include "avx2_switch.hpp"
 #include "fsw/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
-#include "util/simd.hpp"
 
 using namespace fsw;
+using test::Avx2Switch;
+using test::cpuHasAvx2;
 
 namespace {
-
-// Restores the AVX2 switch at the end of a test.
-struct Avx2Switch {
-    bool saved = avx2Enabled();
-    ~Avx2Switch() { setAvx2Enabled(saved); }
-};
-
-bool cpuHasAvx2() {
-    Avx2Switch keep;
-    setAvx2Enabled(true);
-    return avx2Enabled();
-}
 
 // Zero background around a noisy block (transparent runs, opaque pixels, rows ending
 // mid-vector) and a smooth field, with ramps that leave some values transparent.

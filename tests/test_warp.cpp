@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "avx2_switch.hpp"
 #include "fsw/factorization.hpp"
 #include "fsw/view.hpp"
 #include "render/warp.hpp"
@@ -152,14 +153,20 @@ TEST(Warp, MatchesReferenceLoopBitForBit) {
             for (WarpFilter f : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
                 const Image ref =
                     referenceWarp(inter, sw, c.view.width, c.view.height, f, c.uvScale);
-                for (int threads : {1, 2}) {
+                for (int run = 0; run < 4; ++run) {
+                    // One and two threads, each with the AVX2 loop (where the CPU has it) and
+                    // without.
+                    const int threads = 1 + run % 2;
+                    const bool simd = run < 2;
+                    test::Avx2Switch keep;
+                    setAvx2Enabled(simd);
                     const Image out =
                         warpImage(inter, sw, c.view.width, c.view.height, f, threads, c.uvScale);
                     const std::string what =
                         "azimuth " + std::to_string(c.view.azimuth) + " elevation " +
                         std::to_string(c.view.elevation) + " border " + std::to_string(border) +
                         (f == WarpFilter::Bilinear ? " bilinear" : " catmull-rom") + " threads " +
-                        std::to_string(threads);
+                        std::to_string(threads) + (simd ? " avx2" : " portable");
                     ASSERT_EQ(out.width(), c.view.width) << what;
                     ASSERT_EQ(out.height(), c.view.height) << what;
                     EXPECT_EQ(maxAbsDiff(out, ref), 0.0) << what;
@@ -178,7 +185,13 @@ TEST(Warp, ReusedBufferGivesTheFreshResult) {
         const int H = int(std::ceil(sw.interHeight * c.uvScale[1]));
         const Image inter = randomIntermediate(W, H, 2, rng);
         for (WarpFilter f : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
-            const Image fresh = warpImage(inter, sw, c.view.width, c.view.height, f, 2, c.uvScale);
+            // The portable loops' image; the reused buffers below take the AVX2 loops.
+            Image fresh;
+            {
+                test::Avx2Switch keep;
+                setAvx2Enabled(false);
+                fresh = warpImage(inter, sw, c.view.width, c.view.height, f, 2, c.uvScale);
+            }
             // A buffer of the right size holding garbage: every pixel must be rewritten.
             Image reused(c.view.width, c.view.height);
             std::fill(reused.pixels().begin(), reused.pixels().end(), 7.5f);

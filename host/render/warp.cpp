@@ -18,9 +18,13 @@
 #include <vector>
 
 #include "util/parallel.hpp"
+#include "util/simd.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
 #endif
 
 namespace fsw {
@@ -350,6 +354,80 @@ void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
 }
 #endif
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FSW_HAVE_AVX2_WARP 1
+// Interior bilinear pixels from x0 on, four at a time (AVX2: two pixels per register), the
+// same operations per value as warpSpanInterior2<true>. A group whose pixels all miss the
+// reach table is zero; any other group is filtered whole (a pixel whose taps are all zero
+// filters to +0, what storeZero writes). Returns the first pixel not done (fewer than four
+// left).
+__attribute__((target("avx2"))) int warpInteriorBilinearAvx2(const WarpRow& r, float* orow, int x0,
+                                                             int x1) {
+    const __m256d a00 = _mm256_set1_pd(r.a00), a10 = _mm256_set1_pd(r.a10);
+    const __m256d cu = _mm256_set1_pd(r.cu), cv = _mm256_set1_pd(r.cv);
+    const __m256d b0 = _mm256_set1_pd(r.b0), b1 = _mm256_set1_pd(r.b1);
+    const __m256d step = _mm256_setr_pd(0, 1, 2, 3);
+    const std::size_t stride = r.stride;
+    const float* const inter = r.inter;
+    const std::array<int, 2>* const reach = r.reach + r.reachPad;
+    const bool reused = r.reused;
+    const __m128 one = _mm_set1_ps(1.0f);
+    const __m256 zero = _mm256_setzero_ps(), ones = _mm256_set1_ps(1.0f);
+    const __m256 lane3 = _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, -1, 0, 0, 0, -1));
+    const __m256i first = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+    const __m256i second = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+    int x = x0;
+    for (; x + 3 <= x1; x += 4) {
+        const __m256d xv = _mm256_add_pd(_mm256_set1_pd(double(x)), step);
+        const __m256d u = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a00, xv), cu), b0);
+        const __m256d v = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a10, xv), cv), b1);
+        const __m128i iu = _mm256_cvttpd_epi32(u), iv = _mm256_cvttpd_epi32(v);  // u, v >= 0
+        alignas(16) int pu[4], pv[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(pu), iu);
+        _mm_store_si128(reinterpret_cast<__m128i*>(pv), iv);
+        bool any = false;
+        for (int k = 0; k < 4; ++k) {
+            const std::array<int, 2> rc = reach[pv[k]];
+            any |= pu[k] >= rc[0] && pu[k] <= rc[1];
+        }
+        float* const p = orow + std::size_t(x) * 4;
+        if (!any) {
+            if (reused) {
+                _mm256_storeu_ps(p, zero);
+                _mm256_storeu_ps(p + 8, zero);
+            }
+            continue;
+        }
+        const __m128 fu = _mm256_cvtpd_ps(_mm256_sub_pd(u, _mm256_cvtepi32_pd(iu)));
+        const __m128 fv = _mm256_cvtpd_ps(_mm256_sub_pd(v, _mm256_cvtepi32_pd(iv)));
+        const __m128 gu = _mm_sub_ps(one, fu), gv = _mm_sub_ps(one, fv);
+        // wu[dx] * wv[dy] of the four pixels, one vector per tap.
+        const __m256 w[4] = {
+            _mm256_castps128_ps256(_mm_mul_ps(gu, gv)), _mm256_castps128_ps256(_mm_mul_ps(fu, gv)),
+            _mm256_castps128_ps256(_mm_mul_ps(gu, fv)), _mm256_castps128_ps256(_mm_mul_ps(fu, fv))};
+        for (int pair = 0; pair < 2; ++pair) {
+            const __m256i sel = pair ? second : first;
+            const float* ta =
+                inter + std::size_t(pv[2 * pair]) * stride + std::size_t(pu[2 * pair]) * 4;
+            const float* tb =
+                inter + std::size_t(pv[2 * pair + 1]) * stride + std::size_t(pu[2 * pair + 1]) * 4;
+            const float* taps[2][4] = {{ta, ta + 4, ta + stride, ta + stride + 4},
+                                       {tb, tb + 4, tb + stride, tb + stride + 4}};
+            __m256 acc = zero;
+            for (int t = 0; t < 4; ++t)
+                acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_permutevar8x32_ps(w[t], sel),
+                                                       _mm256_loadu2_m128(taps[1][t], taps[0][t])));
+            // Acc::store's clamps: alpha to [0, 1], colour to [0, alpha].
+            const __m256 alpha =
+                _mm256_min_ps(ones, _mm256_max_ps(zero, _mm256_permute_ps(acc, 0xFF)));
+            const __m256 hi = _mm256_blendv_ps(alpha, ones, lane3);
+            _mm256_storeu_ps(p + 8 * pair, _mm256_min_ps(hi, _mm256_max_ps(zero, acc)));
+        }
+    }
+    return x;
+}
+#endif
+
 template <bool Bilinear>
 void warpRow(const WarpRow& r, float* orow, int xa, int xb) {
     // Interior pixels: taps iu + tapLo..tapHi inside [0, W), i.e. -tapLo <= u < W - tapHi.
@@ -363,6 +441,9 @@ void warpRow(const WarpRow& r, float* orow, int xa, int xb) {
         return;
     }
     warpSpan<Bilinear, false>(r, orow, xa, ia - 1);
+#if defined(FSW_HAVE_AVX2_WARP)
+    if (Bilinear && avx2Enabled()) ia = warpInteriorBilinearAvx2(r, orow, ia, ib);
+#endif
 #if defined(__SSE2__)
     warpSpanInterior2<Bilinear>(r, orow, ia, ib);
 #else
