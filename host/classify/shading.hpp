@@ -42,8 +42,11 @@ class HeadlightShader {
             lit = s_.ambient + s_.diffuse * ndotl;
             spec = s_.specular * specularPower(ndotl, s_.shininess);
         }
-        for (int c = 0; c < 3; ++c) rgba[c] = float(rgba[c] * lit + spec * rgba[3]);
-        for (int c = 0; c < 3; ++c) rgba[c] = std::fmin(rgba[c], rgba[3]);
+        // min(v, alpha): std::fmin's value here (a NaN v gives alpha), without its libm call.
+        for (int c = 0; c < 3; ++c) {
+            const float v = float(rgba[c] * lit + spec * rgba[3]);
+            rgba[c] = v < rgba[3] ? v : rgba[3];
+        }
     }
 
     // The same in float arithmetic (for the Fourier renderer's inner loop; differs from
