@@ -49,8 +49,10 @@ std::vector<Scene> scenes() {
 
 // `sameSamples`: whether the sample counts must agree too (the pre-integrated AVX2 loop skips
 // transparent slabs eight pixels at a time, the portable loop pixel by pixel).
+// `shaded`: frames with shading too (whole and fractional shininess: the integer power and
+// std::pow).
 template <typename Renderer>
-void expectSameImages(const char* renderer, bool sameSamples) {
+void expectSameImages(const char* renderer, bool sameSamples, bool shaded) {
     if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
     Avx2Switch keep;
     for (const Scene& sc : scenes()) {
@@ -62,8 +64,12 @@ void expectSameImages(const char* renderer, bool sameSamples) {
             view.elevation = ae.second;
             view.width = view.height = 96;
             for (const double ert : {0.0, 0.9, 1.0})
-                for (const int threads : {1, 2}) {
+                for (const int run : {0, 1, 2, 3}) {
+                    const int threads = 1 + run % 2;
+                    if (run >= 2 && !shaded) continue;
                     RenderOptions o;
+                    o.shading.enabled = run >= 2;
+                    o.shading.shininess = threads == 1 ? 24 : 12.5;
                     o.ertThreshold = ert;
                     o.threads = threads;
                     o.skipEmpty = !(threads == 2 && ert == 1.0);  // once without skipping
@@ -81,7 +87,8 @@ void expectSameImages(const char* renderer, bool sameSamples) {
                                              std::to_string(ae.second) + ", ert " +
                                              std::to_string(ert) + ", " + std::to_string(threads) +
                                              " threads" + (o.skipEmpty ? "" : ", no skipping") +
-                                             (threads == 2 ? ", bilinear lookup" : "");
+                                             (threads == 2 ? ", bilinear lookup" : "") +
+                                             (o.shading.enabled ? ", shaded" : "");
                     EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
                     EXPECT_TRUE(r.intermediate().pixels() == refInter.pixels()) << what;
                     if (sameSamples)
@@ -97,9 +104,9 @@ void expectSameImages(const char* renderer, bool sameSamples) {
 }  // namespace
 
 TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
-    expectSameImages<ClassicRenderer>("classic", true);
+    expectSameImages<ClassicRenderer>("classic", true, true);
 }
 
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
-    expectSameImages<PreintegratedRenderer>("pre-integrated", false);
+    expectSameImages<PreintegratedRenderer>("pre-integrated", false, false);
 }

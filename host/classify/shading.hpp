@@ -30,6 +30,9 @@ class HeadlightShader {
     // coordinates (the inverse transpose of the linear part of the map to the image).
     HeadlightShader(const Shading& s, const Mat4& normalMatrix) : s_(s), n_(normalMatrix) {}
 
+    const Shading& shading() const { return s_; }
+    const Mat4& normal() const { return n_; }
+
     // Shades premultiplied rgba in place given the index-space gradient g.
     void shade(const float g[3], float rgba[4]) const {
         const double nx = n_[0][0] * g[0] + n_[0][1] * g[1] + n_[0][2] * g[2];

@@ -24,14 +24,19 @@ FSW_AVX2_INLINE __m256i pairLanes(int l) {
     return _mm256_load_si256(reinterpret_cast<const __m256i*>(kPairLanes[l / 2]));
 }
 
-// Bilinear interpolation of eight consecutive pixels, taps p[x], p[x + 1] and the same one row
-// below, weights wi, wj of the taps +1: the portable loops' expression, operation for operation.
-FSW_AVX2_INLINE __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi, __m256 wj) {
-    const __m256 p0 = _mm256_loadu_ps(p), p1 = _mm256_loadu_ps(p + 1);
-    const __m256 q0 = _mm256_loadu_ps(p + rowStride), q1 = _mm256_loadu_ps(p + rowStride + 1);
+// Bilinear interpolation of eight pixels from their taps p0, p1 (+1 along i) and q0, q1 (one
+// row below), weights wi, wj of the taps +1: the portable loops' expression, operation for
+// operation.
+FSW_AVX2_INLINE __m256 bilerp8(__m256 p0, __m256 p1, __m256 q0, __m256 q1, __m256 wi, __m256 wj) {
     const __m256 top = _mm256_add_ps(p0, _mm256_mul_ps(wi, _mm256_sub_ps(p1, p0)));
     const __m256 bot = _mm256_add_ps(q0, _mm256_mul_ps(wi, _mm256_sub_ps(q1, q0)));
     return _mm256_add_ps(top, _mm256_mul_ps(wj, _mm256_sub_ps(bot, top)));
+}
+
+// bilerp8 of eight consecutive pixels whose taps are p[x], p[x + 1] and the same one row below.
+FSW_AVX2_INLINE __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi, __m256 wj) {
+    return bilerp8(_mm256_loadu_ps(p), _mm256_loadu_ps(p + 1), _mm256_loadu_ps(p + rowStride),
+                   _mm256_loadu_ps(p + rowStride + 1), wi, wj);
 }
 
 // Lanes of pixels u..u + 7 that are <= end and, with `terminate`, not opaque (next: the skip

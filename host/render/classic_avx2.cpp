@@ -7,6 +7,7 @@
 
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
+#include "render/avx2_shading.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -17,9 +18,11 @@ namespace fsw {
 
 #if defined(FSW_HAVE_AVX2_LOOPS)
 
-__attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedRun& a,
-                                                                 OpaqueLinks& links, int u, int end,
-                                                                 float* dst) {
+namespace {
+
+template <bool kShade>
+FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, int u, int end,
+                                     float* dst) {
     const float* table = a.table;
     const bool terminate = a.terminate;
     constexpr int n = ClassificationLut::kEntries;
@@ -30,6 +33,10 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
     const __m256 scale = _mm256_set1_ps(float(n - 1));
     const __m256i maxIndex = _mm256_set1_epi32(n - 2);
     const int* next = links.data();
+    avx2::ShadeConstants shade;
+    if (kShade) shade = avx2::shadeConstants(*a.shader);
+    const int64_t rowStride3 = a.rowStride * 3;
+    alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
         const __m256i valid = avx2::openLanes(u, end, terminate, next);
@@ -54,6 +61,11 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
             alignas(32) int at[8];
             _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
             const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+            if (kShade) {
+                __m256 g[3];
+                avx2::gradient8(a.gradients + std::size_t(u + a.off) * 3, rowStride3, vwi, vwj, g);
+                avx2::litSpec8(shade, g, lit, spec);
+            }
             // Two pixels per register: a 32-byte load at an entry holds it and the next one.
             // A full group (the common case) needs no test of the run's end per pair.
             const bool full = u + 7 <= end;
@@ -69,7 +81,8 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
                 const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
                 const __m256i sel = avx2::pairLanes(l);
                 const __m256 wp = _mm256_permutevar8x32_ps(w, sel);
-                const __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
+                __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
+                if (kShade) c = avx2::shadePair(c, lit, spec, l);
                 const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
                 avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
                                          links, u + l);
@@ -80,9 +93,18 @@ __attribute__((target("avx2"))) int64_t compositeRunUnshadedAvx2(const UnshadedR
     return walked;
 }
 
+}  // namespace
+
+__attribute__((target("avx2"))) int64_t compositeClassicRunAvx2(const ClassicRun& a,
+                                                                OpaqueLinks& links, int u, int end,
+                                                                float* dst) {
+    return a.shader ? compositeRun<true>(a, links, u, end, dst)
+                    : compositeRun<false>(a, links, u, end, dst);
+}
+
 #else
 
-int64_t compositeRunUnshadedAvx2(const UnshadedRun&, OpaqueLinks&, int, int, float*) {
+int64_t compositeClassicRunAvx2(const ClassicRun&, OpaqueLinks&, int, int, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
 

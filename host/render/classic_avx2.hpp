@@ -1,5 +1,5 @@
-// The classic renderer's unshaded inner loop, eight pixels at a time (AVX2): the portable
-// loop's arithmetic operation for operation, so both give bit-identical images.
+// The classic renderer's inner loop, eight pixels at a time (AVX2), unshaded or shaded: the
+// portable loop's arithmetic operation for operation, so both give bit-identical images.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -8,12 +8,16 @@
 
 namespace fsw {
 
+class HeadlightShader;
+
 // One slice row's sampling and classification. Pixel x samples the taps row[x + off],
 // row[x + off + 1] and the same one row (`rowStride`) below with the bilinear weights wi, wj
-// (float taps); a sample in (lo, hi) is
-// classified by `table` (ClassificationLut's layout: kEntries x premultiplied RGBA, linear
-// between entries). With `terminate` a pixel reaching `ert` is marked opaque.
-struct UnshadedRun {
+// (float taps); a sample in (lo, hi) is classified by `table` (ClassificationLut's layout:
+// kEntries x premultiplied RGBA, linear between entries). With a `shader`, the sample is
+// shaded with the gradient interpolated likewise from `gradients` (SliceStack::gradients at
+// the row's first voxel, 3 floats per voxel). With `terminate` a pixel reaching `ert` is
+// marked opaque.
+struct ClassicRun {
     const float* row = nullptr;
     int off = 0;
     int64_t rowStride = 0;
@@ -22,13 +26,16 @@ struct UnshadedRun {
     float lo = 0, hi = 0;
     bool terminate = false;
     float ert = 1;
+    const HeadlightShader* shader = nullptr;
+    const float* gradients = nullptr;
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
 // (premultiplied RGBA per pixel at dst + 4 x), skipping the opaque pixels of `links`. The taps
-// are read up to 7 floats past row[end + off + 1] (SliceStack::kTailPad). Returns the samples
-// walked (the pixels of [u, end] not opaque). Only call when avx2Enabled().
-int64_t compositeRunUnshadedAvx2(const UnshadedRun& run, OpaqueLinks& links, int u, int end,
-                                 float* dst);
+// are read up to 7 floats past row[end + off + 1] (SliceStack::kTailPad), gradients up to 7
+// voxels past theirs. Returns the samples walked (the pixels of [u, end] not opaque). Only
+// call when avx2Enabled().
+int64_t compositeClassicRunAvx2(const ClassicRun& run, OpaqueLinks& links, int u, int end,
+                                float* dst);
 
 }  // namespace fsw

@@ -150,8 +150,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     impl_->sw = sw;
     ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
-    // Unshaded frames take the AVX2 loop where there is one (the same image).
-    const bool vector = !opt.shading.enabled && !gpu && avx2Enabled();
+    // CPU frames take the AVX2 loop where there is one (the same image).
+    const bool vector = !gpu && avx2Enabled();
     Timer pre;
     const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
     const double preMs = pre.ms();
@@ -202,13 +202,14 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         const float* const lutTable = lut.table().data();
         const int64_t nextSlice = sw.frontIsK0 ? S.sliceStride : -S.sliceStride;
         // The AVX2 loop's frame-wide settings; each slice row sets its taps and weights.
-        UnshadedRun vrun;
+        ClassicRun vrun;
         vrun.rowStride = S.rowStride;
         vrun.table = lutTable;
         vrun.lo = lut.visibleLo();
         vrun.hi = lut.visibleHi();
         vrun.terminate = terminate;
         vrun.ert = ert;
+        vrun.shader = shade ? &shader : nullptr;
         std::array<OpaqueLinks, kBand> bandLinks;
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
@@ -228,7 +229,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const float wi = PI.w;
                     const int uEnd = PI.last(I);
                     const int i0OfU0 = PI.tap(0);  // tap index i0 = u + i0OfU0
-                    const float* base = &S.values[std::size_t(S.index(0, j0, k))];
+                    const std::size_t rowStart = std::size_t(S.index(0, j0, k));
+                    const float* base = &S.values[rowStart];
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
                     const int nRuns = runs ? runs->count(rowPair) : 1;
@@ -237,6 +239,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         vrun.off = i0OfU0;
                         vrun.wi = wi;
                         vrun.wj = wj;
+                        if (shade) vrun.gradients = &S.gradients[rowStart * 3];
                     }
                     int u = links.find(PI.first(I));
                     for (int r = 0; r < nRuns && u <= uEnd; ++r) {
@@ -252,7 +255,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                             prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
                                             S.rowStride);
                         if (vector) {
-                            localSamples += compositeRunUnshadedAvx2(vrun, links, u, runEnd, row);
+                            localSamples += compositeClassicRunAvx2(vrun, links, u, runEnd, row);
                             u = runEnd + 1;
                             if (terminate) u = links.find(std::min(u, W));
                             continue;
