@@ -108,5 +108,5 @@ TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
 }
 
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
-    expectSameImages<PreintegratedRenderer>("pre-integrated", false, false);
+    expectSameImages<PreintegratedRenderer>("pre-integrated", false, true);
 }

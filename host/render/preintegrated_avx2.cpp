@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "render/avx2_composite.hpp"
+#include "render/avx2_shading.hpp"
 #include "render/slice_stack.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -31,7 +32,8 @@ __attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) 
 }
 
 // kBilinear: TableView::bilinear's four entries and weights, else TableView::nearest.
-template <bool kBilinear>
+// kShade: a.shader shades each slab.
+template <bool kBilinear, bool kShade>
 __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, OpaqueLinks& links,
                                                          int u, int end, float* dst) {
     constexpr int kB = SliceStack::kBlock;
@@ -45,6 +47,11 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
     const float* rgba = a.table.rgba;
     const int* next = links.data();
     const bool terminate = a.terminate;
+    avx2::ShadeConstants shade;
+    if (kShade) shade = avx2::shadeConstants(*a.shader);
+    const int64_t rowStride3 = a.rowStride * 3;
+    const __m256 half = _mm256_set1_ps(0.5f);
+    alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
         const int last = std::min(u + 7, end);
@@ -87,6 +94,14 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
                                                nearest8(sf, scale));
             _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
         }
+        if (kShade) {
+            // g = 0.5f (front + back), per component, as the portable loop.
+            __m256 gf[3], gb[3], g[3];
+            avx2::gradient8(a.gradFront + std::size_t(u + a.offF) * 3, rowStride3, wiF, wjF, gf);
+            avx2::gradient8(a.gradBack + std::size_t(u + a.offB) * 3, rowStride3, wiB, wjB, gb);
+            for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(half, _mm256_add_ps(gf[c], gb[c]));
+            avx2::litSpec8(shade, g, lit, spec);
+        }
         const __m256 vis = _mm256_castsi256_ps(valid);
         const bool full = u + 7 <= end;
         for (int pair = 0; pair < 4; ++pair) {
@@ -118,6 +133,7 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
                 const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
                 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
             }
+            if (kShade) c = avx2::shadePair(c, lit, spec, l);
             const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
             avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
                                      links, u + l);
@@ -130,8 +146,11 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
 }  // namespace
 
 int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst) {
-    return run.bilinear ? compositeSlabRun<true>(run, links, u, end, dst)
-                        : compositeSlabRun<false>(run, links, u, end, dst);
+    if (run.shader)
+        return run.bilinear ? compositeSlabRun<true, true>(run, links, u, end, dst)
+                            : compositeSlabRun<false, true>(run, links, u, end, dst);
+    return run.bilinear ? compositeSlabRun<true, false>(run, links, u, end, dst)
+                        : compositeSlabRun<false, false>(run, links, u, end, dst);
 }
 
 #else

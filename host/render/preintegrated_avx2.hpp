@@ -11,6 +11,8 @@
 
 namespace fsw {
 
+class HeadlightShader;
+
 // One slab row: pixel x's front scalar interpolates front[x + offF], front[x + offF + 1] and
 // the same one row (`rowStride`) below with weights wiF, wjF; the back scalar likewise. The
 // min-max blocks of the front and back row pairs (blockMinF, ...; block b covers taps
@@ -29,6 +31,11 @@ struct SlabRun {
     bool bilinear = false;  // TableView::bilinear, else nearest
     bool terminate = false;
     float ert = 1;
+    // With a shader, each slab is shaded with the mean of its front and back gradients,
+    // interpolated likewise from gradFront / gradBack (SliceStack::gradients at the rows'
+    // first voxels, 3 floats per voxel).
+    const HeadlightShader* shader = nullptr;
+    const float *gradFront = nullptr, *gradBack = nullptr;
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image

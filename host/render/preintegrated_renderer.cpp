@@ -63,7 +63,8 @@ struct Frame {
     float ert = 0.99f;
     const HeadlightShader* shader = nullptr;
     Image* inter = nullptr;
-    bool vector = false;    // unshaded: the AVX2 loop
+    bool shade = false;
+    bool vector = false;    // the AVX2 loop
     bool bilinear = false;  // TableLookup::Bilinear
     // Blocks outside these runs hold only scalars whose slabs with any other such block are
     // transparent (slabRuns); null: none known.
@@ -216,7 +217,7 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
     return samples;
 }
 
-// The AVX2 path (unshaded): bands of eight rows walked slab by slab, so that a slice's
+// The AVX2 path (shaded or not): bands of eight rows walked slab by slab, so that a slice's
 // rows are read in memory order (every pixel still sees the slabs in the same order: the image
 // is that of compositeRows). Needs no buffer slices: both scalars are interpolated afresh.
 constexpr int kBand = 8;
@@ -234,6 +235,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     frameRun.bilinear = f.bilinear;
     frameRun.terminate = terminate;
     frameRun.ert = f.ert;
+    frameRun.shader = f.shade ? f.shader : nullptr;
     const int64_t nextSlice = f.frontIsK0 ? S.sliceStride : -S.sliceStride;
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
@@ -257,6 +259,10 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 SlabRun run = frameRun;
                 run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
                 run.back = &S.values[std::size_t(S.index(0, j0b, kb))];
+                if (f.shade) {
+                    run.gradFront = &S.gradients[std::size_t(S.index(0, j0f, kf)) * 3];
+                    run.gradBack = &S.gradients[std::size_t(S.index(0, j0b, kb)) * 3];
+                }
                 run.offF = tf0;
                 run.offB = tb0;
                 run.wiF = PIf.w;
@@ -491,7 +497,8 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     f.terminate = opt.ertThreshold < 1.0;
     f.ert = float(opt.ertThreshold);
     f.shader = &shader;
-    f.vector = !shade && avx2Enabled();
+    f.shade = shade;
+    f.vector = avx2Enabled();
     f.bilinear = opt.preintegrated.lookup == TableLookup::Bilinear;
     Timer runsTimer;
     if (f.vector && opt.skipEmpty) f.runs = impl_->slabRuns(sw.principalAxis, S, threads);
