@@ -42,13 +42,6 @@ struct SliceInfo {
 };
 static_assert(sizeof(SliceInfo) == 32, "SliceInfo must match FourierSliceInfo in fourier.cl");
 
-// As the classic OpenCL renderer: shading and warp coordinates in double on fp64 devices
-// (as the CPU computes them) unless FSW_OPENCL_FP32=1.
-bool useFp64(const DeviceInfo& d) {
-    const char* e = std::getenv("FSW_OPENCL_FP32");
-    return d.fp64 && !(e && std::strcmp(e, "1") == 0);
-}
-
 cl_int toInt(int64_t v, const char* what) {
     if (v < 0 || v > std::numeric_limits<cl_int>::max())
         throw Error(std::string("fourier OpenCL renderer: ") + what + " " + std::to_string(v) +

@@ -1,14 +1,21 @@
 // Host-side pieces every OpenCL renderer shares: the shading parameters of kernels/common.cl,
-// the arguments of classic.cl's warp kernel, and the device copy of a slice stack.
+// the arguments of classic.cl's warp kernel, the device copy of a slice stack, and the frame
+// of the slice-compositing backends (classic and pre-integrated).
 #pragma once
 #include <array>
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "fsw/error.hpp"
+#include "fsw/factorization.hpp"
+#include "fsw/image.hpp"
 #include "fsw/math.hpp"
 #include "fsw/render.hpp"
 #include "opencl/runtime.hpp"
+#include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
+#include "util/timer.hpp"
 
 namespace fsw {
 
@@ -65,6 +72,67 @@ struct DeviceSliceStack {
         }
         return *this;
     }
+};
+
+// Double precision for the warp coordinates and shading when the device has fp64 (as the CPU
+// computes them), unless FSW_OPENCL_FP32=1 asks for the float path that devices without fp64
+// take (the tests use it to cover that path on fp64 devices).
+bool useFp64(const DeviceInfo& d);
+
+// Grows `buf` to hold at least `bytes` (contents not kept).
+void reserveBuffer(opencl::DeviceContext& ctx, cl::Buffer& buf, std::size_t& capacity,
+                   std::size_t bytes, cl_mem_flags flags = CL_MEM_READ_WRITE);
+
+// A frame of a slice-compositing backend: the slice stack, shading and placements uploaded,
+// the program's composite kernel run over the intermediate image, which is read back, and
+// classic.cl's warp. The renderer uploads its own table between beginFrame and endFrame.
+class SliceFrameOpenCL {
+  public:
+    // Builds `program` (kernels/<program>.cl) and classic.cl for `device` (both cached per
+    // device and options); `who` names the renderer in errors.
+    SliceFrameOpenCL(int device, const char* program, const char* who);
+
+    int device;
+    opencl::DeviceContext& ctx;
+    bool fp64;  // useFp64
+
+    // Uploads the principal axis's stack (gradients when shading), the shading and the
+    // placements, sizes the intermediate image and zeroes the sample counter.
+    DeviceSliceStack& beginFrame(int axis, const SliceStack& S,
+                                 const std::vector<SlicePlacement>& place, const ShearWarp& sw,
+                                 const RenderOptions& opt);
+
+    // Runs the composite kernel with the arguments every program takes (stack, `table`,
+    // placements, shading, image, counter, sizes, flags) followed by `extra`, reads back the
+    // intermediate image and warps it. `pre` timed the uploads since before beginFrame.
+    template <typename... Extra>
+    Image endFrame(const Timer& pre, const DeviceSliceStack& axis, const cl::Buffer& table,
+                   const SliceStack& S, const ShearWarp& sw, const View& view,
+                   const RenderOptions& opt, Image& inter, RenderStats* stats,
+                   const Extra&... extra) {
+        ctx.finish();
+        const double preMs = pre.ms();
+        Timer comp;
+        ctx.setArgs(composite_, "composite", axis.values,
+                    axis.hasGradients ? axis.gradients : axis.values, table, place_, shade_, inter_,
+                    samples_, cl_int(sw.interWidth), cl_int(sw.interHeight), cl_int(S.K),
+                    cl_int(S.rowStride), cl_long(S.sliceStride), cl_int(sw.frontIsK0 ? 1 : 0),
+                    cl_int(opt.shading.enabled ? 1 : 0), cl_int(opt.ertThreshold < 1.0 ? 1 : 0),
+                    cl_float(opt.ertThreshold), extra...);
+        return compositeAndWarp(comp, preMs, S, sw, view, opt, inter, stats);
+    }
+
+  private:
+    Image compositeAndWarp(const Timer& comp, double preMs, const SliceStack& S,
+                           const ShearWarp& sw, const View& view, const RenderOptions& opt,
+                           Image& inter, RenderStats* stats);
+
+    std::string who_;
+    cl::Kernel composite_, warp_;
+    std::size_t lx_ = 16, ly_ = 8;  // fixed local size (PoCL compiles one per size)
+    std::array<DeviceSliceStack, 3> axes_;
+    cl::Buffer place_, shade_, inter_, out_, samples_;
+    std::size_t placeCap_ = 0, interCap_ = 0, outCap_ = 0;
 };
 
 }  // namespace fsw
