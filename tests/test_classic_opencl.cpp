@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <set>
 
+#include "backend_compare.hpp"
 #include "fsw/classic_renderer.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
@@ -16,63 +17,10 @@ using namespace fsw;
 
 namespace {
 
-// Per channel, the largest |a - b| (premultiplied RGBA in [0, 1]).
-constexpr double kTolerance = 1e-4;
+using test::compareBackends;
+using test::kBackendTolerance;
 
-std::array<double, 4> maxAbsDiff(const Image& a, const Image& b) {
-    std::array<double, 4> d{0, 0, 0, 0};
-    if (a.width() != b.width() || a.height() != b.height()) return {1e30, 1e30, 1e30, 1e30};
-    for (std::size_t i = 0; i < a.pixels().size(); ++i)
-        d[i % 4] = std::max(d[i % 4], double(std::abs(a.pixels()[i] - b.pixels()[i])));
-    return d;
-}
-
-double maxOf(const std::array<double, 4>& d) {
-    return *std::max_element(d.begin(), d.end());
-}
-
-double imageSum(const Image& img) {
-    double s = 0;
-    for (float v : img.pixels()) s += v;
-    return s;
-}
-
-class OpenCLClassic : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        if (listOpenCLDevices().empty())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    }
-
-    // Renders `view` on both backends with the same renderer (shared slice stacks) and checks
-    // the intermediate and the final images; returns the larger max difference.
-    static double compare(ClassicRenderer& r, const TransferFunction& tf, const View& view,
-                          RenderOptions o, const std::string& what, int* axis = nullptr) {
-        o.backend = Backend::Cpu;
-        RenderStats cs;
-        const Image cpu = r.render(tf, view, o, &cs);
-        const Image cpuInter = r.intermediate();
-        o.backend = Backend::OpenCL;
-        RenderStats gs;
-        const Image gpu = r.render(tf, view, o, &gs);
-        const Image& gpuInter = r.intermediate();
-        if (axis) *axis = r.lastFactorization().principalAxis;
-        const auto di = maxAbsDiff(cpuInter, gpuInter), df = maxAbsDiff(cpu, gpu);
-        EXPECT_LE(maxOf(di), kTolerance) << what << " (intermediate) r g b a diff " << di[0] << " "
-                                         << di[1] << " " << di[2] << " " << di[3];
-        EXPECT_LE(maxOf(df), kTolerance) << what << " (final) r g b a diff " << df[0] << " "
-                                         << df[1] << " " << df[2] << " " << df[3];
-        EXPECT_GT(imageSum(cpu), 1.0) << what << ": empty image proves nothing";
-        EXPECT_EQ(gs.interWidth, cs.interWidth);
-        EXPECT_EQ(gs.interHeight, cs.interHeight);
-        EXPECT_EQ(gs.slices, cs.slices);
-        // Without empty-space skipping the CPU classifies exactly the samples the GPU does.
-        if (!o.skipEmpty) {
-            EXPECT_EQ(gs.samples, cs.samples) << what;
-        }
-        return std::max(maxOf(di), maxOf(df));
-    }
-};
+class OpenCLClassic : public test::OpenCLBackendTest {};
 
 using test::AzEl;
 // Principal axes z, x, y and two oblique views (both compositing orders).
@@ -100,13 +48,13 @@ TEST_F(OpenCLClassic, MarschnerLobbMatchesCpuOnEveryAxisWithAndWithoutShading) {
                                   ae.az, ae.el, int(shading),
                                   wf == WarpFilter::Bilinear ? "bilinear" : "catmull-rom");
                     int axis = -1;
-                    worst = std::max(worst, compare(r, tf, view, o, what, &axis));
+                    worst = std::max(worst, compareBackends(r, tf, view, o, what, &axis));
                     axes.insert(axis);
                 }
     }
     EXPECT_EQ(axes, (std::set<int>{0, 1, 2})) << "the views must cover all principal axes";
     std::printf("[ OpenCL   ] Marschner-Lobb 41^3: max |CPU - OpenCL| = %.3g (tolerance %.0e)\n",
-                worst, kTolerance);
+                worst, kBackendTolerance);
 }
 
 TEST_F(OpenCLClassic, NonCubicAnisotropicVolumeAndTerminationSettingsMatchCpu) {
@@ -136,7 +84,7 @@ TEST_F(OpenCLClassic, NonCubicAnisotropicVolumeAndTerminationSettingsMatchCpu) {
             char what[120];
             std::snprintf(what, sizeof what, "sphere az %g el %g ert %g", ae.az, ae.el, ert);
             int axis = -1;
-            worst = std::max(worst, compare(r, tf, view, o, what, &axis));
+            worst = std::max(worst, compareBackends(r, tf, view, o, what, &axis));
             axes.insert(axis);
         }
     EXPECT_EQ(axes, (std::set<int>{0, 1, 2}));
@@ -158,7 +106,7 @@ TEST_F(OpenCLClassic, FloatOnlyPathMatchesCpu) {
         o.shading.enabled = true;
         char what[120];
         std::snprintf(what, sizeof what, "float path az %g el %g", ae.az, ae.el);
-        worst = std::max(worst, compare(r, tf, view, o, what));
+        worst = std::max(worst, compareBackends(r, tf, view, o, what));
     }
     unsetenv("FSW_OPENCL_FP32");
     std::printf("[ OpenCL   ] float-only path: max |CPU - OpenCL| = %.3g\n", worst);

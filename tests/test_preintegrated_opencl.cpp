@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "backend_compare.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
@@ -17,55 +18,10 @@ using namespace fsw;
 
 namespace {
 
-// Per channel, the largest |a - b| (premultiplied RGBA in [0, 1]).
-constexpr double kTolerance = 1e-4;
+using test::compareBackends;
+using test::kBackendTolerance;
 
-double maxAbsDiff(const Image& a, const Image& b) {
-    if (a.width() != b.width() || a.height() != b.height()) return 1e30;
-    double d = 0;
-    for (std::size_t i = 0; i < a.pixels().size(); ++i)
-        d = std::max(d, double(std::abs(a.pixels()[i] - b.pixels()[i])));
-    return d;
-}
-
-double imageSum(const Image& img) {
-    double s = 0;
-    for (float v : img.pixels()) s += v;
-    return s;
-}
-
-class OpenCLPreintegrated : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        if (listOpenCLDevices().empty())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    }
-
-    // Renders `view` on both backends with one renderer (shared stacks and table) and checks
-    // the intermediate and final images; returns the larger max difference.
-    static double compare(PreintegratedRenderer& r, const TransferFunction& tf, const View& view,
-                          RenderOptions o, const std::string& what, int* axis = nullptr) {
-        o.backend = Backend::Cpu;
-        RenderStats cs;
-        const Image cpu = r.render(tf, view, o, &cs);
-        const Image cpuInter = r.intermediate();
-        o.backend = Backend::OpenCL;
-        RenderStats gs;
-        const Image gpu = r.render(tf, view, o, &gs);
-        if (axis) *axis = r.lastFactorization().principalAxis;
-        const double di = maxAbsDiff(cpuInter, r.intermediate()), df = maxAbsDiff(cpu, gpu);
-        EXPECT_LE(di, kTolerance) << what << " (intermediate)";
-        EXPECT_LE(df, kTolerance) << what << " (final)";
-        EXPECT_GT(imageSum(cpu), 1.0) << what << ": empty image proves nothing";
-        EXPECT_EQ(gs.interWidth, cs.interWidth);
-        EXPECT_EQ(gs.interHeight, cs.interHeight);
-        EXPECT_EQ(gs.slices, cs.slices);
-        if (!o.skipEmpty) {
-            EXPECT_EQ(gs.samples, cs.samples) << what;
-        }
-        return std::max(di, df);
-    }
-};
+class OpenCLPreintegrated : public test::OpenCLBackendTest {};
 
 using test::AzEl;
 const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}};
@@ -100,12 +56,12 @@ TEST_F(OpenCLPreintegrated, MatchesCpuOnEveryAxisForEveryLookupAndCorrection) {
                                   int(shading), lk == TableLookup::Nearest ? "NN" : "BL",
                                   oc ? "OC" : "NC");
                     int axis = -1;
-                    worst = std::max(worst, compare(r, tf, view, o, what, &axis));
+                    worst = std::max(worst, compareBackends(r, tf, view, o, what, &axis));
                     axes.insert(axis);
                 }
     EXPECT_EQ(axes, (std::set<int>{0, 1, 2})) << "the views must cover all principal axes";
     std::printf("[ OpenCL   ] PI Marschner-Lobb 41^3: max |CPU - OpenCL| = %.3g (tolerance %.0e)\n",
-                worst, kTolerance);
+                worst, kBackendTolerance);
 }
 
 TEST_F(OpenCLPreintegrated, AnisotropicVolumeTerminationAndFloatPathMatchCpu) {
@@ -133,7 +89,7 @@ TEST_F(OpenCLPreintegrated, AnisotropicVolumeTerminationAndFloatPathMatchCpu) {
                 char what[120];
                 std::snprintf(what, sizeof what, "sphere az %g el %g ert %g fp32 %d", ae.az, ae.el,
                               ert, int(fp32));
-                worst = std::max(worst, compare(r, tf, view, o, what));
+                worst = std::max(worst, compareBackends(r, tf, view, o, what));
             }
         if (fp32) unsetenv("FSW_OPENCL_FP32");
     }
