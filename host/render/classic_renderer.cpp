@@ -179,8 +179,9 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    // The intermediate image's memory is kept between frames (its size changes with the view).
-    inter.reset(W, H);
+    // The intermediate image's memory is kept between frames (its size changes with the view);
+    // each band clears its own rows.
+    inter.resize(W, H);
     std::atomic<int64_t> samples{0};
     // Without skipping every row pair is one run over all its blocks.
     Timer runsTimer;
@@ -214,10 +215,12 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
             const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
+            std::memset(inter.at(0, vBegin), 0, std::size_t(vEnd - vBegin) * std::size_t(W) * 16);
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const bool hasNext = kk + 1 < K;
+                vrun.nextSlice = hasNext ? nextSlice : 0;
                 const AxisPlacement& PJ = pj[std::size_t(k)];
                 const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
                 for (int v = va; v <= vb; ++v) {
@@ -250,8 +253,9 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         if (runEnd < u) continue;
                         if (u < ua) u = terminate ? links.find(ua) : ua;
                         // The next slice's taps for these pixels (those left open are a
-                        // subset): its row pairs are walked after this band's other rows.
-                        if (hasNext && u <= runEnd)
+                        // subset): its row pairs are walked after this band's other rows. (The
+                        // AVX2 loop asks per group of eight with open pixels.)
+                        if (!vector && hasNext && u <= runEnd)
                             prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
                                             S.rowStride);
                         if (vector) {

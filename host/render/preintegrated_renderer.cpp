@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "classify/shading.hpp"
@@ -130,6 +131,7 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
     int64_t samples = 0;
     for (int v = v0; v < v1; ++v) {
         float* row = f.inter->at(0, v);
+        std::memset(row, 0, std::size_t(W) * 16);  // the image is resized, not cleared
         links.reset(W);
         std::fill(buf.tag.begin(), buf.tag.end(), -1);
         for (int kk = 0; kk + 1 < K; ++kk) {
@@ -240,6 +242,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
+        std::memset(f.inter->at(0, vBegin), 0, std::size_t(vEnd - vBegin) * std::size_t(W) * 16);
         for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
         for (int kk = 0; kk + 1 < K; ++kk) {
             const int kf = f.frontIsK0 ? kk : K - 1 - kk;
@@ -503,7 +506,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     Timer runsTimer;
     if (f.vector && opt.skipEmpty) f.runs = impl_->slabRuns(sw.principalAxis, S, threads);
     const double runsMs = runsTimer.ms();
-    inter.reset(W, H);  // its memory is kept between frames
+    inter.resize(W, H);  // its memory is kept between frames; the row loops clear their rows
     f.inter = &inter;
     const bool image = opt.preintegrated.buffer == PreintegratedOptions::Buffer::Image;
     const RowFn rows = shade ? pickLookup<true>(opt.preintegrated.lookup, image)

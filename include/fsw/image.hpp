@@ -20,6 +20,14 @@ class Image {
         px_.assign(std::size_t(width) * std::size_t(height) * 4, 0.f);
     }
 
+    // Makes the image width x height without clearing it (for a caller that writes every
+    // pixel itself, e.g. row by row on its threads); memory reused as by reset.
+    void resize(int width, int height) {
+        w_ = width;
+        h_ = height;
+        px_.resize(std::size_t(width) * std::size_t(height) * 4);
+    }
+
     int width() const { return w_; }
     int height() const { return h_; }
     // Pixel (x, y), y down; 4 floats: premultiplied r, g, b and alpha.
