@@ -8,7 +8,6 @@
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
 #include "render/avx2_shading.hpp"
-#include "util/prefetch.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -50,7 +49,6 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
             continue;
         }
         walked += __builtin_popcount(open);
-        if (a.nextSlice) prefetchTapPair(a.row + (u + a.off), a.nextSlice, a.rowStride);
         const __m256 s = avx2::bilerp8(a.row + (u + a.off), a.rowStride, vwi, vwj);
         __m256 vis = _mm256_and_ps(
             _mm256_castsi256_ps(valid),

@@ -28,9 +28,6 @@ struct ClassicRun {
     float ert = 1;
     const HeadlightShader* shader = nullptr;
     const float* gradients = nullptr;
-    // Floats from a tap to the same tap of the next slice walked (0: none): each group of
-    // eight with open pixels asks for those lines (util/prefetch.hpp).
-    int64_t nextSlice = 0;
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image

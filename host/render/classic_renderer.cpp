@@ -220,7 +220,6 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const bool hasNext = kk + 1 < K;
-                vrun.nextSlice = hasNext ? nextSlice : 0;
                 const AxisPlacement& PJ = pj[std::size_t(k)];
                 const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
                 for (int v = va; v <= vb; ++v) {
@@ -253,9 +252,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         if (runEnd < u) continue;
                         if (u < ua) u = terminate ? links.find(ua) : ua;
                         // The next slice's taps for these pixels (those left open are a
-                        // subset): its row pairs are walked after this band's other rows. (The
-                        // AVX2 loop asks per group of eight with open pixels.)
-                        if (!vector && hasNext && u <= runEnd)
+                        // subset): its row pairs are walked after this band's other rows.
+                        if (hasNext && u <= runEnd)
                             prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
                                             S.rowStride);
                         if (vector) {

@@ -25,15 +25,4 @@ inline void prefetchTapRows(const float* p, int64_t offset, int64_t count, int64
 #endif
 }
 
-// The line of p[offset] and the one of p[offset + rowStride] (a hint, as above).
-inline void prefetchTapPair(const float* p, int64_t offset, int64_t rowStride) {
-#if defined(__GNUC__) || defined(__clang__)
-    const std::uintptr_t a = std::uintptr_t(p) + std::uintptr_t(offset * 4);
-    __builtin_prefetch(reinterpret_cast<const void*>(a), 0, 3);
-    __builtin_prefetch(reinterpret_cast<const void*>(a + std::uintptr_t(rowStride * 4)), 0, 3);
-#else
-    (void)p, (void)offset, (void)rowStride;
-#endif
-}
-
 }  // namespace fsw
