@@ -80,6 +80,14 @@ class PinnedToCpu {
         if (pinned_) sched_setaffinity(0, sizeof old_, &old_);
 #endif
     }
+    // Whether the thread was pinned (false for cpu -1 or where the system refused).
+    bool pinned() const {
+#if defined(__linux__)
+        return pinned_;
+#else
+        return false;
+#endif
+    }
     PinnedToCpu(const PinnedToCpu&) = delete;
     PinnedToCpu& operator=(const PinnedToCpu&) = delete;
 

@@ -11,7 +11,8 @@
 // slice stacks and tables (warm-up frames at 0 and 90 degrees, not timed). Prints mean and
 // median ms/frame, fsw / VolPack ratios and the rmse of the alpha and grey channels against
 // VolPack; --images writes fsw classic | fsw pre-integrated | VolPack side by side. CSV
-// setup_ms: VolPack's vpClassifyVolume; fsw's constructor and warm-up frames.
+// setup_ms: VolPack's vpClassifyVolume; fsw's constructor and warm-up frames. CSV frames: the timed
+// frames (--frames x --rounds; VolPack's on its fastest CPU).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -142,7 +143,7 @@ BenchAction addVolpackBench(CLI::App& app) {
             if (ec) throw InputError("--images: cannot create " + a->images + ": " + ec.message());
         }
         const double loadStart = loadAverage();
-        const std::vector<int> cpus = allowedCpus();
+        std::vector<int> cpus = allowedCpus();
 
         // Datasets; missing files are skipped with a message naming them.
         std::vector<Dataset> sets;
@@ -248,6 +249,7 @@ BenchAction addVolpackBench(CLI::App& app) {
             auto turnVolPack = [&] {
                 for (std::size_t c = 0; c < cpus.size(); ++c) {
                     const PinnedToCpu pin(cpus[c]);
+                    if (!pin.pinned()) cpus[c] = -1;  // reported as unpinned
                     for (int f = 0; f < a->frames; ++f) {
                         Timer t;
                         vp.render(viewAt(f));

@@ -45,10 +45,13 @@ class HeadlightShader {
             lit = s_.ambient + s_.diffuse * ndotl;
             spec = s_.specular * specularPower(ndotl, s_.shininess);
         }
-        // min(v, alpha): std::fmin's value here (a NaN v gives alpha), without its libm call.
+        // std::fmin(v, alpha) without its libm call: a NaN on one side gives the other (the
+        // renderers shade only alpha > 0, where this is v < alpha ? v : alpha, as their AVX2
+        // loops compute it).
+        const float a = rgba[3];
         for (int c = 0; c < 3; ++c) {
-            const float v = float(rgba[c] * lit + spec * rgba[3]);
-            rgba[c] = v < rgba[3] ? v : rgba[3];
+            const float v = float(rgba[c] * lit + spec * a);
+            rgba[c] = (v < a || a != a) ? v : a;
         }
     }
 

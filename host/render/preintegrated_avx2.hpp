@@ -1,4 +1,4 @@
-// The pre-integrated renderer's unshaded inner loop (nearest or bilinear table lookup), eight
+// The pre-integrated renderer's inner loop (nearest or bilinear table lookup, shaded or not), eight
 // slabs at a time (AVX2): the portable loop's arithmetic operation for operation, so both give
 // bit-identical images. Both scalars of a slab are interpolated afresh (the portable loop's
 // buffer slices hold the very same values).
