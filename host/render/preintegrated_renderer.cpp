@@ -62,9 +62,8 @@ struct Frame {
     const ZeroRanges* zero = nullptr;
     bool skipEmpty = true, terminate = true;
     float ert = 0.99f;
-    const HeadlightShader* shader = nullptr;
+    const HeadlightShader* shader = nullptr;  // null: unshaded
     Image* inter = nullptr;
-    bool shade = false;
     bool vector = false;    // the AVX2 loop
     bool bilinear = false;  // TableLookup::Bilinear
     // Blocks outside these runs hold only scalars whose slabs with any other such block are
@@ -237,7 +236,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     frameRun.bilinear = f.bilinear;
     frameRun.terminate = terminate;
     frameRun.ert = f.ert;
-    frameRun.shader = f.shade ? f.shader : nullptr;
+    frameRun.shader = f.shader;
     const int64_t nextSlice = f.frontIsK0 ? S.sliceStride : -S.sliceStride;
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
@@ -262,7 +261,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 SlabRun run = frameRun;
                 run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
                 run.back = &S.values[std::size_t(S.index(0, j0b, kb))];
-                if (f.shade) {
+                if (f.shader) {
                     run.gradFront = &S.gradients[std::size_t(S.index(0, j0f, kf)) * 3];
                     run.gradBack = &S.gradients[std::size_t(S.index(0, j0b, kb)) * 3];
                 }
@@ -499,8 +498,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     f.skipEmpty = opt.skipEmpty;
     f.terminate = opt.ertThreshold < 1.0;
     f.ert = float(opt.ertThreshold);
-    f.shader = &shader;
-    f.shade = shade;
+    f.shader = shade ? &shader : nullptr;
     f.vector = avx2Enabled();
     f.bilinear = opt.preintegrated.lookup == TableLookup::Bilinear;
     Timer runsTimer;
