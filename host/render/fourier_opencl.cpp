@@ -122,23 +122,13 @@ struct FourierOpenCL::State {
     std::vector<float> lutHost;
 
     explicit State(int device) : ctx(opencl::deviceContext(device)), fp64(useFp64(ctx.info())) {
-        opencl::BuildOptions o;
-        o.define("FSW_REAL", fp64 ? "double" : "float");
-        o.define("FSW_FP64", fp64 ? 1 : 0);
-        o.define("FSW_LUT_ENTRIES", ClassificationLut::kEntries);
+        const opencl::BuildOptions o = rendererBuildOptions(fp64);
         const cl::Program prog = ctx.program("fourier.cl", opencl::programSource("fourier"), o);
         synthesize = ctx.kernel(prog, "synthesize");
         composite = ctx.kernel(prog, "composite");
         const cl::Program classic = ctx.program("classic.cl", opencl::programSource("classic"), o);
         warp = ctx.kernel(classic, "warp");
-        std::size_t wg = 0;
-        for (const cl::Kernel* k : {&synthesize, &composite, &warp}) {
-            std::size_t kwg = 0;
-            ctx.check(k->getWorkGroupInfo(ctx.device(), CL_KERNEL_WORK_GROUP_SIZE, &kwg),
-                      "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
-            wg = wg == 0 ? kwg : std::min(wg, kwg);
-        }
-        while (lx * ly > wg && lx * ly > 1) (lx >= ly ? lx : ly) /= 2;
+        fitLocalSize(ctx, {&synthesize, &composite, &warp}, lx, ly);
         lut = ctx.buffer(sizeof(float) * 4 * ClassificationLut::kEntries, CL_MEM_READ_ONLY);
         shade =
             ctx.buffer((fp64 ? sizeof(double) : sizeof(float)) * kShadeParams, CL_MEM_READ_ONLY);

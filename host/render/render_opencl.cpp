@@ -18,6 +18,26 @@ bool useFp64(const DeviceInfo& d) {
     return d.fp64 && !(e && std::strcmp(e, "1") == 0);
 }
 
+opencl::BuildOptions rendererBuildOptions(bool fp64) {
+    opencl::BuildOptions o;
+    o.define("FSW_REAL", fp64 ? "double" : "float");
+    o.define("FSW_FP64", fp64 ? 1 : 0);
+    o.define("FSW_LUT_ENTRIES", ClassificationLut::kEntries);
+    return o;
+}
+
+void fitLocalSize(opencl::DeviceContext& ctx, std::initializer_list<const cl::Kernel*> kernels,
+                  std::size_t& lx, std::size_t& ly) {
+    std::size_t wg = 0;
+    for (const cl::Kernel* k : kernels) {
+        std::size_t kwg = 0;
+        ctx.check(k->getWorkGroupInfo(ctx.device(), CL_KERNEL_WORK_GROUP_SIZE, &kwg),
+                  "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
+        wg = wg == 0 ? kwg : std::min(wg, kwg);
+    }
+    while (lx * ly > wg && lx * ly > 1) (lx >= ly ? lx : ly) /= 2;
+}
+
 void reserveBuffer(opencl::DeviceContext& ctx, cl::Buffer& buf, std::size_t& capacity,
                    std::size_t bytes, cl_mem_flags flags) {
     if (bytes <= capacity && capacity > 0) return;
@@ -27,24 +47,14 @@ void reserveBuffer(opencl::DeviceContext& ctx, cl::Buffer& buf, std::size_t& cap
 
 SliceFrameOpenCL::SliceFrameOpenCL(int dev, const char* program, const char* who)
     : device(dev), ctx(opencl::deviceContext(dev)), fp64(useFp64(ctx.info())), who_(who) {
-    opencl::BuildOptions o;
-    o.define("FSW_REAL", fp64 ? "double" : "float");
-    o.define("FSW_FP64", fp64 ? 1 : 0);
-    o.define("FSW_LUT_ENTRIES", ClassificationLut::kEntries);  // kernels/common.cl's
+    const opencl::BuildOptions o = rendererBuildOptions(fp64);
     const cl::Program prog =
         ctx.program(std::string(program) + ".cl", opencl::programSource(program), o);
     composite_ = ctx.kernel(prog, "composite");
     // The warp of the classic program (the same options: one build per device).
     const cl::Program classic = ctx.program("classic.cl", opencl::programSource("classic"), o);
     warp_ = ctx.kernel(classic, "warp");
-    std::size_t wg = 0;
-    for (const cl::Kernel* k : {&composite_, &warp_}) {
-        std::size_t kwg = 0;
-        ctx.check(k->getWorkGroupInfo(ctx.device(), CL_KERNEL_WORK_GROUP_SIZE, &kwg),
-                  "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
-        wg = wg == 0 ? kwg : std::min(wg, kwg);
-    }
-    while (lx_ * ly_ > wg && lx_ * ly_ > 1) (lx_ >= ly_ ? lx_ : ly_) /= 2;
+    fitLocalSize(ctx, {&composite_, &warp_}, lx_, ly_);
     shade_ = ctx.buffer((fp64 ? sizeof(double) : sizeof(float)) * kShadeParams, CL_MEM_READ_ONLY);
     samples_ = ctx.buffer(sizeof(cl_uint));
 }

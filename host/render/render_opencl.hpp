@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,14 @@ struct DeviceSliceStack {
 // computes them), unless FSW_OPENCL_FP32=1 asks for the float path that devices without fp64
 // take (the tests use it to cover that path on fp64 devices).
 bool useFp64(const DeviceInfo& d);
+
+// The options every renderer program (and classic.cl's warp) is built with: FSW_REAL and
+// FSW_FP64 by `fp64`, FSW_LUT_ENTRIES (kernels/common.cl).
+opencl::BuildOptions rendererBuildOptions(bool fp64);
+
+// Halves the 2D local size lx x ly until it fits the work-group limit of every kernel.
+void fitLocalSize(opencl::DeviceContext& ctx, std::initializer_list<const cl::Kernel*> kernels,
+                  std::size_t& lx, std::size_t& ly);
 
 // Grows `buf` to hold at least `bytes` (contents not kept).
 void reserveBuffer(opencl::DeviceContext& ctx, cl::Buffer& buf, std::size_t& capacity,
