@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <iterator>
+#include <vector>
 
 #include "avx2_switch.hpp"
 #include "fsw/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
+#include "render/classic_avx2.hpp"
+#include "render/planar_rows.hpp"
 
 using namespace fsw;
 using test::Avx2Switch;
@@ -109,4 +113,21 @@ TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
 
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
     expectSameImages<PreintegratedRenderer>("pre-integrated", false, true);
+}
+
+// The classic AVX2 loop's planar rows back to interleaved RGBA, whole blocks and a partial one.
+TEST(Simd, PlanarRowsConvertToInterleavedPixels) {
+    if (!cpuHasAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    constexpr int kWidth = 21;
+    alignas(32) float row[planar::blocks(kWidth) * planar::kFloats];
+    for (int i = 0; i < int(std::size(row)); ++i) row[i] = float(i);
+    std::vector<float> rgba(std::size_t(kWidth) * 4, -1.0f);
+    planarRowToRgbaAvx2(row, kWidth, rgba.data());
+    for (int x = 0; x < kWidth; ++x)
+        for (int ch = 0; ch < 4; ++ch) {
+            // Channel ch of pixel x: block x / 8, channel plane ch, lane order 0 2 4 6 1 3 5 7.
+            const int p = x % 8, lane = p % 2 ? 4 + p / 2 : p / 2;
+            EXPECT_EQ(rgba[std::size_t(x) * 4 + ch], float((x / 8) * 32 + ch * 8 + lane))
+                << "pixel " << x << " channel " << ch;
+        }
 }

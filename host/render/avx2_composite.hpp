@@ -39,8 +39,20 @@ FSW_AVX2_INLINE __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi, __m
                    _mm256_loadu_ps(p + rowStride + 1), wi, wj);
 }
 
-// Lanes of pixels u..u + 7 that are <= end and, with `terminate`, not opaque (next: the skip
-// links' data).
+// Lanes of pixels x = first .. first + 7 with u <= x <= end and, with `terminate`, not opaque
+// (next: the skip links' data).
+FSW_AVX2_INLINE __m256i openLanes(int first, int u, int end, bool terminate, const int* next) {
+    const __m256i lane =
+        _mm256_add_epi32(_mm256_set1_epi32(first), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(u), lane),
+                                           _mm256_cmpgt_epi32(_mm256_set1_epi32(end + 1), lane));
+    if (!terminate) return in;
+    return _mm256_and_si256(
+        in, _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first)),
+                               lane));
+}
+
+// Lanes of pixels u..u + 7 that are <= end and, with `terminate`, not opaque.
 FSW_AVX2_INLINE __m256i openLanes(int u, int end, bool terminate, const int* next) {
     const __m256i lane =
         _mm256_add_epi32(_mm256_set1_epi32(u), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));

@@ -1,6 +1,9 @@
-// AVX2 compositing of a slice row: eight samples interpolated, tested and indexed at once
-// (taps by unaligned loads, opaque pixels masked by the skip links and jumped in runs), then
-// the visible ones classified and composited one RGBA vector each. Gathering the table into
+// AVX2 compositing of a slice row in aligned blocks of eight pixels: eight samples interpolated,
+// tested and indexed at once (taps by unaligned loads, opaque pixels masked by the skip links
+// and jumped in runs), the visible ones classified two per register, transposed to planar
+// channels and composited eight at once onto planar rows (planar_rows.hpp; compositing the
+// interleaved pixels two per register measured 11-19% slower on bonsai and brainsmall, the
+// same on engine). Gathering the table into
 // planar registers instead measured 1.7x slower (8 gathers of 8 per 8 samples), and 8-bit taps
 // through a palette gather 1.4x slower than float taps.
 #include "render/classic_avx2.hpp"
@@ -8,6 +11,7 @@
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
 #include "render/avx2_shading.hpp"
+#include "render/planar_rows.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -20,9 +24,34 @@ namespace fsw {
 
 namespace {
 
+// Two-pixel RGBA registers p[0..3] (pixels 0-1, 2-3, 4-5, 6-7) as planar channels r, g, b, a
+// in planar_rows.hpp's lane order; and back.
+FSW_AVX2_INLINE void pairsToPlanar(const __m256 p[4], __m256 c[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
+    c[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+    c[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
+    c[2] = _mm256_shuffle_ps(t1, t3, 0x44);
+    c[3] = _mm256_shuffle_ps(t1, t3, 0xEE);
+}
+
+FSW_AVX2_INLINE void planarToPairs(const __m256 c[4], __m256 p[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(c[0], c[1]), t1 = _mm256_unpacklo_ps(c[2], c[3]);
+    const __m256 t2 = _mm256_unpackhi_ps(c[0], c[1]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
+    p[0] = _mm256_shuffle_ps(t0, t1, 0x44);
+    p[1] = _mm256_shuffle_ps(t0, t1, 0xEE);
+    p[2] = _mm256_shuffle_ps(t2, t3, 0x44);
+    p[3] = _mm256_shuffle_ps(t2, t3, 0xEE);
+}
+
+// Pixel order of planar lanes: lane q holds pixel kPixelOfLane[q] of its block.
+alignas(32) constexpr int kPixelOfLane[8] = {
+    planar::pixelOf(0), planar::pixelOf(1), planar::pixelOf(2), planar::pixelOf(3),
+    planar::pixelOf(4), planar::pixelOf(5), planar::pixelOf(6), planar::pixelOf(7)};
+
 template <bool kShade>
 FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, int u, int end,
-                                     float* dst) {
+                                     float* planarRow) {
     const float* table = a.table;
     const bool terminate = a.terminate;
     constexpr int n = ClassificationLut::kEntries;
@@ -32,6 +61,7 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 scale = _mm256_set1_ps(float(n - 1));
     const __m256i maxIndex = _mm256_set1_epi32(n - 2);
+    const __m256i toPlanar = _mm256_load_si256(reinterpret_cast<const __m256i*>(kPixelOfLane));
     const int* next = links.data();
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
@@ -39,56 +69,74 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
     alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
-        const __m256i valid = avx2::openLanes(u, end, terminate, next);
+        // The block of pixel u; its pixels before u are masked.
+        const int first = u & ~(planar::kPixels - 1);
+        const __m256i valid = avx2::openLanes(first, u, end, terminate, next);
         const unsigned open = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
         if (!open) {
-            // Eight opaque pixels: jump the opaque run. Otherwise the next group is simply the
-            // next eight pixels (its opaque ones masked), so that its loads need not wait for
-            // a walk of the skip links.
+            // The block's pixels from u on are opaque: jump the opaque run. Otherwise the next
+            // group is simply the next block (its opaque pixels masked), so that its loads need
+            // not wait for a walk of the skip links.
             u = links.find(u);
             continue;
         }
         walked += __builtin_popcount(open);
-        const __m256 s = avx2::bilerp8(a.row + (u + a.off), a.rowStride, vwi, vwj);
-        __m256 vis = _mm256_and_ps(
+        const __m256 s = avx2::bilerp8(a.row + (first + a.off), a.rowStride, vwi, vwj);
+        const __m256 vis = _mm256_and_ps(
             _mm256_castsi256_ps(valid),
             _mm256_and_ps(_mm256_cmp_ps(s, vlo, _CMP_GT_OQ), _mm256_cmp_ps(s, vhi, _CMP_LT_OQ)));
-        unsigned todo = unsigned(_mm256_movemask_ps(vis));
-        if (todo) {
-            // std::clamp(s, 0, 1) * (n - 1); max_ps yields 0 for a NaN s, so every index is valid.
-            const __m256 x = _mm256_mul_ps(_mm256_min_ps(_mm256_max_ps(s, zero), one), scale);
-            const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), maxIndex);
-            alignas(32) int at[8];
-            _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
-            const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-            if (kShade) {
-                __m256 g[3];
-                avx2::gradient8(a.gradients + std::size_t(u + a.off) * 3, rowStride3, vwi, vwj, g);
-                avx2::litSpec8(shade, g, lit, spec);
-            }
-            // Two pixels per register: a 32-byte load at an entry holds it and the next one.
-            // A full group (the common case) needs no test of the run's end per pair.
-            const bool full = u + 7 <= end;
-            for (int pair = 0; pair < 4; ++pair) {
-                if (!((todo >> (2 * pair)) & 3u)) continue;
-                const int l = 2 * pair;
-                // The pair's second pixel past `end` (outside the run, maybe outside the image)
-                // is neither read nor written.
-                const bool both = full || u + l + 1 <= end;
-                const __m256 e0 = _mm256_loadu_ps(table + at[l]);
-                const __m256 e1 = both ? _mm256_loadu_ps(table + at[l + 1]) : e0;
-                const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
-                const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
-                const __m256i sel = avx2::pairLanes(l);
-                const __m256 wp = _mm256_permutevar8x32_ps(w, sel);
-                __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
-                if (kShade) c = avx2::shadePair(c, lit, spec, l);
-                const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
-                avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
-                                         links, u + l);
+        const unsigned todo = unsigned(_mm256_movemask_ps(vis));
+        u = first + planar::kPixels;
+        if (!todo) continue;
+        // std::clamp(s, 0, 1) * (n - 1); max_ps yields 0 for a NaN s, so every index is valid.
+        const __m256 x = _mm256_mul_ps(_mm256_min_ps(_mm256_max_ps(s, zero), one), scale);
+        const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), maxIndex);
+        alignas(32) int at[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
+        const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+        if (kShade) {
+            __m256 g[3];
+            avx2::gradient8(a.gradients + std::size_t(first + a.off) * 3, rowStride3, vwi, vwj, g);
+            avx2::litSpec8(shade, g, lit, spec);
+        }
+        // Classified samples two pixels per register (a 32-byte load at an entry holds it and
+        // the next one); a pair with no visible sample stays zero, which composites nothing.
+        __m256 c2[4];
+        for (int pair = 0; pair < 4; ++pair) {
+            c2[pair] = zero;
+            if (!((todo >> (2 * pair)) & 3u)) continue;
+            const int l = 2 * pair;
+            const __m256 e0 = _mm256_loadu_ps(table + at[l]);
+            const __m256 e1 = _mm256_loadu_ps(table + at[l + 1]);
+            const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
+            const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
+            const __m256 wp = _mm256_permutevar8x32_ps(w, avx2::pairLanes(l));
+            __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
+            if (kShade) c = avx2::shadePair(c, lit, spec, l);
+            c2[pair] = c;
+        }
+        // d += (1 - d.alpha) c per channel where the sample is visible and c.alpha > 0.
+        __m256 c[4];
+        pairsToPlanar(c2, c);
+        const __m256 m = _mm256_and_ps(_mm256_permutevar8x32_ps(vis, toPlanar),
+                                       _mm256_cmp_ps(c[3], zero, _CMP_GT_OQ));
+        float* d = planarRow + std::size_t(first) * 4;
+        const __m256 tr = _mm256_sub_ps(one, _mm256_load_ps(d + 24));
+        __m256 alpha = zero;
+        for (int ch = 0; ch < 4; ++ch) {
+            const __m256 dv = _mm256_load_ps(d + 8 * ch);
+            const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c[ch])), m);
+            _mm256_store_ps(d + 8 * ch, r);
+            alpha = r;
+        }
+        if (terminate) {
+            unsigned op = unsigned(
+                _mm256_movemask_ps(_mm256_and_ps(m, _mm256_cmp_ps(alpha, vert, _CMP_GE_OQ))));
+            while (op) {
+                links.markOpaque(first + kPixelOfLane[__builtin_ctz(op)]);
+                op &= op - 1;
             }
         }
-        u += 8;
     }
     return walked;
 }
@@ -97,9 +145,25 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
 
 __attribute__((target("avx2"))) int64_t compositeClassicRunAvx2(const ClassicRun& a,
                                                                 OpaqueLinks& links, int u, int end,
-                                                                float* dst) {
-    return a.shader ? compositeRun<true>(a, links, u, end, dst)
-                    : compositeRun<false>(a, links, u, end, dst);
+                                                                float* planarRow) {
+    return a.shader ? compositeRun<true>(a, links, u, end, planarRow)
+                    : compositeRun<false>(a, links, u, end, planarRow);
+}
+
+__attribute__((target("avx2"))) void planarRowToRgbaAvx2(const float* planarRow, int width,
+                                                         float* rgba) {
+    const int whole = width / planar::kPixels;
+    for (int b = 0; b < whole; ++b) {
+        const float* src = planarRow + std::size_t(b) * planar::kFloats;
+        __m256 c[4], p[4];
+        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_load_ps(src + 8 * ch);
+        planarToPairs(c, p);
+        float* dst = rgba + std::size_t(b) * planar::kFloats;
+        for (int q = 0; q < 4; ++q) _mm256_storeu_ps(dst + 8 * q, p[q]);
+    }
+    for (int x = whole * planar::kPixels; x < width; ++x)
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[std::size_t(x) * 4 + ch] = planarRow[planar::offset(x, ch)];
 }
 
 #else
@@ -107,6 +171,8 @@ __attribute__((target("avx2"))) int64_t compositeClassicRunAvx2(const ClassicRun
 int64_t compositeClassicRunAvx2(const ClassicRun&, OpaqueLinks&, int, int, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
+
+void planarRowToRgbaAvx2(const float*, int, float*) {}  // never called either
 
 #endif
 

@@ -31,11 +31,16 @@ struct ClassicRun {
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
-// (premultiplied RGBA per pixel at dst + 4 x), skipping the opaque pixels of `links`. The taps
-// are read up to 7 floats past row[end + off + 1] (SliceStack::kTailPad), gradients up to 7
-// voxels past theirs. Returns the samples walked (the pixels of [u, end] not opaque). Only
-// call when avx2Enabled().
+// stored planar (planar_rows.hpp, whole blocks), skipping the opaque pixels of `links`. Works
+// in aligned blocks of eight pixels, so the taps are read from up to 7 floats before
+// row[u + off] (SliceStack::kHeadPad) to 7 floats past row[end + off + 1] (kTailPad), the
+// gradients likewise. Returns the samples walked (the pixels of [u, end] not opaque). Only call
+// when avx2Enabled().
 int64_t compositeClassicRunAvx2(const ClassicRun& run, OpaqueLinks& links, int u, int end,
-                                float* dst);
+                                float* planarRow);
+
+// Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel). Only call when
+// avx2Enabled().
+void planarRowToRgbaAvx2(const float* planarRow, int width, float* rgba);
 
 }  // namespace fsw

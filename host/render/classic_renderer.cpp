@@ -18,6 +18,7 @@
 #include "classify/shading.hpp"
 #include "render/classic_avx2.hpp"
 #include "render/classic_opencl.hpp"
+#include "render/planar_rows.hpp"
 #include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
@@ -71,6 +72,14 @@ inline float compositeUnshaded(const float* table, float s, float* d) {
     for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
     return d[3];
 #endif
+}
+
+// This thread's planar compositing rows: `floats` floats, 32-byte aligned, kept between frames.
+float* planarBuffer(std::size_t floats) {
+    thread_local std::vector<float> buffer;
+    if (buffer.size() < floats + 8) buffer.resize(floats + 8);
+    const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(buffer.data());
+    return reinterpret_cast<float*>((p + 31) & ~std::uintptr_t(31));
 }
 
 // What transparentBlock depends on: the visible interval and which entries are transparent.
@@ -212,10 +221,18 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         vrun.ert = ert;
         vrun.shader = shade ? &shader : nullptr;
         std::array<OpaqueLinks, kBand> bandLinks;
+        // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
+        // intermediate image when the band is done; the portable loop into the image itself.
+        const std::size_t planarFloats = std::size_t(planar::blocks(W)) * planar::kFloats;
+        float* planarBand = vector ? planarBuffer(kBand * planarFloats) : nullptr;
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
             const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
-            std::memset(inter.at(0, vBegin), 0, std::size_t(vEnd - vBegin) * std::size_t(W) * 16);
+            const std::size_t rows = std::size_t(vEnd - vBegin);
+            if (vector)
+                std::memset(planarBand, 0, rows * planarFloats * sizeof(float));
+            else
+                std::memset(inter.at(0, vBegin), 0, rows * std::size_t(W) * 16);
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
@@ -224,7 +241,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                 const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
                 for (int v = va; v <= vb; ++v) {
                     OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
-                    float* row = inter.at(0, v);
+                    float* row = vector ? planarBand + std::size_t(v - vBegin) * planarFloats
+                                        : inter.at(0, v);
                     const int j0 = PJ.tap(v);
                     const float wj = PJ.w;
                     const AxisPlacement& PI = pi[std::size_t(k)];
@@ -303,6 +321,10 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     }
                 }
             }
+            if (vector)
+                for (int v = vBegin; v < vEnd; ++v)
+                    planarRowToRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
+                                        inter.at(0, v));
         }
         samples += localSamples;
     });

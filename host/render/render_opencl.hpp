@@ -60,15 +60,18 @@ struct DeviceSliceStack {
                              const char* who) {
         if (source != &S) {
             *this = DeviceSliceStack{};
-            values = ctx.buffer(S.values.size() * sizeof(float), CL_MEM_READ_ONLY);
-            ctx.write(values, S.values.size() * sizeof(float), S.values.data());
+            // The kernels index the stack from its first voxel, without the head pad.
+            const std::size_t n = S.values.size() - SliceStack::kHeadPad;
+            values = ctx.buffer(n * sizeof(float), CL_MEM_READ_ONLY);
+            ctx.write(values, n * sizeof(float), S.values.data() + SliceStack::kHeadPad);
             source = &S;
         }
         if (withGradients && !hasGradients) {
             if (S.gradients.size() != S.values.size() * 3)
                 throw Error(std::string(who) + ": shading needs the slice stack's gradients");
-            gradients = ctx.buffer(S.gradients.size() * sizeof(float), CL_MEM_READ_ONLY);
-            ctx.write(gradients, S.gradients.size() * sizeof(float), S.gradients.data());
+            const std::size_t n = S.gradients.size() - 3 * SliceStack::kHeadPad;
+            gradients = ctx.buffer(n * sizeof(float), CL_MEM_READ_ONLY);
+            ctx.write(gradients, n * sizeof(float), S.gradients.data() + 3 * SliceStack::kHeadPad);
             hasGradients = true;
         }
         return *this;

@@ -15,7 +15,7 @@ SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
     s.K = int(dims[perm[2]]);
     s.rowStride = s.I + 1;
     s.sliceStride = s.rowStride * (s.J + 1);
-    s.values.assign(std::size_t(s.sliceStride) * s.K + kTailPad, 0.0f);
+    s.values.assign(kHeadPad + std::size_t(s.sliceStride) * s.K + kTailPad, 0.0f);
     // Object stride of each permuted axis.
     const int64_t objStride[3] = {1, dims[0], dims[0] * dims[1]};
     const int64_t di = objStride[perm[0]], dj = objStride[perm[1]], dk = objStride[perm[2]];

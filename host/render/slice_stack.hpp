@@ -1,7 +1,8 @@
 // The volume permuted to standard object space (i, j, k) for one principal axis: a stack
 // of K slices of I x J normalized floats, padded with one zero column and row so bilinear
-// taps never leave the array, min-max blocks for skipping transparent regions, and
-// optionally central-difference gradients (with respect to i, j, k).
+// taps never leave the array (and with zeros before and after the stack, for vector loops), min-max
+// blocks for skipping transparent regions, and optionally central-difference gradients (with
+// respect to i, j, k).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -14,19 +15,24 @@ namespace fsw {
 
 struct SliceStack {
     static constexpr int kBlock = 8;  // voxels per min-max block along i
-    // Zero floats after the last slice, so vector loops may read a few taps past a row end.
+    // Zero floats before the first slice and after the last, so vector loops may read a few
+    // taps before a row start or past a row end.
+    static constexpr int kHeadPad = 8;
     static constexpr int kTailPad = 16;
 
     int I = 0, J = 0, K = 0;
     int64_t rowStride = 0, sliceStride = 0;  // (I + 1), (I + 1) (J + 1)
-    std::vector<float> values;               // padded, i fastest, then kTailPad zeros
+    std::vector<float> values;  // kHeadPad zeros, the padded slices (i fastest), kTailPad zeros
     int blocksPerRow = 0;
     // Block b of row pair (j0, j0 + 1) of slice k covers voxels i in [8b, 8b + 8]:
     // index (k * J + j0) * blocksPerRow + b.
     std::vector<float> blockMin, blockMax;
     std::vector<float> gradients;  // 3 floats (d/di, d/dj, d/dk) per padded voxel; may be empty
 
-    int64_t index(int i, int j, int k) const { return i + rowStride * j + sliceStride * k; }
+    // Position of voxel (i, j, k) in `values` (gradients: 3 x that).
+    int64_t index(int i, int j, int k) const {
+        return kHeadPad + i + rowStride * j + sliceStride * k;
+    }
     std::size_t blockIndex(int k, int j0, int b) const {
         return (std::size_t(k) * J + j0) * blocksPerRow + b;
     }

@@ -1,0 +1,29 @@
+// Rows of premultiplied RGBA pixels stored planar in blocks of eight, the classic AVX2 loop's
+// compositing buffer: block b holds pixels 8b .. 8b + 7 as 32 floats, the eight reds, then the
+// greens, blues and alphas. Within a channel the pixels lie in the order 0, 2, 4, 6, 1, 3, 5, 7,
+// the order in which two-pixel RGBA registers transpose into planar ones (4 unpacks and 4
+// shuffles, no lane crossing).
+#pragma once
+
+namespace fsw::planar {
+
+constexpr int kPixels = 8;            // pixels per block
+constexpr int kFloats = 4 * kPixels;  // floats per block
+constexpr int blocks(int width) {
+    return (width + kPixels - 1) / kPixels;
+}
+
+// Position within a channel of the block's pixel p (0..7), and its inverse.
+constexpr int laneOf(int p) {
+    return (p & 1) ? 4 + p / 2 : p / 2;
+}
+constexpr int pixelOf(int lane) {
+    return lane < 4 ? 2 * lane : 2 * (lane - 4) + 1;
+}
+
+// Position of channel ch of pixel x in a planar row.
+constexpr int offset(int x, int ch) {
+    return (x / kPixels) * kFloats + ch * kPixels + laneOf(x % kPixels);
+}
+
+}  // namespace fsw::planar
