@@ -3,9 +3,9 @@
 // and jumped in runs), the visible ones classified two per register, transposed to planar
 // channels and composited eight at once onto planar rows (planar_rows.hpp; compositing the
 // interleaved pixels two per register measured 11-19% slower on bonsai and brainsmall, the
-// same on engine). Gathering the table into
-// planar registers instead measured 1.7x slower (8 gathers of 8 per 8 samples), and 8-bit taps
-// through a palette gather 1.4x slower than float taps.
+// same on engine). Gathering the table into planar registers instead measured 1.7x slower
+// (8 gathers of 8 per 8 samples), and 8-bit taps through a palette gather 1.4x slower than
+// float taps.
 #include "render/classic_avx2.hpp"
 
 #include "classify/classification_lut.hpp"
