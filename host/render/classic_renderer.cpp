@@ -273,7 +273,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         // subset): its row pairs are walked after this band's other rows.
                         if (hasNext && u <= runEnd)
                             prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
-                                            S.rowStride);
+                                            S.rowStride, v == va);
                         if (vector) {
                             localSamples += compositeClassicRunAvx2(vrun, links, u, runEnd, row);
                             u = runEnd + 1;
