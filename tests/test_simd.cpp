@@ -11,7 +11,6 @@
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
-#include "render/classic_avx2.hpp"
 #include "render/planar_rows.hpp"
 
 using namespace fsw;
@@ -122,7 +121,7 @@ TEST(Simd, PlanarRowsConvertToInterleavedPixels) {
     alignas(32) float row[planar::blocks(kWidth) * planar::kFloats];
     for (int i = 0; i < int(std::size(row)); ++i) row[i] = float(i);
     std::vector<float> rgba(std::size_t(kWidth) * 4, -1.0f);
-    planarRowToRgbaAvx2(row, kWidth, rgba.data());
+    planar::toRgbaAvx2(row, kWidth, rgba.data());
     for (int x = 0; x < kWidth; ++x)
         for (int ch = 0; ch < 4; ++ch) {
             // Channel ch of pixel x: block x / 8, channel plane ch, lane order 0 2 4 6 1 3 5 7.

@@ -1,13 +1,13 @@
-// Front-to-back compositing of two adjacent RGBA pixels in one AVX2 register, shared by the
-// classic and pre-integrated AVX2 loops (include only from files whose functions are compiled
-// for AVX2). The arithmetic of the portable loops: d += (1 - d.alpha) c, where the sample is
-// visible and c.alpha > 0.
+// What the classic and pre-integrated AVX2 loops share (include only from files whose functions
+// are compiled for AVX2): bilinear taps of eight pixels, their open lanes, and front-to-back
+// compositing of a block of eight onto planar rows (planar_rows.hpp).
 #pragma once
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 
 #include <cstdint>
 
+#include "render/planar_rows.hpp"
 #include "render/slice_placement.hpp"
 
 #define FSW_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
@@ -63,37 +63,57 @@ FSW_AVX2_INLINE __m256i openLanes(int u, int end, bool terminate, const int* nex
         _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
 }
 
-// Composites c (pixel x in the low half, x + 1 in the high half) onto d = the image at pixel
-// x where `visible` (per half); with `terminate`, a pixel reaching `ert` is marked opaque.
-// kBoth false: pixel x + 1 lies outside the run and is neither read nor written.
-template <bool kBoth>
-FSW_AVX2_INLINE void compositePair(__m256 c, __m256 visible, float* d, bool terminate, __m256 ert,
-                                   OpaqueLinks& links, int x) {
-    const __m256 m = _mm256_and_ps(
-        visible, _mm256_cmp_ps(_mm256_permute_ps(c, 0xFF), _mm256_setzero_ps(), _CMP_GT_OQ));
-    const __m256i low = _mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0);
-    const __m256 dv = kBoth ? _mm256_loadu_ps(d) : _mm256_maskload_ps(d, low);
-    const __m256 tr = _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_permute_ps(dv, 0xFF));
-    const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c)), m);
-    if (kBoth)
-        _mm256_storeu_ps(d, r);
-    else
-        _mm256_maskstore_ps(d, low, r);
-    if (terminate) {
-        const unsigned op = unsigned(_mm256_movemask_ps(
-            _mm256_and_ps(m, _mm256_cmp_ps(_mm256_permute_ps(r, 0xFF), ert, _CMP_GE_OQ))));
-        if (op & 0x08u) links.markOpaque(x);
-        if (kBoth && (op & 0x80u)) links.markOpaque(x + 1);
-    }
+// Two-pixel RGBA registers p[0..3] (pixels 0-1, 2-3, 4-5, 6-7 of a block) as planar channels
+// c[0..3] = r, g, b, a in planar_rows.hpp's lane order; and back.
+FSW_AVX2_INLINE void pairsToPlanar(const __m256 p[4], __m256 c[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
+    c[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+    c[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
+    c[2] = _mm256_shuffle_ps(t1, t3, 0x44);
+    c[3] = _mm256_shuffle_ps(t1, t3, 0xEE);
 }
 
-// compositePair for pixels x, x + 1 (`both`) or x alone.
-FSW_AVX2_INLINE void compositePairOrOne(bool both, __m256 c, __m256 visible, float* d,
-                                        bool terminate, __m256 ert, OpaqueLinks& links, int x) {
-    if (both)
-        compositePair<true>(c, visible, d, terminate, ert, links, x);
-    else
-        compositePair<false>(c, visible, d, terminate, ert, links, x);
+FSW_AVX2_INLINE void planarToPairs(const __m256 c[4], __m256 p[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(c[0], c[1]), t1 = _mm256_unpacklo_ps(c[2], c[3]);
+    const __m256 t2 = _mm256_unpackhi_ps(c[0], c[1]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
+    p[0] = _mm256_shuffle_ps(t0, t1, 0x44);
+    p[1] = _mm256_shuffle_ps(t0, t1, 0xEE);
+    p[2] = _mm256_shuffle_ps(t2, t3, 0x44);
+    p[3] = _mm256_shuffle_ps(t2, t3, 0xEE);
+}
+
+// Lane q of a planar channel holds pixel kPixelOfLane[q] of its block.
+alignas(32) constexpr int kPixelOfLane[8] = {
+    planar::pixelOf(0), planar::pixelOf(1), planar::pixelOf(2), planar::pixelOf(3),
+    planar::pixelOf(4), planar::pixelOf(5), planar::pixelOf(6), planar::pixelOf(7)};
+
+// Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back
+// onto the planar block at `block` (pixels first .. first + 7) where `visible` (a lane per
+// pixel, in pixel order) and the sample's alpha > 0: d += (1 - d.alpha) c per channel, the
+// portable loops' arithmetic. With `terminate`, a pixel reaching `ert` is marked opaque.
+FSW_AVX2_INLINE void compositeBlock(const __m256 pairs[4], __m256 visible, float* block,
+                                    bool terminate, __m256 ert, OpaqueLinks& links, int first) {
+    __m256 c[4];
+    pairsToPlanar(pairs, c);
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256i toPlanar = _mm256_load_si256(reinterpret_cast<const __m256i*>(kPixelOfLane));
+    const __m256 m = _mm256_and_ps(_mm256_permutevar8x32_ps(visible, toPlanar),
+                                   _mm256_cmp_ps(c[3], zero, _CMP_GT_OQ));
+    const __m256 tr = _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_load_ps(block + 24));
+    __m256 alpha = zero;
+    for (int ch = 0; ch < 4; ++ch) {
+        const __m256 d = _mm256_load_ps(block + 8 * ch);
+        alpha = _mm256_blendv_ps(d, _mm256_add_ps(d, _mm256_mul_ps(tr, c[ch])), m);
+        _mm256_store_ps(block + 8 * ch, alpha);
+    }
+    if (!terminate) return;
+    unsigned op =
+        unsigned(_mm256_movemask_ps(_mm256_and_ps(m, _mm256_cmp_ps(alpha, ert, _CMP_GE_OQ))));
+    while (op) {
+        links.markOpaque(first + kPixelOfLane[__builtin_ctz(op)]);
+        op &= op - 1;
+    }
 }
 
 }  // namespace fsw::avx2

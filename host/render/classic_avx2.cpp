@@ -11,7 +11,6 @@
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
 #include "render/avx2_shading.hpp"
-#include "render/planar_rows.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -23,31 +22,6 @@ namespace fsw {
 #if defined(FSW_HAVE_AVX2_LOOPS)
 
 namespace {
-
-// Two-pixel RGBA registers p[0..3] (pixels 0-1, 2-3, 4-5, 6-7) as planar channels r, g, b, a
-// in planar_rows.hpp's lane order; and back.
-FSW_AVX2_INLINE void pairsToPlanar(const __m256 p[4], __m256 c[4]) {
-    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
-    c[0] = _mm256_shuffle_ps(t0, t2, 0x44);
-    c[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
-    c[2] = _mm256_shuffle_ps(t1, t3, 0x44);
-    c[3] = _mm256_shuffle_ps(t1, t3, 0xEE);
-}
-
-FSW_AVX2_INLINE void planarToPairs(const __m256 c[4], __m256 p[4]) {
-    const __m256 t0 = _mm256_unpacklo_ps(c[0], c[1]), t1 = _mm256_unpacklo_ps(c[2], c[3]);
-    const __m256 t2 = _mm256_unpackhi_ps(c[0], c[1]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
-    p[0] = _mm256_shuffle_ps(t0, t1, 0x44);
-    p[1] = _mm256_shuffle_ps(t0, t1, 0xEE);
-    p[2] = _mm256_shuffle_ps(t2, t3, 0x44);
-    p[3] = _mm256_shuffle_ps(t2, t3, 0xEE);
-}
-
-// Pixel order of planar lanes: lane q holds pixel kPixelOfLane[q] of its block.
-alignas(32) constexpr int kPixelOfLane[8] = {
-    planar::pixelOf(0), planar::pixelOf(1), planar::pixelOf(2), planar::pixelOf(3),
-    planar::pixelOf(4), planar::pixelOf(5), planar::pixelOf(6), planar::pixelOf(7)};
 
 template <bool kShade>
 FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, int u, int end,
@@ -61,7 +35,6 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
     const __m256 scale = _mm256_set1_ps(float(n - 1));
     const __m256i maxIndex = _mm256_set1_epi32(n - 2);
-    const __m256i toPlanar = _mm256_load_si256(reinterpret_cast<const __m256i*>(kPixelOfLane));
     const int* next = links.data();
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
@@ -115,28 +88,8 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
             if (kShade) c = avx2::shadePair(c, lit, spec, l);
             c2[pair] = c;
         }
-        // d += (1 - d.alpha) c per channel where the sample is visible and c.alpha > 0.
-        __m256 c[4];
-        pairsToPlanar(c2, c);
-        const __m256 m = _mm256_and_ps(_mm256_permutevar8x32_ps(vis, toPlanar),
-                                       _mm256_cmp_ps(c[3], zero, _CMP_GT_OQ));
-        float* d = planarRow + std::size_t(first) * 4;
-        const __m256 tr = _mm256_sub_ps(one, _mm256_load_ps(d + 24));
-        __m256 alpha = zero;
-        for (int ch = 0; ch < 4; ++ch) {
-            const __m256 dv = _mm256_load_ps(d + 8 * ch);
-            const __m256 r = _mm256_blendv_ps(dv, _mm256_add_ps(dv, _mm256_mul_ps(tr, c[ch])), m);
-            _mm256_store_ps(d + 8 * ch, r);
-            alpha = r;
-        }
-        if (terminate) {
-            unsigned op = unsigned(
-                _mm256_movemask_ps(_mm256_and_ps(m, _mm256_cmp_ps(alpha, vert, _CMP_GE_OQ))));
-            while (op) {
-                links.markOpaque(first + kPixelOfLane[__builtin_ctz(op)]);
-                op &= op - 1;
-            }
-        }
+        avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, terminate, vert, links,
+                             first);
     }
     return walked;
 }
@@ -150,29 +103,12 @@ __attribute__((target("avx2"))) int64_t compositeClassicRunAvx2(const ClassicRun
                     : compositeRun<false>(a, links, u, end, planarRow);
 }
 
-__attribute__((target("avx2"))) void planarRowToRgbaAvx2(const float* planarRow, int width,
-                                                         float* rgba) {
-    const int whole = width / planar::kPixels;
-    for (int b = 0; b < whole; ++b) {
-        const float* src = planarRow + std::size_t(b) * planar::kFloats;
-        __m256 c[4], p[4];
-        for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_load_ps(src + 8 * ch);
-        planarToPairs(c, p);
-        float* dst = rgba + std::size_t(b) * planar::kFloats;
-        for (int q = 0; q < 4; ++q) _mm256_storeu_ps(dst + 8 * q, p[q]);
-    }
-    for (int x = whole * planar::kPixels; x < width; ++x)
-        for (int ch = 0; ch < 4; ++ch)
-            rgba[std::size_t(x) * 4 + ch] = planarRow[planar::offset(x, ch)];
-}
-
 #else
 
 int64_t compositeClassicRunAvx2(const ClassicRun&, OpaqueLinks&, int, int, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
 
-void planarRowToRgbaAvx2(const float*, int, float*) {}  // never called either
 
 #endif
 

@@ -39,8 +39,4 @@ struct ClassicRun {
 int64_t compositeClassicRunAvx2(const ClassicRun& run, OpaqueLinks& links, int u, int end,
                                 float* planarRow);
 
-// Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel). Only call when
-// avx2Enabled().
-void planarRowToRgbaAvx2(const float* planarRow, int width, float* rgba);
-
 }  // namespace fsw

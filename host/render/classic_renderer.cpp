@@ -74,14 +74,6 @@ inline float compositeUnshaded(const float* table, float s, float* d) {
 #endif
 }
 
-// This thread's planar compositing rows: `floats` floats, 32-byte aligned, kept between frames.
-float* planarBuffer(std::size_t floats) {
-    thread_local std::vector<float> buffer;
-    if (buffer.size() < floats + 8) buffer.resize(floats + 8);
-    const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(buffer.data());
-    return reinterpret_cast<float*>((p + 31) & ~std::uintptr_t(31));
-}
-
 // What transparentBlock depends on: the visible interval and which entries are transparent.
 std::vector<uint8_t> transparencyKey(const ClassificationLut& lut) {
     std::vector<uint8_t> key(2 * sizeof(float));
@@ -224,7 +216,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
         const std::size_t planarFloats = std::size_t(planar::blocks(W)) * planar::kFloats;
-        float* planarBand = vector ? planarBuffer(kBand * planarFloats) : nullptr;
+        float* planarBand = vector ? planar::bandBuffer(kBand * planarFloats) : nullptr;
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
             const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
@@ -323,7 +315,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             }
             if (vector)
                 for (int v = vBegin; v < vEnd; ++v)
-                    planarRowToRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
+                    planar::toRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
                                         inter.at(0, v));
         }
         samples += localSamples;

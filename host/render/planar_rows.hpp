@@ -4,6 +4,7 @@
 // the order in which two-pixel RGBA registers transpose into planar ones (4 unpacks and 4
 // shuffles, no lane crossing).
 #pragma once
+#include <cstddef>
 
 namespace fsw::planar {
 
@@ -25,5 +26,13 @@ constexpr int pixelOf(int lane) {
 constexpr int offset(int x, int ch) {
     return (x / kPixels) * kFloats + ch * kPixels + laneOf(x % kPixels);
 }
+
+// This thread's planar rows: at least `floats` floats, 32-byte aligned, kept between calls (one
+// user at a time per thread).
+float* bandBuffer(std::size_t floats);
+
+// Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel). Only call when
+// avx2Enabled().
+void toRgbaAvx2(const float* row, int width, float* rgba);
 
 }  // namespace fsw::planar

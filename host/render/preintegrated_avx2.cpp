@@ -1,5 +1,6 @@
-// AVX2 slabs: eight pixels' front and back scalars interpolated and their table entries
-// indexed at once, then the entries composited two pixels per register.
+// AVX2 slabs in aligned blocks of eight pixels: their front and back scalars interpolated and
+// their table entries indexed at once, the entries looked up two pixels per register, then
+// composited eight at once onto planar rows (planar_rows.hpp).
 #include "render/preintegrated_avx2.hpp"
 
 #include <algorithm>
@@ -35,7 +36,7 @@ __attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) 
 // kShade: a.shader shades each slab.
 template <bool kBilinear, bool kShade>
 __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, OpaqueLinks& links,
-                                                         int u, int end, float* dst) {
+                                                         int u, int end, float* planarRow) {
     constexpr int kB = SliceStack::kBlock;
     const __m256 wiF = _mm256_set1_ps(a.wiF), wjF = _mm256_set1_ps(a.wjF);
     const __m256 wiB = _mm256_set1_ps(a.wiB), wjB = _mm256_set1_ps(a.wjB);
@@ -54,7 +55,9 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
     alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
-        const int last = std::min(u + 7, end);
+        // The block of pixel u (planar_rows.hpp); its pixels before u are masked.
+        const int first = u & ~(planar::kPixels - 1);
+        const int last = std::min(first + planar::kPixels - 1, end);
         if (a.zero) {
             // Every tap of pixels u..last lies in these blocks (at most two per slice).
             const int f0 = (u + a.offF) / kB, f1 = (last + a.offF) / kB;
@@ -69,15 +72,15 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
                 continue;
             }
         }
-        const __m256i valid = avx2::openLanes(u, end, terminate, next);
+        const __m256i valid = avx2::openLanes(first, u, end, terminate, next);
         const unsigned todo = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
         if (!todo) {
-            u = links.find(u);  // eight opaque pixels: jump the opaque run (see classic_avx2)
+            u = links.find(u);  // the block's open pixels are opaque: jump (see classic_avx2)
             continue;
         }
         walked += __builtin_popcount(todo);
-        const __m256 sf = avx2::bilerp8(a.front + (u + a.offF), a.rowStride, wiF, wjF);
-        const __m256 sb = avx2::bilerp8(a.back + (u + a.offB), a.rowStride, wiB, wjB);
+        const __m256 sf = avx2::bilerp8(a.front + (first + a.offF), a.rowStride, wiF, wjF);
+        const __m256 sb = avx2::bilerp8(a.back + (first + a.offB), a.rowStride, wiB, wjB);
         alignas(32) int at[8];
         __m256 wf = _mm256_setzero_ps(), wb = _mm256_setzero_ps();
         if (kBilinear) {
@@ -97,25 +100,27 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
         if (kShade) {
             // g = 0.5f (front + back), per component, as the portable loop.
             __m256 gf[3], gb[3], g[3];
-            avx2::gradient8(a.gradFront + std::size_t(u + a.offF) * 3, rowStride3, wiF, wjF, gf);
-            avx2::gradient8(a.gradBack + std::size_t(u + a.offB) * 3, rowStride3, wiB, wjB, gb);
+            avx2::gradient8(a.gradFront + std::size_t(first + a.offF) * 3, rowStride3, wiF, wjF,
+                            gf);
+            avx2::gradient8(a.gradBack + std::size_t(first + a.offB) * 3, rowStride3, wiB, wjB,
+                            gb);
             for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(half, _mm256_add_ps(gf[c], gb[c]));
             avx2::litSpec8(shade, g, lit, spec);
         }
-        const __m256 vis = _mm256_castsi256_ps(valid);
-        const bool full = u + 7 <= end;
+        // Every lane's entries exist (its scalars are clamped), so a pair is looked up whole; a
+        // pair with no open pixel stays zero, which composites nothing.
+        __m256 c2[4];
         for (int pair = 0; pair < 4; ++pair) {
+            c2[pair] = _mm256_setzero_ps();
             if (!((todo >> (2 * pair)) & 3u)) continue;
             const int l = 2 * pair;
-            // The pair's second pixel past `end` is neither read nor written.
-            const bool both = full || u + l + 1 <= end;
             const __m256i sel = avx2::pairLanes(l);
             __m256 c;
             if (kBilinear) {
                 // Entries (qf, qb), (qf + 1, qb) in one 32-byte load, the row qb + 1 in another;
                 // t = e0 + wf (e0' - e0), b likewise, c = t + wb (b - t) per channel.
                 const float* p0 = rgba + at[l];
-                const float* p1 = both ? rgba + at[l + 1] : p0;
+                const float* p1 = rgba + at[l + 1];
                 const __m256 r0 = _mm256_loadu_ps(p0), s0 = _mm256_loadu_ps(p1);
                 const __m256 r1 = _mm256_loadu_ps(p0 + rowEntries),
                              s1 = _mm256_loadu_ps(p1 + rowEntries);
@@ -130,27 +135,28 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
                 c = _mm256_add_ps(t, _mm256_mul_ps(wbp, _mm256_sub_ps(b, t)));
             } else {
                 const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
-                const __m128 e1 = both ? _mm_loadu_ps(rgba + at[l + 1]) : e0;
+                const __m128 e1 = _mm_loadu_ps(rgba + at[l + 1]);
                 c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
             }
             if (kShade) c = avx2::shadePair(c, lit, spec, l);
-            const __m256 vp = _mm256_permutevar8x32_ps(vis, sel);
-            avx2::compositePairOrOne(both, c, vp, dst + std::size_t(u + l) * 4, terminate, vert,
-                                     links, u + l);
+            c2[pair] = c;
         }
-        u += 8;
+        avx2::compositeBlock(c2, _mm256_castsi256_ps(valid), planarRow + std::size_t(first) * 4,
+                             terminate, vert, links, first);
+        u = first + planar::kPixels;
     }
     return walked;
 }
 
 }  // namespace
 
-int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst) {
+int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end,
+                             float* planarRow) {
     if (run.shader)
-        return run.bilinear ? compositeSlabRun<true, true>(run, links, u, end, dst)
-                            : compositeSlabRun<false, true>(run, links, u, end, dst);
-    return run.bilinear ? compositeSlabRun<true, false>(run, links, u, end, dst)
-                        : compositeSlabRun<false, false>(run, links, u, end, dst);
+        return run.bilinear ? compositeSlabRun<true, true>(run, links, u, end, planarRow)
+                            : compositeSlabRun<false, true>(run, links, u, end, planarRow);
+    return run.bilinear ? compositeSlabRun<true, false>(run, links, u, end, planarRow)
+                        : compositeSlabRun<false, false>(run, links, u, end, planarRow);
 }
 
 #else

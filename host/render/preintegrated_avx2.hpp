@@ -38,10 +38,12 @@ struct SlabRun {
     const float *gradFront = nullptr, *gradBack = nullptr;
 };
 
-// Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
-// (premultiplied RGBA at dst + 4 x), skipping the opaque pixels of `links`. Taps are read up to 7
-// floats past the last (SliceStack::kTailPad). Returns the slabs looked up: the pixels not opaque
-// in the groups of eight not skipped. Only call when avx2Enabled().
-int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end, float* dst);
+// Composites pixels [u, end] of `run` front to back onto a row of the intermediate image stored
+// planar (planar_rows.hpp, whole blocks), skipping the opaque pixels of `links`. Works in
+// aligned blocks of eight pixels, so taps are read from up to 7 floats before the first
+// (SliceStack::kHeadPad) to 7 floats past the last (kTailPad). Returns the slabs looked up: the
+// pixels not opaque in the blocks not skipped. Only call when avx2Enabled().
+int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end,
+                             float* planarRow);
 
 }  // namespace fsw
