@@ -109,7 +109,6 @@ int64_t compositeClassicRunAvx2(const ClassicRun&, OpaqueLinks&, int, int, float
     return -1;  // never called: avx2Enabled() is false here
 }
 
-
 #endif
 
 }  // namespace fsw

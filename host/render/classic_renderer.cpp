@@ -316,7 +316,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             if (vector)
                 for (int v = vBegin; v < vEnd; ++v)
                     planar::toRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
-                                        inter.at(0, v));
+                                       inter.at(0, v));
         }
         samples += localSamples;
     });
