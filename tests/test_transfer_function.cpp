@@ -261,3 +261,32 @@ TEST(ClassificationLut, FromSamplesEqualsFromTransferFunction) {
     const ClassificationLut shortStep(samples, 0.5), longStep(samples, 2.0);
     EXPECT_GT(longStep.table()[std::size_t(2048) * 4 + 3], shortStep.table()[2048 * 4 + 3]);
 }
+
+// The per-frame opacity correction by exp(distance log(1 - a)) against its definition
+// 1 - (1 - a)^distance (std::pow), premultiplied colour included: within one float ulp per
+// channel on every entry of two transfer functions at six distances (with Debian 12's glibc
+// all 196608 values are equal).
+TEST(ClassificationLut, OpacityCorrectionMatchesPowDefinition) {
+    const TransferFunction ramp({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}});
+    const TransferFunction bands({{0.0, 0.1, 0.2, 0.3, 0.0},
+                                  {0.25, 0.9, 0.5, 0.1, 0.0},
+                                  {0.5, 0.2, 0.8, 0.4, 0.7},
+                                  {0.75, 0.6, 0.1, 0.9, 1.0},
+                                  {1.0, 0.3, 0.3, 0.3, 0.2}});
+    for (const TransferFunction* tf : {&ramp, &bands})
+        for (const double d : {0.3, 0.77, 1.0, 1.41421356, 1.73, 4.0}) {
+            const ClassificationLut lut(*tf, d);
+            for (int i = 0; i < ClassificationLut::kEntries; ++i) {
+                const auto c = tf->evaluate(double(i) / (ClassificationLut::kEntries - 1));
+                const double a = std::clamp(c[3], 0.0, 1.0);
+                const double ac = a >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - a, d);
+                const float want[4] = {float(c[0] * ac), float(c[1] * ac), float(c[2] * ac),
+                                       float(ac)};
+                for (int ch = 0; ch < 4; ++ch) {
+                    const float got = lut.table()[std::size_t(i) * 4 + std::size_t(ch)];
+                    EXPECT_LE(std::abs(got - want[ch]), std::nextafter(want[ch], 2.0f) - want[ch])
+                        << "entry " << i << " channel " << ch << " distance " << d;
+                }
+            }
+        }
+}

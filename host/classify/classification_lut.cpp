@@ -12,7 +12,7 @@ ClassificationLut::Samples ClassificationLut::sample(const TransferFunction& tf)
     Samples s(static_cast<std::size_t>(kEntries));
     for (int i = 0; i < kEntries; ++i) {
         const auto c = tf.evaluate(double(i) / (kEntries - 1));
-        s[std::size_t(i)] = {c[0], c[1], c[2], std::clamp(c[3], 0.0, 1.0)};
+        s[std::size_t(i)] = {c[0], c[1], c[2], std::log1p(-std::clamp(c[3], 0.0, 1.0))};
     }
     return s;
 }
@@ -26,8 +26,8 @@ ClassificationLut::ClassificationLut(const Samples& samples, double distance, in
     parallelFor(kEntries, threads, 512, [&](int64_t i0, int64_t i1) {
         for (int64_t i = i0; i < i1; ++i) {
             const std::array<double, 4>& c = samples[std::size_t(i)];
-            const double a = c[3];
-            const double ac = a >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - a, distance);
+            // An opaque entry (log transparency -inf) stays opaque at any distance.
+            const double ac = c[3] == -INFINITY ? 1.0 : 1.0 - std::exp(distance * c[3]);
             float* o = &rgba_[std::size_t(i) * 4];
             o[0] = float(c[0] * ac);
             o[1] = float(c[1] * ac);
