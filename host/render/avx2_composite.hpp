@@ -88,32 +88,51 @@ alignas(32) constexpr int kPixelOfLane[8] = {
     planar::pixelOf(0), planar::pixelOf(1), planar::pixelOf(2), planar::pixelOf(3),
     planar::pixelOf(4), planar::pixelOf(5), planar::pixelOf(6), planar::pixelOf(7)};
 
-// Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back
-// onto the planar block at `block` (pixels first .. first + 7) where `visible` (a lane per
-// pixel, in pixel order) and the sample's alpha > 0: d += (1 - d.alpha) c per channel, the
-// portable loops' arithmetic. With `terminate`, a pixel reaching `ert` is marked opaque.
-FSW_AVX2_INLINE void compositeBlock(const __m256 pairs[4], __m256 visible, float* block,
-                                    bool terminate, __m256 ert, OpaqueLinks& links, int first) {
-    __m256 c[4];
+// A lane mask in pixel order (lane l = pixel l of the block) in planar lane order.
+FSW_AVX2_INLINE __m256 toPlanarOrder(__m256 mask) {
+    return _mm256_permutevar8x32_ps(
+        mask, _mm256_load_si256(reinterpret_cast<const __m256i*>(kPixelOfLane)));
+}
+
+// Planar samples c (two-pixel RGBA registers `pairs` transposed) and the planar lanes where
+// they are composited: `visible` (planar order) and alpha > 0.
+FSW_AVX2_INLINE __m256 planarSamples(const __m256 pairs[4], __m256 visible, __m256 c[4]) {
     pairsToPlanar(pairs, c);
-    const __m256 zero = _mm256_setzero_ps();
-    const __m256i toPlanar = _mm256_load_si256(reinterpret_cast<const __m256i*>(kPixelOfLane));
-    const __m256 m = _mm256_and_ps(_mm256_permutevar8x32_ps(visible, toPlanar),
-                                   _mm256_cmp_ps(c[3], zero, _CMP_GT_OQ));
-    const __m256 tr = _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_load_ps(block + 24));
-    __m256 alpha = zero;
-    for (int ch = 0; ch < 4; ++ch) {
-        const __m256 d = _mm256_load_ps(block + 8 * ch);
-        alpha = _mm256_blendv_ps(d, _mm256_add_ps(d, _mm256_mul_ps(tr, c[ch])), m);
-        _mm256_store_ps(block + 8 * ch, alpha);
-    }
-    if (!terminate) return;
-    unsigned op =
-        unsigned(_mm256_movemask_ps(_mm256_and_ps(m, _mm256_cmp_ps(alpha, ert, _CMP_GE_OQ))));
+    return _mm256_and_ps(visible, _mm256_cmp_ps(c[3], _mm256_setzero_ps(), _CMP_GT_OQ));
+}
+
+// d += (1 - d.alpha) c per channel where m: the portable loops' arithmetic, on planar registers.
+FSW_AVX2_INLINE void blendOver(__m256 d[4], const __m256 c[4], __m256 m) {
+    const __m256 tr = _mm256_sub_ps(_mm256_set1_ps(1.0f), d[3]);
+    for (int ch = 0; ch < 4; ++ch)
+        d[ch] = _mm256_blendv_ps(d[ch], _mm256_add_ps(d[ch], _mm256_mul_ps(tr, c[ch])), m);
+}
+
+// The planar lanes of m whose alpha reached ert, as bits.
+FSW_AVX2_INLINE unsigned reachedBits(const __m256 d[4], __m256 m, __m256 ert) {
+    return unsigned(_mm256_movemask_ps(_mm256_and_ps(m, _mm256_cmp_ps(d[3], ert, _CMP_GE_OQ))));
+}
+
+// Marks the pixels of planar-lane bits `op` of the block at pixel `first` opaque.
+FSW_AVX2_INLINE void markOpaqueBits(OpaqueLinks& links, int first, unsigned op) {
     while (op) {
         links.markOpaque(first + kPixelOfLane[__builtin_ctz(op)]);
         op &= op - 1;
     }
+}
+
+// Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back
+// onto the planar block at `block` (pixels first .. first + 7) where `visible` (a lane per
+// pixel, in pixel order) and the sample's alpha > 0. With `terminate`, a pixel reaching `ert`
+// is marked opaque.
+FSW_AVX2_INLINE void compositeBlock(const __m256 pairs[4], __m256 visible, float* block,
+                                    bool terminate, __m256 ert, OpaqueLinks& links, int first) {
+    __m256 c[4], d[4];
+    const __m256 m = planarSamples(pairs, toPlanarOrder(visible), c);
+    for (int ch = 0; ch < 4; ++ch) d[ch] = _mm256_load_ps(block + 8 * ch);
+    blendOver(d, c, m);
+    for (int ch = 0; ch < 4; ++ch) _mm256_store_ps(block + 8 * ch, d[ch]);
+    if (terminate) markOpaqueBits(links, first, reachedBits(d, m, ert));
 }
 
 }  // namespace fsw::avx2

@@ -23,29 +23,75 @@ namespace fsw {
 
 namespace {
 
+// A run's frame-wide constants in registers.
+struct RunConstants {
+    __m256 wi, wj, lo, hi, ert, scale;
+    __m256i maxIndex;
+};
+
+FSW_AVX2_INLINE RunConstants runConstants(const ClassicRun& a) {
+    constexpr int n = ClassificationLut::kEntries;
+    return {_mm256_set1_ps(a.wi),    _mm256_set1_ps(a.wj),  _mm256_set1_ps(a.lo),
+            _mm256_set1_ps(a.hi),    _mm256_set1_ps(a.ert), _mm256_set1_ps(float(n - 1)),
+            _mm256_set1_epi32(n - 2)};
+}
+
+// The samples of the block's pixels first .. first + 7 of run `a` at the lanes `valid`: which
+// are visible (lanes in (lo, hi), returned as bits and in `vis`) and their classified, with
+// kShade shaded, RGBA two pixels per register in c2 (zero for a pair with no visible sample).
+template <bool kShade>
+FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& k,
+                                       const avx2::ShadeConstants& shade, int first, __m256 valid,
+                                       __m256& vis, __m256 c2[4]) {
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256 s = avx2::bilerp8(a.row + (first + a.off), a.rowStride, k.wi, k.wj);
+    vis = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(s, k.lo, _CMP_GT_OQ),
+                                             _mm256_cmp_ps(s, k.hi, _CMP_LT_OQ)));
+    const unsigned todo = unsigned(_mm256_movemask_ps(vis));
+    if (!todo) return 0;
+    // std::clamp(s, 0, 1) * (n - 1); max_ps yields 0 for a NaN s, so every index is valid.
+    const __m256 x = _mm256_mul_ps(_mm256_min_ps(_mm256_max_ps(s, zero), one), k.scale);
+    const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), k.maxIndex);
+    alignas(32) int at[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
+    const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+    alignas(32) double lit[8], spec[8];
+    if (kShade) {
+        __m256 g[3];
+        avx2::gradient8(a.gradients + std::size_t(first + a.off) * 3, a.rowStride * 3, k.wi, k.wj,
+                        g);
+        avx2::litSpec8(shade, g, lit, spec);
+    }
+    // Two pixels per register: a 32-byte load at an entry holds it and the next one.
+    for (int pair = 0; pair < 4; ++pair) {
+        c2[pair] = zero;
+        if (!((todo >> (2 * pair)) & 3u)) continue;
+        const int l = 2 * pair;
+        const __m256 e0 = _mm256_loadu_ps(a.table + at[l]);
+        const __m256 e1 = _mm256_loadu_ps(a.table + at[l + 1]);
+        const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
+        const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
+        const __m256 wp = _mm256_permutevar8x32_ps(w, avx2::pairLanes(l));
+        __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
+        if (kShade) c = avx2::shadePair(c, lit, spec, l);
+        c2[pair] = c;
+    }
+    return todo;
+}
+
 template <bool kShade>
 FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, int u, int end,
                                      float* planarRow) {
-    const float* table = a.table;
-    const bool terminate = a.terminate;
-    constexpr int n = ClassificationLut::kEntries;
-    const __m256 vwi = _mm256_set1_ps(a.wi), vwj = _mm256_set1_ps(a.wj);
-    const __m256 vlo = _mm256_set1_ps(a.lo), vhi = _mm256_set1_ps(a.hi);
-    const __m256 vert = _mm256_set1_ps(a.ert);
-    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-    const __m256 scale = _mm256_set1_ps(float(n - 1));
-    const __m256i maxIndex = _mm256_set1_epi32(n - 2);
+    const RunConstants k = runConstants(a);
     const int* next = links.data();
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
-    const int64_t rowStride3 = a.rowStride * 3;
-    alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
         // The block of pixel u; its pixels before u are masked.
         const int first = u & ~(planar::kPixels - 1);
-        const __m256i valid = avx2::openLanes(first, u, end, terminate, next);
-        const unsigned open = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+        const __m256 valid = _mm256_castsi256_ps(avx2::openLanes(first, u, end, a.terminate, next));
+        const unsigned open = unsigned(_mm256_movemask_ps(valid));
         if (!open) {
             // The block's pixels from u on are opaque: jump the opaque run. Otherwise the next
             // group is simply the next block (its opaque pixels masked), so that its loads need
@@ -54,42 +100,11 @@ FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, in
             continue;
         }
         walked += __builtin_popcount(open);
-        const __m256 s = avx2::bilerp8(a.row + (first + a.off), a.rowStride, vwi, vwj);
-        const __m256 vis = _mm256_and_ps(
-            _mm256_castsi256_ps(valid),
-            _mm256_and_ps(_mm256_cmp_ps(s, vlo, _CMP_GT_OQ), _mm256_cmp_ps(s, vhi, _CMP_LT_OQ)));
-        const unsigned todo = unsigned(_mm256_movemask_ps(vis));
+        __m256 vis, c2[4];
+        if (classifyBlock<kShade>(a, k, shade, first, valid, vis, c2))
+            avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, a.terminate, k.ert,
+                                 links, first);
         u = first + planar::kPixels;
-        if (!todo) continue;
-        // std::clamp(s, 0, 1) * (n - 1); max_ps yields 0 for a NaN s, so every index is valid.
-        const __m256 x = _mm256_mul_ps(_mm256_min_ps(_mm256_max_ps(s, zero), one), scale);
-        const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), maxIndex);
-        alignas(32) int at[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
-        const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-        if (kShade) {
-            __m256 g[3];
-            avx2::gradient8(a.gradients + std::size_t(first + a.off) * 3, rowStride3, vwi, vwj, g);
-            avx2::litSpec8(shade, g, lit, spec);
-        }
-        // Classified samples two pixels per register (a 32-byte load at an entry holds it and
-        // the next one); a pair with no visible sample stays zero, which composites nothing.
-        __m256 c2[4];
-        for (int pair = 0; pair < 4; ++pair) {
-            c2[pair] = zero;
-            if (!((todo >> (2 * pair)) & 3u)) continue;
-            const int l = 2 * pair;
-            const __m256 e0 = _mm256_loadu_ps(table + at[l]);
-            const __m256 e1 = _mm256_loadu_ps(table + at[l + 1]);
-            const __m256 lo = _mm256_permute2f128_ps(e0, e1, 0x20);
-            const __m256 hi = _mm256_permute2f128_ps(e0, e1, 0x31);
-            const __m256 wp = _mm256_permutevar8x32_ps(w, avx2::pairLanes(l));
-            __m256 c = _mm256_add_ps(lo, _mm256_mul_ps(wp, _mm256_sub_ps(hi, lo)));
-            if (kShade) c = avx2::shadePair(c, lit, spec, l);
-            c2[pair] = c;
-        }
-        avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, terminate, vert, links,
-                             first);
     }
     return walked;
 }
