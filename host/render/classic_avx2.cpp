@@ -38,7 +38,7 @@ FSW_AVX2_INLINE RunConstants runConstants(const ClassicRun& a) {
 
 // The samples of the block's pixels first .. first + 7 of run `a` at the lanes `valid`: which
 // are visible (lanes in (lo, hi), returned as bits and in `vis`) and their classified, with
-// kShade shaded, RGBA two pixels per register in c2 (zero for a pair with no visible sample).
+// kShade shaded, RGBA two pixels per register in c2 (of every lane, visible or not).
 template <bool kShade>
 FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& k,
                                        const avx2::ShadeConstants& shade, int first, __m256 valid,
@@ -62,10 +62,10 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
                         g);
         avx2::litSpec8(shade, g, lit, spec);
     }
-    // Two pixels per register: a 32-byte load at an entry holds it and the next one.
+    // Two pixels per register: a 32-byte load at an entry holds it and the next one. Every
+    // pair is classified, visible or not (the invisible lanes are masked when compositing):
+    // testing each pair measured 4% (engine) to 16% (bonsai) slower, its branch unpredictable.
     for (int pair = 0; pair < 4; ++pair) {
-        c2[pair] = zero;
-        if (!((todo >> (2 * pair)) & 3u)) continue;
         const int l = 2 * pair;
         const __m256 e0 = _mm256_loadu_ps(a.table + at[l]);
         const __m256 e1 = _mm256_loadu_ps(a.table + at[l + 1]);

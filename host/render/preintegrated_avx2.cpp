@@ -106,12 +106,11 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
             for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(half, _mm256_add_ps(gf[c], gb[c]));
             avx2::litSpec8(shade, g, lit, spec);
         }
-        // Every lane's entries exist (its scalars are clamped), so a pair is looked up whole; a
-        // pair with no open pixel stays zero, which composites nothing.
+        // Every lane's entries exist (its scalars are clamped), so every pair is looked up, open
+        // or not (the closed lanes are masked when compositing): testing each pair measured 1-4%
+        // slower, as in the classic loop.
         __m256 c2[4];
         for (int pair = 0; pair < 4; ++pair) {
-            c2[pair] = _mm256_setzero_ps();
-            if (!((todo >> (2 * pair)) & 3u)) continue;
             const int l = 2 * pair;
             const __m256i sel = avx2::pairLanes(l);
             __m256 c;
