@@ -90,6 +90,9 @@ class OpaqueLinks {
         return r;
     }
     void markOpaque(int u) { next_[std::size_t(u)] = u + 1; }
+    // The links themselves, for vector loops that mark several pixels at once (pixel u opaque:
+    // data()[u] = u + 1, what markOpaque writes).
+    int* data() { return next_.data(); }
 
   private:
     std::vector<int> next_;
