@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "avx2_switch.hpp"
+#include "coded_taps.hpp"
 #include "fsw/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/preintegrated_renderer.hpp"
@@ -108,6 +109,12 @@ void expectSameImages(const char* renderer, bool sameSamples, bool shaded) {
 
 TEST(Simd, ClassicAvx2LoopGivesThePortableImage) {
     expectSameImages<ClassicRenderer>("classic", true, true);
+}
+
+// The same with coded taps (forced on for these small 8-bit volumes and off for the float one).
+TEST(Simd, ClassicAvx2LoopGivesThePortableImageFromCodedTaps) {
+    test::CodedTaps on(true);
+    expectSameImages<ClassicRenderer>("classic, coded taps", true, true);
 }
 
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {

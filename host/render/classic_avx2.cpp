@@ -26,15 +26,29 @@ namespace {
 
 // A run's frame-wide constants in registers.
 struct RunConstants {
-    __m256 wi, wj, lo, hi, ert, scale;
+    __m256 wi, wj, lo, hi, ert, scale, codeScale, codeOffset;
     __m256i maxIndex;
 };
 
 FSW_AVX2_INLINE RunConstants runConstants(const ClassicRun& a) {
     constexpr int n = ClassificationLut::kEntries;
-    return {_mm256_set1_ps(a.wi),    _mm256_set1_ps(a.wj),  _mm256_set1_ps(a.lo),
-            _mm256_set1_ps(a.hi),    _mm256_set1_ps(a.ert), _mm256_set1_ps(float(n - 1)),
-            _mm256_set1_epi32(n - 2)};
+    return {_mm256_set1_ps(a.wi),        _mm256_set1_ps(a.wj),         _mm256_set1_ps(a.lo),
+            _mm256_set1_ps(a.hi),        _mm256_set1_ps(a.ert),        _mm256_set1_ps(float(n - 1)),
+            _mm256_set1_ps(a.codeScale), _mm256_set1_ps(a.codeOffset), _mm256_set1_epi32(n - 2)};
+}
+
+// Eight 8-bit taps as floats.
+FSW_AVX2_INLINE __m256 codes8(const uint8_t* p) {
+    return _mm256_cvtepi32_ps(
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+
+// The samples of pixels first .. first + 7 from coded taps: bilerp8 of the codes, normalized.
+FSW_AVX2_INLINE __m256 codedSamples(const ClassicRun& a, const RunConstants& k, int first) {
+    const uint8_t* p = a.codes + (first + a.off);
+    const __m256 s = avx2::bilerp8(codes8(p), codes8(p + 1), codes8(p + a.rowStride),
+                                   codes8(p + a.rowStride + 1), k.wi, k.wj);
+    return _mm256_add_ps(_mm256_mul_ps(s, k.codeScale), k.codeOffset);
 }
 
 // The samples of the block's pixels first .. first + 7 of run `a` at the lanes `valid`: which
@@ -45,7 +59,8 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
                                        const avx2::ShadeConstants& shade, int first, __m256 valid,
                                        __m256& vis, __m256 c2[4]) {
     const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-    const __m256 s = avx2::bilerp8(a.row + (first + a.off), a.rowStride, k.wi, k.wj);
+    const __m256 s = a.codes ? codedSamples(a, k, first)
+                             : avx2::bilerp8(a.row + (first + a.off), a.rowStride, k.wi, k.wj);
     vis = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(s, k.lo, _CMP_GT_OQ),
                                              _mm256_cmp_ps(s, k.hi, _CMP_LT_OQ)));
     const unsigned todo = unsigned(_mm256_movemask_ps(vis));

@@ -12,8 +12,8 @@ class HeadlightShader;
 
 // One slice row's sampling and classification. Pixel x samples the taps row[x + off],
 // row[x + off + 1] and the same one row (`rowStride`) below with the bilinear weights wi, wj
-// (float taps); a sample in (lo, hi) is classified by `table` (ClassificationLut's layout:
-// kEntries x premultiplied RGBA, linear between entries). With a `shader`, the sample is
+// (float taps, or coded ones); a sample in (lo, hi) is classified by `table` (ClassificationLut's
+// layout: kEntries x premultiplied RGBA, linear between entries). With a `shader`, the sample is
 // shaded with the gradient interpolated likewise from `gradients` (SliceStack::gradients at
 // the row's first voxel, 3 floats per voxel). With `terminate` a pixel reaching `ert` is
 // marked opaque.
@@ -28,6 +28,10 @@ struct ClassicRun {
     float ert = 1;
     const HeadlightShader* shader = nullptr;
     const float* gradients = nullptr;
+    // With `codes` (SliceStack::codes at the row's first voxel) the taps are these instead of
+    // `row`'s floats, and the sample is bilerp(codes) * codeScale + codeOffset.
+    const uint8_t* codes = nullptr;
+    float codeScale = 0, codeOffset = 0;
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image

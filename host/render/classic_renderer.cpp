@@ -91,6 +91,10 @@ struct ClassicRenderer::Impl {
     Dims dims;
     Vec3d spacing;
     std::vector<float> normalized;
+    // An 8-bit volume's voxels and their normalization (value = code * scale + offset), for
+    // stacks large enough to take coded taps (SliceStack::codedTapsMinBytes).
+    std::vector<uint8_t> codes;
+    float codeScale = 0, codeOffset = 0;
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     // Visible block runs of each stack, for the transfer function's transparency `runsKey`.
     std::array<VisibleBlockRuns, 3> runs;
@@ -110,8 +114,12 @@ struct ClassicRenderer::Impl {
 
     SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
         auto& s = stacks[std::size_t(f.principalAxis)];
-        if (!s)
+        if (!s) {
             s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
+            if (!codes.empty() &&
+                s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes())
+                s->buildCodes(codes.data(), dims, f.perm, codeScale, codeOffset, threads);
+        }
         if (gradients) s->buildGradients(threads);
         return *s;
     }
@@ -132,6 +140,12 @@ ClassicRenderer::ClassicRenderer(const Volume& volume) : impl_(std::make_unique<
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
     impl_->normalized = volume.normalizedFloats();
+    const double lo = volume.rangeMin(), hi = volume.rangeMax();
+    if (volume.type() == ScalarType::UInt8 && hi > lo) {
+        impl_->codes.assign(volume.bytes(), volume.bytes() + volume.voxelCount());
+        impl_->codeScale = float(1.0 / (hi - lo));
+        impl_->codeOffset = float(-lo / (hi - lo));
+    }
 }
 
 ClassicRenderer::~ClassicRenderer() = default;
@@ -212,6 +226,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         vrun.terminate = terminate;
         vrun.ert = ert;
         vrun.shader = shade ? &shader : nullptr;
+        vrun.codeScale = S.codeScale;
+        vrun.codeOffset = S.codeOffset;
         std::array<OpaqueLinks, kBand> bandLinks;
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
@@ -243,11 +259,14 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const int i0OfU0 = PI.tap(0);  // tap index i0 = u + i0OfU0
                     const std::size_t rowStart = std::size_t(S.index(0, j0, k));
                     const float* base = &S.values[rowStart];
+                    // Coded taps where the stack has them (the same rows, a byte per voxel).
+                    const uint8_t* codes = S.codes.empty() ? nullptr : &S.codes[rowStart];
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
                     const int nRuns = runs ? runs->count(rowPair) : 1;
                     if (vector) {
                         vrun.row = base;
+                        vrun.codes = codes;
                         vrun.off = i0OfU0;
                         vrun.wi = wi;
                         vrun.wj = wj;
@@ -263,9 +282,14 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         if (u < ua) u = terminate ? links.find(ua) : ua;
                         // The next slice's taps for these pixels (those left open are a
                         // subset): its row pairs are walked after this band's other rows.
-                        if (hasNext && u <= runEnd)
-                            prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
-                                            S.rowStride, v == va);
+                        if (hasNext && u <= runEnd) {
+                            if (codes)
+                                prefetchTapRows(codes, nextSlice + u + i0OfU0, runEnd - u + 2,
+                                                S.rowStride, v == va);
+                            else
+                                prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
+                                                S.rowStride, v == va);
+                        }
                         if (vector) {
                             localSamples += compositeClassicRunAvx2(vrun, links, u, runEnd, row);
                             u = runEnd + 1;
@@ -273,11 +297,20 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                             continue;
                         }
                         while (u <= runEnd) {
-                            const float* p = base + (u + i0OfU0);
-                            const float top = p[0] + wi * (p[1] - p[0]);
-                            const float* q = p + S.rowStride;
-                            const float bot = q[0] + wi * (q[1] - q[0]);
-                            const float s = top + wj * (bot - top);
+                            float s;
+                            if (codes) {
+                                const uint8_t* p = codes + (u + i0OfU0);
+                                const uint8_t* q = p + S.rowStride;
+                                const float top = float(p[0]) + wi * (float(p[1]) - float(p[0]));
+                                const float bot = float(q[0]) + wi * (float(q[1]) - float(q[0]));
+                                s = (top + wj * (bot - top)) * S.codeScale + S.codeOffset;
+                            } else {
+                                const float* p = base + (u + i0OfU0);
+                                const float top = p[0] + wi * (p[1] - p[0]);
+                                const float* q = p + S.rowStride;
+                                const float bot = q[0] + wi * (q[1] - q[0]);
+                                s = top + wj * (bot - top);
+                            }
                             ++localSamples;
                             if (!lut.mayBeVisible(s)) {
                                 // certainly transparent: nothing to composite

@@ -7,6 +7,40 @@
 
 namespace fsw {
 
+namespace {
+
+// The voxels of `src` (x fastest, `dims`) permuted into the padded stack layout of `s` at `dst`.
+template <typename T>
+void permuteInto(const SliceStack& s, const T* src, const Dims& dims,
+                 const std::array<int, 3>& perm, T* dst, int threads) {
+    // Object stride of each permuted axis.
+    const int64_t objStride[3] = {1, dims[0], dims[0] * dims[1]};
+    const int64_t di = objStride[perm[0]], dj = objStride[perm[1]], dk = objStride[perm[2]];
+    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int j = 0; j < s.J; ++j) {
+                T* out = dst + s.index(0, j, int(k));
+                const T* row = src + (dk * k + dj * j);
+                for (int i = 0; i < s.I; ++i) out[i] = row[di * i];
+            }
+    });
+}
+
+}  // namespace
+
+std::size_t& SliceStack::codedTapsMinBytes() {
+    static std::size_t bytes = std::size_t(16) << 20;
+    return bytes;
+}
+
+void SliceStack::buildCodes(const uint8_t* voxels, const Dims& dims, const std::array<int, 3>& perm,
+                            float scale, float offset, int threads) {
+    codes.assign(values.size(), 0);
+    codeScale = scale;
+    codeOffset = offset;
+    permuteInto(*this, voxels, dims, perm, codes.data(), threads);
+}
+
 SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
                              const std::array<int, 3>& perm, int threads) {
     SliceStack s;
@@ -16,17 +50,7 @@ SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
     s.rowStride = s.I + 1;
     s.sliceStride = s.rowStride * (s.J + 1);
     s.values.assign(kHeadPad + std::size_t(s.sliceStride) * s.K + kTailPad, 0.0f);
-    // Object stride of each permuted axis.
-    const int64_t objStride[3] = {1, dims[0], dims[0] * dims[1]};
-    const int64_t di = objStride[perm[0]], dj = objStride[perm[1]], dk = objStride[perm[2]];
-    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
-        for (int64_t k = k0; k < k1; ++k)
-            for (int j = 0; j < s.J; ++j) {
-                float* dst = &s.values[std::size_t(s.index(0, j, int(k)))];
-                const float* row = &src[std::size_t(dk * k + dj * j)];
-                for (int i = 0; i < s.I; ++i) dst[i] = row[di * i];
-            }
-    });
+    permuteInto(s, src.data(), dims, perm, s.values.data(), threads);
     // Tap index i0 runs over [0, I - 1] (I - 1 when a slice sits on an integer offset).
     s.blocksPerRow = (s.I + kBlock - 1) / kBlock;
     s.blockMin.assign(std::size_t(s.K) * s.J * s.blocksPerRow, 0.0f);

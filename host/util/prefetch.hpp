@@ -7,19 +7,21 @@
 
 namespace fsw {
 
-// Asks for the cache lines of floats [p + offset, p + offset + count) (unless `topRow` is
-// false) and of the same floats one row below (rowStride floats). A loop over consecutive image
-// rows of one slice asks for the top row only for its first image row: every later row's top
-// tap row is the row below of the one before (2-5% faster than asking twice). Only a hint:
-// nothing is read, and the address may lie outside any array (the last slice's "next" slice),
-// so it is formed as an integer.
-inline void prefetchTapRows(const float* p, int64_t offset, int64_t count, int64_t rowStride,
+// Asks for the cache lines of taps [p + offset, p + offset + count) (unless `topRow` is
+// false) and of the same taps one row below (rowStride taps; T: float or 8-bit codes). A loop over
+// consecutive image rows of one slice asks for the top row only for its first image row: every
+// later row's top tap row is the row below of the one before (2-5% faster than asking twice). Only
+// a hint: nothing is read, and the address may lie outside any array (the last slice's "next"
+// slice), so it is formed as an integer.
+template <typename T>
+inline void prefetchTapRows(const T* p, int64_t offset, int64_t count, int64_t rowStride,
                             bool topRow) {
 #if defined(__GNUC__) || defined(__clang__)
     constexpr std::uintptr_t kLine = 64;
-    const std::uintptr_t begin = std::uintptr_t(p) + std::uintptr_t(offset * 4);
-    const std::uintptr_t end = begin + std::uintptr_t(count * 4);
-    const std::uintptr_t below = std::uintptr_t(rowStride * 4);
+    constexpr int64_t kSize = int64_t(sizeof(T));
+    const std::uintptr_t begin = std::uintptr_t(p) + std::uintptr_t(offset * kSize);
+    const std::uintptr_t end = begin + std::uintptr_t(count * kSize);
+    const std::uintptr_t below = std::uintptr_t(rowStride * kSize);
     for (std::uintptr_t a = begin & ~(kLine - 1); a < end; a += kLine) {
         if (topRow) __builtin_prefetch(reinterpret_cast<const void*>(a), 0, 3);
         __builtin_prefetch(reinterpret_cast<const void*>(a + below), 0, 3);
