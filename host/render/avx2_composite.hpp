@@ -108,22 +108,25 @@ FSW_AVX2_INLINE void blendOver(__m256 d[4], const __m256 c[4], __m256 m) {
         d[ch] = _mm256_blendv_ps(d[ch], _mm256_add_ps(d[ch], _mm256_mul_ps(tr, c[ch])), m);
 }
 
-// Marks the pixels of the block at pixel `first` whose planar lanes of m reached ert opaque,
-// without a branch (which pixels they are is data, unpredictable): the block's eight links are
+// The planar lanes of m whose alpha reached ert.
+FSW_AVX2_INLINE __m256 reachedLanes(const __m256 d[4], __m256 m, __m256 ert) {
+    return _mm256_and_ps(m, _mm256_cmp_ps(d[3], ert, _CMP_GE_OQ));
+}
+
+// Marks the pixels of the block at pixel `first` in the planar lanes `opaque` opaque, without
+// a branch (which pixels they are is data, unpredictable): the block's eight links are
 // rewritten, the others unchanged.
-FSW_AVX2_INLINE void markReached(OpaqueLinks& links, int first, const __m256 d[4], __m256 m,
-                                 __m256 ert) {
+FSW_AVX2_INLINE void markOpaqueLanes(OpaqueLinks& links, int first, __m256 opaque) {
     alignas(32) static constexpr int kLaneOfPixel[8] = {
         planar::laneOf(0), planar::laneOf(1), planar::laneOf(2), planar::laneOf(3),
         planar::laneOf(4), planar::laneOf(5), planar::laneOf(6), planar::laneOf(7)};
-    const __m256 reached = _mm256_and_ps(m, _mm256_cmp_ps(d[3], ert, _CMP_GE_OQ));
-    const __m256i opaque = _mm256_castps_si256(_mm256_permutevar8x32_ps(
-        reached, _mm256_load_si256(reinterpret_cast<const __m256i*>(kLaneOfPixel))));
+    const __m256i mark = _mm256_castps_si256(_mm256_permutevar8x32_ps(
+        opaque, _mm256_load_si256(reinterpret_cast<const __m256i*>(kLaneOfPixel))));
     int* next = links.data() + first;
     const __m256i lane =
         _mm256_add_epi32(_mm256_set1_epi32(first), _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 8));
     const __m256i old = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(next), _mm256_blendv_epi8(old, lane, opaque));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(next), _mm256_blendv_epi8(old, lane, mark));
 }
 
 // Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back
@@ -137,7 +140,7 @@ FSW_AVX2_INLINE void compositeBlock(const __m256 pairs[4], __m256 visible, float
     for (int ch = 0; ch < 4; ++ch) d[ch] = _mm256_load_ps(block + 8 * ch);
     blendOver(d, c, m);
     for (int ch = 0; ch < 4; ++ch) _mm256_store_ps(block + 8 * ch, d[ch]);
-    if (terminate) markReached(links, first, d, m, ert);
+    if (terminate) markOpaqueLanes(links, first, reachedLanes(d, m, ert));
 }
 
 }  // namespace fsw::avx2
