@@ -284,6 +284,12 @@ BenchAction addVolpackBench(CLI::App& app) {
             for (std::size_t c = 1; c < cpus.size(); ++c)
                 if (mean(svOn[c].ms) < mean(svOn[fastest].ms)) fastest = c;
             sv.ms = svOn[fastest].ms;
+            // How much slower its slowest CPU was: fsw's threads run on all of them, so a slow one
+            // paces fsw's frames too (two threads on CPUs 1.6x apart take 1.6 / 2.6 of the fast
+            // CPU's one-thread time, not 1 / 2).
+            double slowestMs = mean(sv.ms);
+            for (std::size_t c = 0; c < cpus.size(); ++c)
+                if (!svOn[c].ms.empty()) slowestMs = std::max(slowestMs, mean(svOn[c].ms));
             nlohmann::json volpackByCpu = nlohmann::json::array();
             for (std::size_t c = 0; c < cpus.size(); ++c)
                 volpackByCpu.push_back({{"cpu", cpus[c]},
@@ -350,10 +356,12 @@ BenchAction addVolpackBench(CLI::App& app) {
             std::fflush(stdout);
             std::fprintf(stderr,
                          "%s: VolPack vpClassifyVolume (classification, run-length encoding) "
-                         "%.1f ms; ms/frame VolPack %.3f (CPU %d, the fastest of %zu), fsw "
-                         "classic %.3f (%.2fx), fsw pre-integrated %.3f (%.2fx); load %.2f\n",
+                         "%.1f ms; ms/frame VolPack %.3f (CPU %d, the fastest of %zu; %.2fx that "
+                         "on the slowest), fsw classic %.3f (%.2fx), fsw pre-integrated %.3f "
+                         "(%.2fx); load %.2f\n",
                          ds.name.c_str(), sv.setupMs, vMean, cpus[fastest], cpus.size(),
-                         mean(sc.ms), mean(sc.ms) / vMean, mean(sp.ms), mean(sp.ms) / vMean, load);
+                         vMean > 0 ? slowestMs / vMean : 0, mean(sc.ms), mean(sc.ms) / vMean,
+                         mean(sp.ms), mean(sp.ms) / vMean, load);
         }
         // Goals: fsw classic <= 0.5 x VolPack, fsw pre-integrated <= 1.0 x VolPack (mean).
         bool classicGoal = true, piGoal = true;
