@@ -63,24 +63,16 @@ FSW_AVX2_INLINE __m256i openLanes(int u, int end, bool terminate, const int* nex
         _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
 }
 
-// Two-pixel RGBA registers p[0..3] (pixels 0-1, 2-3, 4-5, 6-7 of a block) as planar channels
-// c[0..3] = r, g, b, a in planar_rows.hpp's lane order; and back.
-FSW_AVX2_INLINE void pairsToPlanar(const __m256 p[4], __m256 c[4]) {
-    const __m256 t0 = _mm256_unpacklo_ps(p[0], p[1]), t1 = _mm256_unpackhi_ps(p[0], p[1]);
-    const __m256 t2 = _mm256_unpacklo_ps(p[2], p[3]), t3 = _mm256_unpackhi_ps(p[2], p[3]);
-    c[0] = _mm256_shuffle_ps(t0, t2, 0x44);
-    c[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
-    c[2] = _mm256_shuffle_ps(t1, t3, 0x44);
-    c[3] = _mm256_shuffle_ps(t1, t3, 0xEE);
-}
-
-FSW_AVX2_INLINE void planarToPairs(const __m256 c[4], __m256 p[4]) {
-    const __m256 t0 = _mm256_unpacklo_ps(c[0], c[1]), t1 = _mm256_unpacklo_ps(c[2], c[3]);
-    const __m256 t2 = _mm256_unpackhi_ps(c[0], c[1]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
-    p[0] = _mm256_shuffle_ps(t0, t1, 0x44);
-    p[1] = _mm256_shuffle_ps(t0, t1, 0xEE);
-    p[2] = _mm256_shuffle_ps(t2, t3, 0x44);
-    p[3] = _mm256_shuffle_ps(t2, t3, 0xEE);
+// Two-pixel RGBA registers (pixels 0-1, 2-3, 4-5, 6-7 of a block) as planar channels r, g,
+// b, a in planar_rows.hpp's lane order, or back: per 128-bit half a 4 x 4 transpose, which
+// is its own inverse.
+FSW_AVX2_INLINE void transposeBlock(const __m256 in[4], __m256 out[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(in[0], in[1]), t1 = _mm256_unpackhi_ps(in[0], in[1]);
+    const __m256 t2 = _mm256_unpacklo_ps(in[2], in[3]), t3 = _mm256_unpackhi_ps(in[2], in[3]);
+    out[0] = _mm256_shuffle_ps(t0, t2, 0x44);
+    out[1] = _mm256_shuffle_ps(t0, t2, 0xEE);
+    out[2] = _mm256_shuffle_ps(t1, t3, 0x44);
+    out[3] = _mm256_shuffle_ps(t1, t3, 0xEE);
 }
 
 // Lane q of a planar channel holds pixel kPixelOfLane[q] of its block.
@@ -97,7 +89,7 @@ FSW_AVX2_INLINE __m256 toPlanarOrder(__m256 mask) {
 // Planar samples c (two-pixel RGBA registers `pairs` transposed) and the planar lanes where
 // they are composited: `visible` (planar order) and alpha > 0.
 FSW_AVX2_INLINE __m256 planarSamples(const __m256 pairs[4], __m256 visible, __m256 c[4]) {
-    pairsToPlanar(pairs, c);
+    transposeBlock(pairs, c);
     return _mm256_and_ps(visible, _mm256_cmp_ps(c[3], _mm256_setzero_ps(), _CMP_GT_OQ));
 }
 

@@ -23,7 +23,7 @@ __attribute__((target("avx2"))) void toRgbaAvx2(const float* row, int width, flo
         const float* src = row + std::size_t(b) * kFloats;
         __m256 c[4], p[4];
         for (int ch = 0; ch < 4; ++ch) c[ch] = _mm256_load_ps(src + 8 * ch);
-        avx2::planarToPairs(c, p);
+        avx2::transposeBlock(c, p);
         float* dst = rgba + std::size_t(b) * kFloats;
         for (int q = 0; q < 4; ++q) _mm256_storeu_ps(dst + 8 * q, p[q]);
     }
