@@ -276,41 +276,48 @@ TEST(Classic, RenderIntoAKeptImageEqualsTheReturnedImage) {
 // skipping stays exact (the same image without it), and the coded path did run (some pixel
 // differs in the last bits).
 TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
-    const Volume vol = test::noisyBlock({37, 30, 23}, {7, 4, 5}, {29, 25, 18}, 11);
-    ASSERT_EQ(vol.type(), ScalarType::UInt8);
+    const Volume noisy = test::noisyBlock({37, 30, 23}, {7, 4, 5}, {29, 25, 18}, 11);
+    ASSERT_EQ(noisy.type(), ScalarType::UInt8);
+    // The same block on a background of 3, the range [3, 151]: code 3 must normalize to 0
+    // exactly (the ramp's transparent end), codes above 151 beyond 1.
+    Volume raised = noisy;
+    for (int64_t i = 0; i < raised.voxelCount(); ++i)
+        raised.bytes()[i] = uint8_t(std::min(255, raised.bytes()[i] + 3));
+    raised.setRange(3, 151);
     const TransferFunction tf({{0.0, 0.2, 0.6, 1.0, 0.0}, {1.0, 1.0, 0.8, 0.3, 0.6}});
     double maxExact = 0, maxErt = 0;
     bool anyDifference = false;
-    for (const double az : {0.0, 37.0, 100.0, 215.0})
-        for (const bool shade : {false, true})
-            for (const double ert : {1.0, 0.95}) {
-                View view;
-                view.azimuth = az;
-                view.elevation = 20;
-                view.width = view.height = 80;
-                RenderOptions o;
-                o.shading.enabled = shade;
-                o.ertThreshold = ert;
-                Image floats, coded, codedNoSkip;
-                {
-                    test::CodedTaps off(false);
-                    floats = ClassicRenderer(vol).render(tf, view, o);
+    for (const Volume* vol : {&noisy, static_cast<const Volume*>(&raised)})
+        for (const double az : {0.0, 37.0, 100.0, 215.0})
+            for (const bool shade : {false, true})
+                for (const double ert : {1.0, 0.95}) {
+                    View view;
+                    view.azimuth = az;
+                    view.elevation = 20;
+                    view.width = view.height = 80;
+                    RenderOptions o;
+                    o.shading.enabled = shade;
+                    o.ertThreshold = ert;
+                    Image floats, coded, codedNoSkip;
+                    {
+                        test::CodedTaps off(false);
+                        floats = ClassicRenderer(*vol).render(tf, view, o);
+                    }
+                    {
+                        test::CodedTaps on(true);
+                        ClassicRenderer r(*vol);
+                        coded = r.render(tf, view, o);
+                        RenderOptions noSkip = o;
+                        noSkip.skipEmpty = false;
+                        codedNoSkip = r.render(tf, view, noSkip);
+                    }
+                    EXPECT_TRUE(coded.pixels() == codedNoSkip.pixels()) << az << " " << shade;
+                    double d = 0;
+                    for (std::size_t i = 0; i < coded.pixels().size(); ++i)
+                        d = std::max(d, double(std::abs(coded.pixels()[i] - floats.pixels()[i])));
+                    anyDifference |= d > 0;
+                    (ert < 1 ? maxErt : maxExact) = std::max(ert < 1 ? maxErt : maxExact, d);
                 }
-                {
-                    test::CodedTaps on(true);
-                    ClassicRenderer r(vol);
-                    coded = r.render(tf, view, o);
-                    RenderOptions noSkip = o;
-                    noSkip.skipEmpty = false;
-                    codedNoSkip = r.render(tf, view, noSkip);
-                }
-                EXPECT_TRUE(coded.pixels() == codedNoSkip.pixels()) << az << " " << shade;
-                double d = 0;
-                for (std::size_t i = 0; i < coded.pixels().size(); ++i)
-                    d = std::max(d, double(std::abs(coded.pixels()[i] - floats.pixels()[i])));
-                anyDifference |= d > 0;
-                (ert < 1 ? maxErt : maxExact) = std::max(ert < 1 ? maxErt : maxExact, d);
-            }
     EXPECT_LT(maxExact, 1e-6);  // 3.0e-7 measured (2.4e-7 with termination)
     EXPECT_LT(maxErt, 0.05);
     EXPECT_TRUE(anyDifference);

@@ -52,17 +52,6 @@ FSW_AVX2_INLINE __m256i openLanes(int first, int u, int end, bool terminate, con
                                lane));
 }
 
-// Lanes of pixels u..u + 7 that are <= end and, with `terminate`, not opaque.
-FSW_AVX2_INLINE __m256i openLanes(int u, int end, bool terminate, const int* next) {
-    const __m256i lane =
-        _mm256_add_epi32(_mm256_set1_epi32(u), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-    const __m256i in = _mm256_cmpgt_epi32(_mm256_set1_epi32(end + 1), lane);
-    if (!terminate) return in;
-    return _mm256_and_si256(
-        in,
-        _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + u)), lane));
-}
-
 // Two-pixel RGBA registers (pixels 0-1, 2-3, 4-5, 6-7 of a block) as planar channels r, g,
 // b, a in planar_rows.hpp's lane order, or back: per 128-bit half a 4 x 4 transpose, which
 // is its own inverse.

@@ -26,15 +26,15 @@ namespace {
 
 // A run's frame-wide constants in registers.
 struct RunConstants {
-    __m256 wi, wj, lo, hi, ert, scale, codeScale, codeOffset;
+    __m256 wi, wj, lo, hi, ert, scale, codeZero, codeScale;
     __m256i maxIndex;
 };
 
 FSW_AVX2_INLINE RunConstants runConstants(const ClassicRun& a) {
     constexpr int n = ClassificationLut::kEntries;
-    return {_mm256_set1_ps(a.wi),        _mm256_set1_ps(a.wj),         _mm256_set1_ps(a.lo),
-            _mm256_set1_ps(a.hi),        _mm256_set1_ps(a.ert),        _mm256_set1_ps(float(n - 1)),
-            _mm256_set1_ps(a.codeScale), _mm256_set1_ps(a.codeOffset), _mm256_set1_epi32(n - 2)};
+    return {_mm256_set1_ps(a.wi),       _mm256_set1_ps(a.wj),        _mm256_set1_ps(a.lo),
+            _mm256_set1_ps(a.hi),       _mm256_set1_ps(a.ert),       _mm256_set1_ps(float(n - 1)),
+            _mm256_set1_ps(a.codeZero), _mm256_set1_ps(a.codeScale), _mm256_set1_epi32(n - 2)};
 }
 
 // Eight 8-bit taps as floats.
@@ -48,7 +48,7 @@ FSW_AVX2_INLINE __m256 codedSamples(const ClassicRun& a, const RunConstants& k, 
     const uint8_t* p = a.codes + (first + a.off);
     const __m256 s = avx2::bilerp8(codes8(p), codes8(p + 1), codes8(p + a.rowStride),
                                    codes8(p + a.rowStride + 1), k.wi, k.wj);
-    return _mm256_add_ps(_mm256_mul_ps(s, k.codeScale), k.codeOffset);
+    return _mm256_mul_ps(_mm256_sub_ps(s, k.codeZero), k.codeScale);
 }
 
 // The samples of the block's pixels first .. first + 7 of run `a` at the lanes `valid`: which
@@ -74,8 +74,7 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     alignas(32) double lit[8], spec[8];
     if (kShade) {
         __m256 g[3];
-        avx2::gradient8(a.gradients + std::size_t(first + a.off) * 3, a.rowStride * 3, k.wi, k.wj,
-                        g);
+        avx2::gradient8(a.gradients + int64_t(first + a.off) * 3, a.rowStride * 3, k.wi, k.wj, g);
         avx2::litSpec8(shade, g, lit, spec);
     }
     // Two pixels per register: a 32-byte load at an entry holds it and the next one. Every

@@ -29,9 +29,9 @@ struct ClassicRun {
     const HeadlightShader* shader = nullptr;
     const float* gradients = nullptr;
     // With `codes` (SliceStack::codes at the row's first voxel) the taps are these instead of
-    // `row`'s floats, and the sample is bilerp(codes) * codeScale + codeOffset.
+    // `row`'s floats, and the sample is (bilerp(codes) - codeZero) * codeScale.
     const uint8_t* codes = nullptr;
-    float codeScale = 0, codeOffset = 0;
+    float codeZero = 0, codeScale = 0;
 };
 
 // Composites pixels [u, end] of `run` front to back onto a row of the intermediate image

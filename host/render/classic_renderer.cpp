@@ -33,8 +33,9 @@ namespace {
 
 // True when every bilinear sample of scalars in [lo, hi] is certainly transparent: the table's
 // own interval test, or the interval lies outside the open interval of scalars that may be
-// visible (the inner loop's pre-test). A constant block samples to exactly its value; otherwise
-// a relative margin covers the rounding of the interpolation. Exact for a ramp from 0, whose
+// visible (the inner loop's pre-test). A constant block samples to exactly its value (with coded
+// taps the blocks hold the codes' samples: SliceStack::buildCodes); otherwise a relative margin
+// covers the rounding of the interpolation. Exact for a ramp from 0, whose
 // visible interval starts at 0 and which the table's one-entry margin never calls transparent.
 inline bool transparentBlock(const ClassificationLut& lut, float lo, float hi) {
     if (lo == hi) return !lut.mayBeVisible(lo);
@@ -91,10 +92,10 @@ struct ClassicRenderer::Impl {
     Dims dims;
     Vec3d spacing;
     std::vector<float> normalized;
-    // An 8-bit volume's voxels and their normalization (value = code * scale + offset), for
-    // stacks large enough to take coded taps (SliceStack::codedTapsMinBytes).
+    // An 8-bit volume's voxels and their normalization (value = (code - zero) * scale), kept
+    // where a stack may be large enough to take coded taps (SliceStack::codedTapsMinBytes).
     std::vector<uint8_t> codes;
-    float codeScale = 0, codeOffset = 0;
+    float codeZero = 0, codeScale = 0;
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     // Visible block runs of each stack, for the transfer function's transparency `runsKey`.
     std::array<VisibleBlockRuns, 3> runs;
@@ -112,14 +113,14 @@ struct ClassicRenderer::Impl {
         return *gpu;
     }
 
-    SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
+    // `coded`: a CPU frame, which samples coded taps where the stack qualifies.
+    SliceStack& stack(const ShearWarp& f, bool gradients, bool coded, int threads) {
         auto& s = stacks[std::size_t(f.principalAxis)];
-        if (!s) {
+        if (!s)
             s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
-            if (!codes.empty() &&
-                s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes())
-                s->buildCodes(codes.data(), dims, f.perm, codeScale, codeOffset, threads);
-        }
+        if (coded && !codes.empty() && s->codes.empty() &&
+            s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes())
+            s->buildCodes(codes.data(), dims, f.perm, codeZero, codeScale, threads);
         if (gradients) s->buildGradients(threads);
         return *s;
     }
@@ -140,11 +141,15 @@ ClassicRenderer::ClassicRenderer(const Volume& volume) : impl_(std::make_unique<
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
     impl_->normalized = volume.normalizedFloats();
+    // No stack is larger than (X + 1) (Y + 1) (Z + 1) floats.
+    const Dims& d = impl_->dims;
+    const double most = 4.0 * double(d[0] + 1) * double(d[1] + 1) * double(d[2] + 1);
     const double lo = volume.rangeMin(), hi = volume.rangeMax();
-    if (volume.type() == ScalarType::UInt8 && hi > lo) {
+    if (volume.type() == ScalarType::UInt8 && hi > lo &&
+        most >= double(SliceStack::codedTapsMinBytes())) {
         impl_->codes.assign(volume.bytes(), volume.bytes() + volume.voxelCount());
+        impl_->codeZero = float(lo);
         impl_->codeScale = float(1.0 / (hi - lo));
-        impl_->codeOffset = float(-lo / (hi - lo));
     }
 }
 
@@ -168,7 +173,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     // CPU frames take the AVX2 loop where there is one (the same image).
     const bool vector = !gpu && avx2Enabled();
     Timer pre;
-    const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
+    const SliceStack& S = impl_->stack(sw, opt.shading.enabled, !gpu, threads);
     const double preMs = pre.ms();
 
     // Opacity is per unit length of the finest spacing.
@@ -226,8 +231,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         vrun.terminate = terminate;
         vrun.ert = ert;
         vrun.shader = shade ? &shader : nullptr;
+        vrun.codeZero = S.codeZero;
         vrun.codeScale = S.codeScale;
-        vrun.codeOffset = S.codeOffset;
         std::array<OpaqueLinks, kBand> bandLinks;
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
@@ -303,7 +308,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                                 const uint8_t* q = p + S.rowStride;
                                 const float top = float(p[0]) + wi * (float(p[1]) - float(p[0]));
                                 const float bot = float(q[0]) + wi * (float(q[1]) - float(q[0]));
-                                s = (top + wj * (bot - top)) * S.codeScale + S.codeOffset;
+                                s = ((top + wj * (bot - top)) - S.codeZero) * S.codeScale;
                             } else {
                                 const float* p = base + (u + i0OfU0);
                                 const float top = p[0] + wi * (p[1] - p[0]);

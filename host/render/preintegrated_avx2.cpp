@@ -100,9 +100,8 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
         if (kShade) {
             // g = 0.5f (front + back), per component, as the portable loop.
             __m256 gf[3], gb[3], g[3];
-            avx2::gradient8(a.gradFront + std::size_t(first + a.offF) * 3, rowStride3, wiF, wjF,
-                            gf);
-            avx2::gradient8(a.gradBack + std::size_t(first + a.offB) * 3, rowStride3, wiB, wjB, gb);
+            avx2::gradient8(a.gradFront + int64_t(first + a.offF) * 3, rowStride3, wiF, wjF, gf);
+            avx2::gradient8(a.gradBack + int64_t(first + a.offB) * 3, rowStride3, wiB, wjB, gb);
             for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(half, _mm256_add_ps(gf[c], gb[c]));
             avx2::litSpec8(shade, g, lit, spec);
         }

@@ -26,6 +26,34 @@ void permuteInto(const SliceStack& s, const T* src, const Dims& dims,
     });
 }
 
+// The min-max blocks of `s` from the taps `data` (its layout), as the samples `value(tap)`
+// of constant blocks would be. Block b of row pair (j0, j0 + 1) covers taps i in [8 b, 8 b + 8].
+template <typename T, typename Value>
+void blockExtremes(SliceStack& s, const T* data, Value value, int threads) {
+    constexpr int kBlock = SliceStack::kBlock;
+    s.blockMin.assign(std::size_t(s.K) * s.J * s.blocksPerRow, 0.0f);
+    s.blockMax.assign(s.blockMin.size(), 0.0f);
+    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
+        for (int64_t k = k0; k < k1; ++k)
+            for (int j0 = 0; j0 < s.J; ++j0) {
+                const int j1 = std::min(j0 + 1, s.J - 1);
+                for (int b = 0; b < s.blocksPerRow; ++b) {
+                    const int ia = b * kBlock, ib = std::min(ia + kBlock, s.I - 1);
+                    T lo = data[s.index(ia, j0, int(k))], hi = lo;
+                    for (int j : {j0, j1})
+                        for (int i = ia; i <= ib; ++i) {
+                            const T v = data[s.index(i, j, int(k))];
+                            lo = std::min(lo, v);
+                            hi = std::max(hi, v);
+                        }
+                    const std::size_t bi = s.blockIndex(int(k), j0, b);
+                    s.blockMin[bi] = value(lo);
+                    s.blockMax[bi] = value(hi);
+                }
+            }
+    });
+}
+
 }  // namespace
 
 std::size_t& SliceStack::codedTapsMinBytes() {
@@ -34,11 +62,15 @@ std::size_t& SliceStack::codedTapsMinBytes() {
 }
 
 void SliceStack::buildCodes(const uint8_t* voxels, const Dims& dims, const std::array<int, 3>& perm,
-                            float scale, float offset, int threads) {
+                            float zero, float scale, int threads) {
     codes.assign(values.size(), 0);
+    codeZero = zero;
     codeScale = scale;
-    codeOffset = offset;
     permuteInto(*this, voxels, dims, perm, codes.data(), threads);
+    // The blocks from the codes: a constant block samples to exactly its normalized code, which
+    // may differ from its float value in the last bit.
+    blockExtremes(
+        *this, codes.data(), [&](uint8_t c) { return (float(c) - zero) * scale; }, threads);
 }
 
 SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
@@ -53,27 +85,8 @@ SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,
     permuteInto(s, src.data(), dims, perm, s.values.data(), threads);
     // Tap index i0 runs over [0, I - 1] (I - 1 when a slice sits on an integer offset).
     s.blocksPerRow = (s.I + kBlock - 1) / kBlock;
-    s.blockMin.assign(std::size_t(s.K) * s.J * s.blocksPerRow, 0.0f);
-    s.blockMax.assign(s.blockMin.size(), 0.0f);
-    parallelFor(s.K, threads, 1, [&](int64_t k0, int64_t k1) {
-        for (int64_t k = k0; k < k1; ++k)
-            for (int j0 = 0; j0 < s.J; ++j0) {
-                const int j1 = std::min(j0 + 1, s.J - 1);
-                for (int b = 0; b < s.blocksPerRow; ++b) {
-                    const int ia = b * kBlock, ib = std::min(ia + kBlock, s.I - 1);
-                    float lo = 1e30f, hi = -1e30f;
-                    for (int j : {j0, j1})
-                        for (int i = ia; i <= ib; ++i) {
-                            const float v = s.values[std::size_t(s.index(i, j, int(k)))];
-                            lo = std::min(lo, v);
-                            hi = std::max(hi, v);
-                        }
-                    const std::size_t bi = s.blockIndex(int(k), j0, b);
-                    s.blockMin[bi] = lo;
-                    s.blockMax[bi] = hi;
-                }
-            }
-    });
+    blockExtremes(
+        s, s.values.data(), [](float v) { return v; }, threads);
     return s;
 }
 

@@ -25,9 +25,9 @@ struct SliceStack {
     std::vector<float> values;  // kHeadPad zeros, the padded slices (i fastest), kTailPad zeros
     // The same voxels as 8-bit codes in the same layout (empty unless buildCodes was called):
     // the classic renderer's samples are then interpolated from the codes and normalized after,
-    // s = bilerp(codes) * codeScale + codeOffset, reading a quarter of the bytes.
+    // s = (bilerp(codes) - codeZero) * codeScale, reading a quarter of the bytes.
     std::vector<uint8_t> codes;
-    float codeScale = 0, codeOffset = 0;
+    float codeZero = 0, codeScale = 0;
     int blocksPerRow = 0;
     // Block b of row pair (j0, j0 + 1) of slice k covers voxels i in [8b, 8b + 8]:
     // index (k * J + j0) * blocksPerRow + b.
@@ -49,9 +49,10 @@ struct SliceStack {
     // Adds central-difference gradients (one-sided at the borders).
     void buildGradients(int threads);
     // Adds the codes of an 8-bit volume (x fastest, the dims and permutation of build), whose
-    // normalized value is code * scale + offset.
+    // normalized value is (code - zero) * scale (zero: the code of normalized 0, exactly), and
+    // makes the min-max blocks those of the codes' samples.
     void buildCodes(const uint8_t* voxels, const Dims& dims, const std::array<int, 3>& perm,
-                    float scale, float offset, int threads);
+                    float zero, float scale, int threads);
     // Stacks of at least this many bytes of floats get codes where the volume has 8 bits (a
     // setting, for tests): below it the floats stay in the caches and decoding only costs.
     static std::size_t& codedTapsMinBytes();
