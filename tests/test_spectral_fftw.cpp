@@ -188,7 +188,7 @@ TEST(SpectralFftw, AxisSubsetEqualsLines) {
             for (int64_t i1 = 0; i1 < (axis == 1 ? 1 : n[1]); ++i1)
                 for (int64_t i0 = 0; i0 < (axis == 0 ? 1 : n[0]); ++i0) {
                     const int64_t base = i0 + n[0] * (i1 + n[1] * i2);
-                    AlignedVector<cd> li(std::size_t(n[axis])), lo(li.size());
+                    AlignedVector<cd> li(static_cast<std::size_t>(n[axis])), lo(li.size());
                     for (int64_t q = 0; q < n[axis]; ++q) li[q] = z[base + stride * q];
                     plan->execute(li.data(), lo.data());
                     for (int64_t q = 0; q < n[axis]; ++q)
