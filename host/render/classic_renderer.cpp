@@ -33,10 +33,10 @@ namespace {
 
 // True when every bilinear sample of scalars in [lo, hi] is certainly transparent: the table's
 // own interval test, or the interval lies outside the open interval of scalars that may be
-// visible (the inner loop's pre-test). A constant block samples to exactly its value (with coded
-// taps the blocks hold the codes' samples: SliceStack::buildCodes); otherwise a relative margin
-// covers the rounding of the interpolation. Exact for a ramp from 0, whose
-// visible interval starts at 0 and which the table's one-entry margin never calls transparent.
+// visible (the inner loop's pre-test). A constant block samples to exactly its value (with
+// coded taps the blocks hold the codes' samples: SliceStack::buildCodes); otherwise a relative
+// margin covers the rounding of the interpolation. Exact for a ramp from 0, whose visible
+// interval starts at 0 and which the table's one-entry margin never calls transparent.
 inline bool transparentBlock(const ClassificationLut& lut, float lo, float hi) {
     if (lo == hi) return !lut.mayBeVisible(lo);
     const float margin = 1e-6f * std::max(std::abs(lo), std::abs(hi));
@@ -119,8 +119,10 @@ struct ClassicRenderer::Impl {
         if (!s)
             s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
         if (coded && !codes.empty() && s->codes.empty() &&
-            s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes())
+            s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes()) {
             s->buildCodes(codes.data(), dims, f.perm, codeZero, codeScale, threads);
+            runsKey[std::size_t(f.principalAxis)].clear();  // its blocks changed
+        }
         if (gradients) s->buildGradients(threads);
         return *s;
     }
@@ -236,16 +238,15 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         std::array<OpaqueLinks, kBand> bandLinks;
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
-        const std::size_t planarFloats = std::size_t(planar::blocks(W)) * planar::kFloats;
-        float* planarBand = vector ? planar::bandBuffer(kBand * planarFloats) : nullptr;
+        const planar::Band planarBand(W, vector ? kBand : 0);
         int64_t localSamples = 0;
         for (int64_t band = b0; band < b1; ++band) {
             const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
-            const std::size_t rows = std::size_t(vEnd - vBegin);
+            const int rows = vEnd - vBegin;
             if (vector)
-                std::memset(planarBand, 0, rows * planarFloats * sizeof(float));
+                planarBand.clear(rows);
             else
-                std::memset(inter.at(0, vBegin), 0, rows * std::size_t(W) * 16);
+                std::memset(inter.at(0, vBegin), 0, std::size_t(rows) * std::size_t(W) * 16);
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
@@ -254,8 +255,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                 const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
                 for (int v = va; v <= vb; ++v) {
                     OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
-                    float* row = vector ? planarBand + std::size_t(v - vBegin) * planarFloats
-                                        : inter.at(0, v);
+                    float* row = vector ? planarBand.row(v - vBegin) : inter.at(0, v);
                     const int j0 = PJ.tap(v);
                     const float wj = PJ.w;
                     const AxisPlacement& PI = pi[std::size_t(k)];
@@ -308,7 +308,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                                 const uint8_t* q = p + S.rowStride;
                                 const float top = float(p[0]) + wi * (float(p[1]) - float(p[0]));
                                 const float bot = float(q[0]) + wi * (float(q[1]) - float(q[0]));
-                                s = ((top + wj * (bot - top)) - S.codeZero) * S.codeScale;
+                                s = S.codeValue(top + wj * (bot - top));
                             } else {
                                 const float* p = base + (u + i0OfU0);
                                 const float top = p[0] + wi * (p[1] - p[0]);
@@ -351,10 +351,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     }
                 }
             }
-            if (vector)
-                for (int v = vBegin; v < vEnd; ++v)
-                    planar::toRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
-                                       inter.at(0, v));
+            if (vector) planarBand.copyInto(inter, vBegin, rows);
         }
         samples += localSamples;
     });

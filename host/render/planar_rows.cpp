@@ -2,6 +2,7 @@
 #include "render/planar_rows.hpp"
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "render/avx2_composite.hpp"
@@ -13,6 +14,14 @@ float* bandBuffer(std::size_t floats) {
     if (buffer.size() < floats + 8) buffer.resize(floats + 8);
     const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(buffer.data());
     return reinterpret_cast<float*>((p + 31) & ~std::uintptr_t(31));
+}
+
+void Band::clear(int rows) const {
+    std::memset(data_, 0, std::size_t(rows) * floats_ * sizeof(float));
+}
+
+void Band::copyInto(Image& image, int v0, int rows) const {
+    for (int r = 0; r < rows; ++r) toRgbaAvx2(row(r), width_, image.at(0, v0 + r));
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))

@@ -1,10 +1,12 @@
-// Rows of premultiplied RGBA pixels stored planar in blocks of eight, the classic AVX2 loop's
-// compositing buffer: block b holds pixels 8b .. 8b + 7 as 32 floats, the eight reds, then the
-// greens, blues and alphas. Within a channel the pixels lie in the order 0, 2, 4, 6, 1, 3, 5, 7,
-// the order in which two-pixel RGBA registers transpose into planar ones (4 unpacks and 4
-// shuffles, no lane crossing).
+// Rows of premultiplied RGBA pixels stored planar in blocks of eight, the compositing buffer of
+// the classic and pre-integrated AVX2 loops: block b holds pixels 8b .. 8b + 7 as 32 floats, the
+// eight reds, then the greens, blues and alphas. Within a channel the pixels lie in the order 0, 2,
+// 4, 6, 1, 3, 5, 7, the order in which two-pixel RGBA registers transpose into planar ones (4
+// unpacks and 4 shuffles, no lane crossing).
 #pragma once
 #include <cstddef>
+
+#include "fsw/image.hpp"
 
 namespace fsw::planar {
 
@@ -34,5 +36,26 @@ float* bandBuffer(std::size_t floats);
 // Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel). Only call when
 // avx2Enabled().
 void toRgbaAvx2(const float* row, int width, float* rgba);
+
+// A band of `rows` planar rows of an image `width` pixels wide, in this thread's buffer: the
+// AVX2 loops composite into its rows, cleared first, and copy them into the image at the end.
+class Band {
+  public:
+    Band(int width, int rows)
+        : width_(width),
+          floats_(std::size_t(blocks(width)) * kFloats),
+          data_(bandBuffer(std::size_t(rows) * floats_)) {}
+    float* row(int r) const { return data_ + std::size_t(r) * floats_; }
+    // Rows [0, rows) to transparent black.
+    void clear(int rows) const;
+    // Rows [0, rows) into rows v0 .. v0 + rows - 1 of `image` (width_ wide). Only call when
+    // avx2Enabled().
+    void copyInto(Image& image, int v0, int rows) const;
+
+  private:
+    int width_;
+    std::size_t floats_;  // per row
+    float* data_;
+};
 
 }  // namespace fsw::planar

@@ -240,12 +240,11 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     frameRun.shader = f.shader;
     const int64_t nextSlice = f.frontIsK0 ? S.sliceStride : -S.sliceStride;
     // The band's rows are composited planar (planar_rows.hpp), then copied into the image.
-    const std::size_t planarFloats = std::size_t(planar::blocks(W)) * planar::kFloats;
-    float* const planarBand = planar::bandBuffer(kBand * planarFloats);
+    const planar::Band planarBand(W, kBand);
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
-        std::memset(planarBand, 0, std::size_t(vEnd - vBegin) * planarFloats * sizeof(float));
+        planarBand.clear(vEnd - vBegin);
         for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
         for (int kk = 0; kk + 1 < K; ++kk) {
             const int kf = f.frontIsK0 ? kk : K - 1 - kk;
@@ -260,7 +259,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
             const int uEnd = std::min(PIf.last(I), PIb.last(I));
             for (int v = va; v <= vb; ++v) {
                 OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
-                float* row = planarBand + std::size_t(v - vBegin) * planarFloats;
+                float* row = planarBand.row(v - vBegin);
                 const int j0f = PJf.tap(v), j0b = PJb.tap(v);
                 SlabRun run = frameRun;
                 run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
@@ -309,9 +308,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 }
             }
         }
-        for (int v = vBegin; v < vEnd; ++v)
-            planar::toRgbaAvx2(planarBand + std::size_t(v - vBegin) * planarFloats, W,
-                               f.inter->at(0, v));
+        planarBand.copyInto(*f.inter, vBegin, vEnd - vBegin);
     }
     return samples;
 }

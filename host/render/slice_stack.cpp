@@ -70,7 +70,7 @@ void SliceStack::buildCodes(const uint8_t* voxels, const Dims& dims, const std::
     // The blocks from the codes: a constant block samples to exactly its normalized code, which
     // may differ from its float value in the last bit.
     blockExtremes(
-        *this, codes.data(), [&](uint8_t c) { return (float(c) - zero) * scale; }, threads);
+        *this, codes.data(), [&](uint8_t c) { return codeValue(float(c)); }, threads);
 }
 
 SliceStack SliceStack::build(const std::vector<float>& src, const Dims& dims,

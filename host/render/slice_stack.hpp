@@ -1,8 +1,8 @@
 // The volume permuted to standard object space (i, j, k) for one principal axis: a stack
 // of K slices of I x J normalized floats, padded with one zero column and row so bilinear
-// taps never leave the array (and with zeros before and after the stack, for vector loops), min-max
-// blocks for skipping transparent regions, and optionally central-difference gradients (with
-// respect to i, j, k).
+// taps never leave the array (and with zeros before and after the stack, for vector loops),
+// min-max blocks for skipping transparent regions, optionally central-difference gradients
+// (with respect to i, j, k) and 8-bit codes.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -28,6 +28,8 @@ struct SliceStack {
     // s = (bilerp(codes) - codeZero) * codeScale, reading a quarter of the bytes.
     std::vector<uint8_t> codes;
     float codeZero = 0, codeScale = 0;
+    // The normalized value of an (interpolated) code.
+    float codeValue(float code) const { return (code - codeZero) * codeScale; }
     int blocksPerRow = 0;
     // Block b of row pair (j0, j0 + 1) of slice k covers voxels i in [8b, 8b + 8]:
     // index (k * J + j0) * blocksPerRow + b.
