@@ -2,7 +2,11 @@
 // the same arithmetic, so the same images bit for bit and the same sample counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <iterator>
 #include <vector>
 
@@ -136,4 +140,27 @@ TEST(Simd, PlanarRowsConvertToInterleavedPixels) {
             EXPECT_EQ(rgba[std::size_t(x) * 4 + ch], float((x / 8) * 32 + ch * 8 + lane))
                 << "pixel " << x << " channel " << ch;
         }
+}
+
+// The conversion reports the first and last pixel with a nonzero channel: in whole blocks and in
+// the partial one, NaN counted as nonzero, -0 as zero.
+TEST(Simd, PlanarRowsReportTheirNonzeroSpan) {
+    if (!cpuHasAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    constexpr int kWidth = 21;
+    alignas(32) float row[planar::blocks(kWidth) * planar::kFloats];
+    std::vector<float> rgba(std::size_t(kWidth) * 4);
+    auto span = [&](std::initializer_list<std::array<int, 2>> set, float value) {
+        std::fill(std::begin(row), std::end(row), 0.0f);
+        for (const auto& pc : set) row[planar::offset(pc[0], pc[1])] = value;
+        return planar::toRgbaAvx2(row, kWidth, rgba.data());
+    };
+    const auto none = span({}, 1.0f);
+    EXPECT_GT(none[0], none[1]);
+    EXPECT_GT(span({{3, 1}}, -0.0f)[0], span({{3, 1}}, -0.0f)[1]);
+    EXPECT_EQ(span({{5, 2}, {19, 0}}, 1.0f), (std::array<int, 2>{5, 19}));
+    EXPECT_EQ(span({{9, 3}}, 0.5f), (std::array<int, 2>{9, 9}));
+    EXPECT_EQ(span({{0, 0}, {7, 3}}, 2.0f), (std::array<int, 2>{0, 7}));
+    EXPECT_EQ(span({{20, 1}}, 1.0f), (std::array<int, 2>{20, 20}));
+    EXPECT_EQ(span({{12, 2}}, std::nanf("")), (std::array<int, 2>{12, 12}));
+    EXPECT_EQ(span({{6, 0}, {14, 1}}, -1e-30f), (std::array<int, 2>{6, 14}));
 }

@@ -11,6 +11,7 @@
 #include "fsw/factorization.hpp"
 #include "fsw/view.hpp"
 #include "render/warp.hpp"
+#include "util/image_spans.hpp"
 
 using namespace fsw;
 
@@ -226,5 +227,93 @@ TEST(Warp, ZeroIntermediateGivesZeroImage) {
         std::fill(out.pixels().begin(), out.pixels().end(), 3.0f);
         warpImageInto(out, inter, sw, 64, 48, f, 2);
         EXPECT_TRUE(sameBits(out, Image(64, 48)));
+    }
+}
+
+// Frames warped one after another into one image: each frame zeroes only the pixels the
+// image's record of nonzero spans (kept by the last warp) names, and must still give the fresh
+// image. The footprint shrinks from frame to frame, so a record too narrow leaves old pixels.
+// Any write through at() or pixels() forgets the record; the next warp then clears everything.
+TEST(Warp, RecordedSpansClearTheLastFrame) {
+    std::mt19937 rng(4242);
+    const Dims dims{36, 30, 28};
+    const Vec3d sp{1, 1, 1};
+    const struct {
+        double az, el, zoom;
+    } frames[] = {{10, 5, 2.5}, {40, 20, 1.2}, {75, -30, 0.6}, {130, 60, 0.4}, {200, 0, 1.8}};
+    for (WarpFilter f : {WarpFilter::Bilinear, WarpFilter::CatmullRom})
+        for (int threads : {1, 2}) {
+            Image out;
+            const Image& seen = out;  // read without forgetting the record
+            int n = 0;
+            for (const auto& fr : frames) {
+                View view;
+                view.azimuth = fr.az;
+                view.elevation = fr.el;
+                view.zoom = fr.zoom;
+                view.width = 90;
+                view.height = 70;
+                const ShearWarp sw = factorize(viewMatrix(view, dims, sp), dims, sp);
+                const Image inter = randomIntermediate(sw.interWidth, sw.interHeight, 1, rng);
+                const std::string what =
+                    std::string(f == WarpFilter::Bilinear ? "bilinear" : "catmull-rom") +
+                    " threads " + std::to_string(threads) + " frame " + std::to_string(n);
+                if (n == 3) out.at(1, 1)[2] = 0.25f;  // outside any footprint; forgets
+                if (n == 4) out.pixels()[0] = 0.5f;
+                EXPECT_EQ(seen.knownSpans() != nullptr, n == 1 || n == 2) << what;
+                warpImageInto(out, inter, sw, 90, 70, f, threads);
+                EXPECT_TRUE(sameBits(seen, warpImage(inter, sw, 90, 70, f, 1))) << what;
+                // The record after the frame: every pixel outside it is zero.
+                const auto* spans = seen.knownSpans();
+                ASSERT_NE(spans, nullptr) << what;
+                int drawnRows = 0;
+                for (int y = 0; y < 70; ++y) {
+                    const std::array<int, 2> s = (*spans)[std::size_t(y)];
+                    drawnRows += s[0] <= s[1];
+                    for (int x = 0; x < 90; ++x)
+                        if (x < s[0] || x > s[1]) {
+                            for (int c = 0; c < 4; ++c)
+                                ASSERT_EQ(seen.at(x, y)[c], 0.0f)
+                                    << what << " pixel " << x << ", " << y;
+                        }
+                }
+                EXPECT_GT(drawnRows, 0) << what;
+                ++n;
+            }
+        }
+}
+
+// The intermediate image's own record of its nonzero spans (kept by the AVX2 compositors)
+// replaces the warp's scan: a tight record and a loose one give the scanned image.
+TEST(Warp, IntermediateRecordGivesTheScannedImage) {
+    std::mt19937 rng(99);
+    for (const WarpCase& c : warpCases()) {
+        const ShearWarp sw = factorize(viewMatrix(c.view, c.dims, c.spacing), c.dims, c.spacing);
+        const Image plain = randomIntermediate(sw.interWidth, sw.interHeight, 2, rng);
+        ASSERT_EQ(plain.knownSpans(), nullptr);
+        for (bool tight : {true, false}) {
+            Image inter = plain;
+            std::vector<std::array<int, 2>>& spans = ImageSpanAccess::spans(inter);
+            const Image& seen = inter;
+            for (int y = 0; y < inter.height(); ++y) {
+                int lo = inter.width(), hi = -1;
+                for (int x = 0; x < inter.width(); ++x)
+                    for (int ch = 0; ch < 4; ++ch)
+                        if (seen.at(x, y)[ch] != 0) {
+                            lo = std::min(lo, x);
+                            hi = x;
+                        }
+                spans[std::size_t(y)] =
+                    tight ? std::array<int, 2>{lo, hi}
+                          : std::array<int, 2>{std::max(0, lo - 5),
+                                               std::min(inter.width() - 1, hi + 3)};
+            }
+            ImageSpanAccess::declareKnown(inter);
+            ASSERT_NE(seen.knownSpans(), nullptr);
+            for (WarpFilter f : {WarpFilter::Bilinear, WarpFilter::CatmullRom})
+                EXPECT_TRUE(sameBits(warpImage(seen, sw, c.view.width, c.view.height, f, 2),
+                                     warpImage(plain, sw, c.view.width, c.view.height, f, 2)))
+                    << "azimuth " << c.view.azimuth << (tight ? " tight" : " loose");
+        }
     }
 }

@@ -22,6 +22,7 @@
 #include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
+#include "util/image_spans.hpp"
 #include "util/parallel.hpp"
 #include "util/prefetch.hpp"
 #include "util/simd.hpp"
@@ -218,6 +219,8 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     // does not depend on the band size or the thread count.
     constexpr int kBand = 8;
     const int bands = (H + kBand - 1) / kBand;
+    // The AVX2 bands record where their rows are nonzero (the warp then need not scan them).
+    std::array<int, 2>* const interSpans = vector ? ImageSpanAccess::spans(inter).data() : nullptr;
     parallelFor(bands, threads, 1, [&](int64_t b0, int64_t b1) {
         // Locals, not captured references, so the inner loop keeps them in registers.
         const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
@@ -351,10 +354,11 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     }
                 }
             }
-            if (vector) planarBand.copyInto(inter, vBegin, rows);
+            if (vector) planarBand.copyInto(inter, interSpans, vBegin, rows);
         }
         samples += localSamples;
     });
+    if (vector) ImageSpanAccess::declareKnown(inter);
     const double compMs = comp.ms();
 
     Timer warp;

@@ -4,6 +4,7 @@
 // 4, 6, 1, 3, 5, 7, the order in which two-pixel RGBA registers transpose into planar ones (4
 // unpacks and 4 shuffles, no lane crossing).
 #pragma once
+#include <array>
 #include <cstddef>
 
 #include "fsw/image.hpp"
@@ -33,9 +34,10 @@ constexpr int offset(int x, int ch) {
 // user at a time per thread).
 float* bandBuffer(std::size_t floats);
 
-// Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel). Only call when
+// Pixels [0, width) of a planar row as interleaved RGBA (4 floats per pixel); returns the
+// first and last pixel with a nonzero channel (first > last: none). Only call when
 // avx2Enabled().
-void toRgbaAvx2(const float* row, int width, float* rgba);
+std::array<int, 2> toRgbaAvx2(const float* row, int width, float* rgba);
 
 // A band of `rows` planar rows of an image `width` pixels wide, in this thread's buffer: the
 // AVX2 loops composite into its rows, cleared first, and copy them into the image at the end.
@@ -48,9 +50,11 @@ class Band {
     float* row(int r) const { return data_ + std::size_t(r) * floats_; }
     // Rows [0, rows) to transparent black.
     void clear(int rows) const;
-    // Rows [0, rows) into rows v0 .. v0 + rows - 1 of `image` (width_ wide). Only call when
+    // Rows [0, rows) into rows v0 .. v0 + rows - 1 of `image` (width_ wide), and their spans
+    // of nonzero pixels into spans[v0 ..] (Image::knownSpans; the caller sized them with
+    // ImageSpanAccess::spans and declares them known when every band is done). Only call when
     // avx2Enabled().
-    void copyInto(Image& image, int v0, int rows) const;
+    void copyInto(Image& image, std::array<int, 2>* spans, int v0, int rows) const;
 
   private:
     int width_;

@@ -25,6 +25,7 @@
 #include "render/slice_placement.hpp"
 #include "render/slice_stack.hpp"
 #include "render/warp.hpp"
+#include "util/image_spans.hpp"
 #include "util/parallel.hpp"
 #include "util/prefetch.hpp"
 #include "util/simd.hpp"
@@ -65,8 +66,9 @@ struct Frame {
     float ert = 0.99f;
     const HeadlightShader* shader = nullptr;  // null: unshaded
     Image* inter = nullptr;
-    bool vector = false;    // the AVX2 loop
-    bool bilinear = false;  // TableLookup::Bilinear
+    std::array<int, 2>* interSpans = nullptr;  // its rows' nonzero spans (AVX2 bands)
+    bool vector = false;                       // the AVX2 loop
+    bool bilinear = false;                     // TableLookup::Bilinear
     // Blocks outside these runs hold only scalars whose slabs with any other such block are
     // transparent (slabRuns); null: none known.
     const VisibleBlockRuns* runs = nullptr;
@@ -308,7 +310,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 }
             }
         }
-        planarBand.copyInto(*f.inter, vBegin, vEnd - vBegin);
+        planarBand.copyInto(*f.inter, f.interSpans, vBegin, vEnd - vBegin);
     }
     return samples;
 }
@@ -517,11 +519,14 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     std::atomic<int64_t> samples{0};
 
     Timer comp;
-    if (f.vector)
+    if (f.vector) {
+        // The bands record where their rows are nonzero (the warp then need not scan them).
+        f.interSpans = ImageSpanAccess::spans(inter).data();
         parallelFor((H + kBand - 1) / kBand, threads, 1, [&](int64_t b0, int64_t b1) {
             samples += compositeBandsAvx2(f, int(b0), int(b1));
         });
-    else
+        ImageSpanAccess::declareKnown(inter);
+    } else
         parallelFor(H, threads, 2,
                     [&](int64_t v0, int64_t v1) { samples += rows(f, int(v0), int(v1)); });
     const double compMs = comp.ms();

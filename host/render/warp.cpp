@@ -2,21 +2,27 @@
 // whose filter taps all fall on its zero parts, are left zero without filtering.
 //
 // Per output row, the span of pixels whose (u, v) can reach the intermediate image is computed
-// first (clipSpan); pixels outside it are zeroed (only when `out` is reused: a fresh image is
-// zero already). Inside it each pixel's floor(v) selects a precomputed, conservative range of
-// floor(u) whose taps can touch nonzero texels (the per-row extents dilated by the filter's
-// footprint); pixels outside that range are zero, the others are filtered. Filtering a pixel
-// whose taps are all zero gives +0 exactly, so the conservative test changes no result. The
-// filter sums run in the same order as a plain per-pixel loop (w = wu[dx] * wv[dy],
-// acc += w * t, dy outer, dx inner), four channels at a time with SSE2 where available.
+// first (clipSpan); pixels outside it are zeroed, but only where the image may be nonzero: a
+// fresh image is zero already, and a reused one whose record of nonzero spans is known
+// (Image::knownSpans, kept by the last warp into it) is zeroed only within them. Inside it each
+// pixel's floor(v) selects a precomputed, conservative range of floor(u) whose taps can touch
+// nonzero texels (the per-row extents dilated by the filter's footprint); pixels outside that range
+// are zero, the others are filtered. Filtering a pixel whose taps are all zero gives +0 exactly, so
+// the conservative test changes no result. The per-row extents come from the intermediate image's
+// own record where its writer kept one (the AVX2 compositors), else from a scan. Each output row's
+// span of filtered pixels is recorded. The filter sums run in the same order as a plain per-pixel
+// loop (w = wu[dx] * wv[dy], acc += w * t, dy outer, dx inner), four channels at a time with SSE2
+// where available.
 #include "render/warp.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
+#include "util/image_spans.hpp"
 #include "util/parallel.hpp"
 #include "util/simd.hpp"
 
@@ -151,34 +157,48 @@ struct WarpRow {
     int reachPad;
     // u = (a00 x + cu) + b0, v = (a10 x + cv) + b1, with cu = a01 y, cv = a11 y.
     double a00, a10, cu, cv, b0, b1;
-    bool reused;
+    int zeroLo, zeroHi;  // the pixels that may be nonzero before: skipped ones are zeroed here
 };
+
+// The span of a row's filtered pixels, pixels visited in increasing order.
+struct Drawn {
+    int first = std::numeric_limits<int>::max(), last = -1;
+    void add(int x0, int x1) {
+        first = std::min(first, x0);
+        last = x1;
+    }
+};
+
+// Pixel x skipped: zero unless known to be zero already.
+inline bool mayBeNonzero(const WarpRow& r, int x) {
+    return x >= r.zeroLo && x <= r.zeroHi;
+}
 
 // Output pixels [x0, x1] of a row. Interior: every tap of every pixel lies inside the
 // intermediate image (0 <= u, v, so floor is truncation, and no bounds checks).
 template <bool Bilinear, bool Interior>
-void warpSpan(const WarpRow& r, float* orow, int x0, int x1) {
+void warpSpan(const WarpRow& r, float* orow, int x0, int x1, Drawn& drawn) {
     const double a00 = r.a00, a10 = r.a10, cu = r.cu, cv = r.cv, b0 = r.b0, b1 = r.b1;
     const double uMax = r.W + 1, vMax = r.H + 1;
     const int W = r.W, H = r.H;
     const std::size_t stride = r.stride;
     const float* const inter = r.inter;
     const std::array<int, 2>* const reach = r.reach + r.reachPad;
-    const bool reused = r.reused;
     for (int x = x0; x <= x1; ++x) {
         const double u = a00 * x + cu + b0;
         const double v = a10 * x + cv + b1;
         float* const p = orow + std::size_t(x) * 4;
         if (!Interior && (u < -2 || v < -2 || u > uMax || v > vMax)) {
-            if (reused) storeZero(p);
+            if (mayBeNonzero(r, x)) storeZero(p);
             continue;
         }
         const int iu = Interior ? int(u) : floorInt(u), iv = Interior ? int(v) : floorInt(v);
         const std::array<int, 2> rc = reach[iv];
         if (iu < rc[0] || iu > rc[1]) {  // every tap on zero texels
-            if (reused) storeZero(p);
+            if (mayBeNonzero(r, x)) storeZero(p);
             continue;
         }
+        drawn.add(x, x);
         const float fu = float(u - iu), fv = float(v - iv);
         Acc acc;
         if (Bilinear) {
@@ -272,14 +292,13 @@ inline void catmullRomSum2(__m128 wuA, __m128 wvA, const float* tA, __m128 wuB, 
 // Interior pixels [x0, x1], two at a time: the coordinates in double lanes, the weights of
 // both pixels together; the same operations per value as warpSpan<Bilinear, true>.
 template <bool Bilinear>
-void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
+void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1, Drawn& drawn) {
     const __m128d a00 = _mm_set1_pd(r.a00), a10 = _mm_set1_pd(r.a10);
     const __m128d cu = _mm_set1_pd(r.cu), cv = _mm_set1_pd(r.cv);
     const __m128d b0 = _mm_set1_pd(r.b0), b1 = _mm_set1_pd(r.b1);
     const std::size_t stride = r.stride;
     const float* const inter = r.inter;
     const std::array<int, 2>* const reach = r.reach + r.reachPad;
-    const bool reused = r.reused;
     const __m128 one = _mm_set1_ps(1.0f);
     int x = x0;
     for (; x + 1 <= x1; x += 2) {
@@ -328,6 +347,7 @@ void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
                                stride, accA.v, accB.v);
                 accA.store(orow + std::size_t(x) * 4);
                 accB.store(orow + std::size_t(x + 1) * 4);
+                drawn.add(x, x + 1);
                 continue;
             }
         }
@@ -336,9 +356,10 @@ void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
             const int pu = ii[k], pv = ii[2 + k];
             const std::array<int, 2> rc = reach[pv];
             if (pu < rc[0] || pu > rc[1]) {  // every tap on zero texels
-                if (reused) storeZero(p);
+                if (mayBeNonzero(r, x + k)) storeZero(p);
                 continue;
             }
+            drawn.add(x + k, x + k);
             Acc acc;
             if (Bilinear)
                 acc.v = bilinearSum(w[k], inter + std::size_t(pv) * stride + std::size_t(pu) * 4,
@@ -350,7 +371,7 @@ void warpSpanInterior2(const WarpRow& r, float* orow, int x0, int x1) {
             acc.store(p);
         }
     }
-    if (x <= x1) warpSpan<Bilinear, true>(r, orow, x, x1);
+    if (x <= x1) warpSpan<Bilinear, true>(r, orow, x, x1, drawn);
 }
 #endif
 
@@ -370,8 +391,8 @@ __attribute__((target("avx2"))) inline void storeClamped2(float* p, __m256 acc) 
 // zero; any other group is filtered whole (a pixel whose taps are all zero filters to +0,
 // what storeZero writes). Returns the first pixel not done (fewer than four left).
 template <bool Bilinear>
-__attribute__((target("avx2"))) int warpInteriorAvx2(const WarpRow& r, float* orow, int x0,
-                                                     int x1) {
+__attribute__((target("avx2"))) int warpInteriorAvx2(const WarpRow& r, float* orow, int x0, int x1,
+                                                     Drawn& drawn) {
     const __m256d a00 = _mm256_set1_pd(r.a00), a10 = _mm256_set1_pd(r.a10);
     const __m256d cu = _mm256_set1_pd(r.cu), cv = _mm256_set1_pd(r.cv);
     const __m256d b0 = _mm256_set1_pd(r.b0), b1 = _mm256_set1_pd(r.b1);
@@ -379,7 +400,6 @@ __attribute__((target("avx2"))) int warpInteriorAvx2(const WarpRow& r, float* or
     const std::size_t stride = r.stride;
     const float* const inter = r.inter;
     const std::array<int, 2>* const reach = r.reach + r.reachPad;
-    const bool reused = r.reused;
     const __m256 zero = _mm256_setzero_ps();
     int x = x0;
     for (; x + 3 <= x1; x += 4) {
@@ -397,12 +417,13 @@ __attribute__((target("avx2"))) int warpInteriorAvx2(const WarpRow& r, float* or
         }
         float* const p = orow + std::size_t(x) * 4;
         if (!any) {
-            if (reused) {
+            if (x + 3 >= r.zeroLo && x <= r.zeroHi) {
                 _mm256_storeu_ps(p, zero);
                 _mm256_storeu_ps(p + 8, zero);
             }
             continue;
         }
+        drawn.add(x, x + 3);
         const __m128 fu = _mm256_cvtpd_ps(_mm256_sub_pd(u, _mm256_cvtepi32_pd(iu)));
         const __m128 fv = _mm256_cvtpd_ps(_mm256_sub_pd(v, _mm256_cvtepi32_pd(iv)));
         if (Bilinear) {
@@ -481,7 +502,7 @@ __attribute__((target("avx2"))) int warpInteriorAvx2(const WarpRow& r, float* or
 #endif
 
 template <bool Bilinear>
-void warpRow(const WarpRow& r, float* orow, int xa, int xb) {
+void warpRow(const WarpRow& r, float* orow, int xa, int xb, Drawn& drawn) {
     // Interior pixels: taps iu + tapLo..tapHi inside [0, W), i.e. -tapLo <= u < W - tapHi.
     const double lo = Bilinear ? 0 : 1, hiU = r.W - (Bilinear ? 1 : 2),
                  hiV = r.H - (Bilinear ? 1 : 2);
@@ -489,19 +510,19 @@ void warpRow(const WarpRow& r, float* orow, int xa, int xb) {
     narrowSpan(r.a00, r.cu, r.b0, lo, hiU, ia, ib);
     narrowSpan(r.a10, r.cv, r.b1, lo, hiV, ia, ib);
     if (ia > ib) {
-        warpSpan<Bilinear, false>(r, orow, xa, xb);
+        warpSpan<Bilinear, false>(r, orow, xa, xb, drawn);
         return;
     }
-    warpSpan<Bilinear, false>(r, orow, xa, ia - 1);
+    warpSpan<Bilinear, false>(r, orow, xa, ia - 1, drawn);
 #if defined(FSW_HAVE_AVX2_WARP)
-    if (avx2Enabled()) ia = warpInteriorAvx2<Bilinear>(r, orow, ia, ib);
+    if (avx2Enabled()) ia = warpInteriorAvx2<Bilinear>(r, orow, ia, ib, drawn);
 #endif
 #if defined(__SSE2__)
-    warpSpanInterior2<Bilinear>(r, orow, ia, ib);
+    warpSpanInterior2<Bilinear>(r, orow, ia, ib, drawn);
 #else
-    warpSpan<Bilinear, true>(r, orow, ia, ib);
+    warpSpan<Bilinear, true>(r, orow, ia, ib, drawn);
 #endif
-    warpSpan<Bilinear, false>(r, orow, ib + 1, xb);
+    warpSpan<Bilinear, false>(r, orow, ib + 1, xb, drawn);
 }
 
 }  // namespace
@@ -515,8 +536,10 @@ Image warpImage(const Image& inter, const ShearWarp& sw, int width, int height, 
 
 void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int width, int height,
                    WarpFilter filter, int threads, std::array<double, 2> uvScale) {
-    // A fresh image is zero; a reused one gets its unreached pixels zeroed row by row.
+    // A fresh image is zero; a reused one gets its unreached pixels zeroed row by row, where
+    // its record says they may be nonzero (everywhere when it has none).
     const bool reused = out.width() == width && out.height() == height;
+    const bool recorded = reused && out.knownSpans();
     if (!reused) out = Image(width, height);
     // Inverse warp is affine: (u, v) = A (x, y) + b, scaled for a zoomed intermediate image.
     const std::array<double, 6> A = sw.inverseWarpAffine();
@@ -525,21 +548,26 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
     const double b0 = A[4] * uvScale[0], b1 = A[5] * uvScale[1];
     const int W = inter.width(), H = inter.height();
     const bool bilinear = filter == WarpFilter::Bilinear;
-    // Columns [lo, hi] of each intermediate row outside which it is all zero.
-    std::vector<std::array<int, 2>> extent(std::size_t(H), {W, -1});
-    parallelFor(H, threads, 16, [&](int64_t r0, int64_t r1) {
-        for (int64_t r = r0; r < r1; ++r) {
-            const float* row = inter.at(0, int(r));
-            auto nonzero = [&](int x) {
-                const float* p = row + std::size_t(x) * 4;
-                return p[0] != 0 || p[1] != 0 || p[2] != 0 || p[3] != 0;
-            };
-            int lo = 0, hi = W - 1;
-            while (lo < W && !nonzero(lo)) ++lo;
-            while (hi > lo && !nonzero(hi)) --hi;
-            if (lo < W) extent[std::size_t(r)] = {lo, hi};
-        }
-    });
+    // Columns [lo, hi] of each intermediate row outside which it is all zero: the image's own
+    // record, else a scan.
+    const std::vector<std::array<int, 2>>* known = inter.knownSpans();
+    std::vector<std::array<int, 2>> scanned;
+    if (!known) scanned.assign(std::size_t(H), {W, -1});
+    if (!known)
+        parallelFor(H, threads, 16, [&](int64_t r0, int64_t r1) {
+            for (int64_t r = r0; r < r1; ++r) {
+                const float* row = inter.at(0, int(r));
+                auto nonzero = [&](int x) {
+                    const float* p = row + std::size_t(x) * 4;
+                    return p[0] != 0 || p[1] != 0 || p[2] != 0 || p[3] != 0;
+                };
+                int lo = 0, hi = W - 1;
+                while (lo < W && !nonzero(lo)) ++lo;
+                while (hi > lo && !nonzero(hi)) --hi;
+                if (lo < W) scanned[std::size_t(r)] = {lo, hi};
+            }
+        });
+    const std::vector<std::array<int, 2>>& extent = known ? *known : scanned;
     const int tapLo = bilinear ? 0 : -1, tapHi = bilinear ? 1 : 2;  // taps iu + tapLo..tapHi
     // reach[iv + kPad]: the floor(u) whose taps (rows iv + tapLo..tapHi) can touch a nonzero
     // texel lie in [lo, hi] (the hull of the dilated extents; empty when lo > hi).
@@ -568,12 +596,20 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
     base.a10 = a10;
     base.b0 = b0;
     base.b1 = b1;
-    base.reused = reused;
-    float* const outData = out.pixels().data();
+    // The record of the output's nonzero spans: read per row (the last frame's), rewritten in
+    // place with this frame's, declared known when every row is done.
+    std::vector<std::array<int, 2>>& spans = ImageSpanAccess::spans(out);
+    float* const outData = ImageSpanAccess::pixels(out);
     parallelFor(height, threads, 4, [&](int64_t y0, int64_t y1) {
         WarpRow r = base;
         for (int64_t y = y0; y < y1; ++y) {
             float* const orow = outData + std::size_t(y) * std::size_t(width) * 4;
+            std::array<int, 2>& span = spans[std::size_t(y)];
+            const std::array<int, 2> before = !reused    ? std::array<int, 2>{0, -1}
+                                              : recorded ? span
+                                                         : std::array<int, 2>{0, width - 1};
+            r.zeroLo = std::max(before[0], 0);
+            r.zeroHi = std::min(before[1], width - 1);
             r.cu = a01 * double(y);
             r.cv = a11 * double(y);
             // Pixels whose (u, v) can reach the intermediate image, widened by one pixel
@@ -581,22 +617,30 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
             int xa = 0, xb = width - 1;
             clipSpan(a00, r.cu + b0, -2, W + 1, xa, xb);
             clipSpan(a10, r.cv + b1, -2, H + 1, xa, xb);
-            if (reused) {
-                if (xa > xb) {
-                    std::memset(orow, 0, std::size_t(width) * 4 * sizeof(float));
-                    continue;
-                }
-                std::memset(orow, 0, std::size_t(xa) * 4 * sizeof(float));
-                std::memset(orow + std::size_t(xb + 1) * 4, 0,
-                            std::size_t(width - 1 - xb) * 4 * sizeof(float));
+            // Zero the pixels [lo, hi] outside the span that may be nonzero.
+            auto zero = [&](int lo, int hi) {
+                lo = std::max(lo, r.zeroLo);
+                hi = std::min(hi, r.zeroHi);
+                if (lo <= hi)
+                    std::memset(orow + std::size_t(lo) * 4, 0,
+                                std::size_t(hi - lo + 1) * 4 * sizeof(float));
+            };
+            Drawn drawn;
+            if (xa > xb) {
+                zero(0, width - 1);
+            } else {
+                zero(0, xa - 1);
+                zero(xb + 1, width - 1);
+                if (bilinear)
+                    warpRow<true>(r, orow, xa, xb, drawn);
+                else
+                    warpRow<false>(r, orow, xa, xb, drawn);
             }
-            if (xa > xb) continue;
-            if (bilinear)
-                warpRow<true>(r, orow, xa, xb);
-            else
-                warpRow<false>(r, orow, xa, xb);
+            span = drawn.last < 0 ? std::array<int, 2>{0, -1}
+                                  : std::array<int, 2>{drawn.first, drawn.last};
         }
     });
+    ImageSpanAccess::declareKnown(out);
 }
 
 }  // namespace fsw

@@ -1,20 +1,57 @@
 // RGBA float images (premultiplied alpha) and writing them with OpenImageIO.
 #pragma once
 #include <array>
+#include <atomic>
 #include <string>
 #include <vector>
 
 namespace fsw {
+
+struct ImageSpanAccess;
 
 class Image {
   public:
     Image() = default;
     Image(int width, int height)
         : w_(width), h_(height), px_(std::size_t(width) * height * 4, 0.f) {}
+    Image(const Image& o) : w_(o.w_), h_(o.h_), px_(o.px_), spans_(o.spans_), known_(o.known()) {}
+    Image(Image&& o) noexcept
+        : w_(o.w_),
+          h_(o.h_),
+          px_(std::move(o.px_)),
+          spans_(std::move(o.spans_)),
+          known_(o.known()) {
+        o.w_ = o.h_ = 0;
+        o.forgetSpans();
+    }
+    Image& operator=(const Image& o) {
+        if (this != &o) {
+            w_ = o.w_;
+            h_ = o.h_;
+            px_ = o.px_;
+            spans_ = o.spans_;
+            known_.store(o.known(), std::memory_order_relaxed);
+        }
+        return *this;
+    }
+    Image& operator=(Image&& o) noexcept {
+        if (this != &o) {
+            w_ = o.w_;
+            h_ = o.h_;
+            px_ = std::move(o.px_);
+            spans_ = std::move(o.spans_);
+            known_.store(o.known(), std::memory_order_relaxed);
+            o.w_ = o.h_ = 0;
+            o.px_.clear();
+            o.forgetSpans();
+        }
+        return *this;
+    }
 
     // Makes the image width x height and all zero (transparent black), reusing its memory
     // where it has room: for frames whose size changes a little, no allocation, no page faults.
     void reset(int width, int height) {
+        forgetSpans();
         w_ = width;
         h_ = height;
         px_.assign(std::size_t(width) * std::size_t(height) * 4, 0.f);
@@ -23,6 +60,7 @@ class Image {
     // Makes the image width x height without clearing it (for a caller that writes every
     // pixel itself, e.g. row by row on its threads); memory reused as by reset.
     void resize(int width, int height) {
+        forgetSpans();
         w_ = width;
         h_ = height;
         px_.resize(std::size_t(width) * std::size_t(height) * 4);
@@ -31,14 +69,37 @@ class Image {
     int width() const { return w_; }
     int height() const { return h_; }
     // Pixel (x, y), y down; 4 floats: premultiplied r, g, b and alpha.
-    float* at(int x, int y) { return &px_[(std::size_t(y) * w_ + x) * 4]; }
+    float* at(int x, int y) {
+        forgetSpans();
+        return &px_[(std::size_t(y) * w_ + x) * 4];
+    }
     const float* at(int x, int y) const { return &px_[(std::size_t(y) * w_ + x) * 4]; }
-    std::vector<float>& pixels() { return px_; }
+    std::vector<float>& pixels() {
+        forgetSpans();
+        return px_;
+    }
     const std::vector<float>& pixels() const { return px_; }
 
+    // Where the image is known to be zero: per row y, the columns [first, last] outside which
+    // every pixel of the row is zero (first > last: the whole row), or nullptr when not known.
+    // The renderers' writers that know it keep it (the warp, so that a frame rendered into a
+    // reused image clears only what the last one drew); every mutable access above forgets
+    // it, so a pointer or reference into the pixels must not be written through once a
+    // renderer has written the image.
+    const std::vector<std::array<int, 2>>* knownSpans() const {
+        return known() && spans_.size() == std::size_t(h_) ? &spans_ : nullptr;
+    }
+
   private:
+    friend struct ImageSpanAccess;  // host/util/image_spans.hpp
+    bool known() const { return known_.load(std::memory_order_relaxed); }
+    // Relaxed atomic: rows are written through at() on several threads at once.
+    void forgetSpans() { known_.store(false, std::memory_order_relaxed); }
+
     int w_ = 0, h_ = 0;
     std::vector<float> px_;
+    std::vector<std::array<int, 2>> spans_;
+    std::atomic<bool> known_{false};
 };
 
 // Composites the image over an opaque background colour: result alpha 1.
