@@ -255,7 +255,12 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const bool hasNext = kk + 1 < K;
                 const AxisPlacement& PJ = pj[std::size_t(k)];
-                const int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
+                int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
+                if (runs) {  // rows v tap row pair j0 = v + tap(0)
+                    const std::array<int, 2>& has = runs->rowsWithRuns[std::size_t(k)];
+                    va = std::max(va, has[0] - PJ.tap(0));
+                    vb = std::min(vb, has[1] - PJ.tap(0));
+                }
                 for (int v = va; v <= vb; ++v) {
                     OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
                     float* row = vector ? planarBand.row(v - vBegin) : inter.at(0, v);
@@ -272,6 +277,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                     const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
                     const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
                     const int nRuns = runs ? runs->count(rowPair) : 1;
+                    if (nRuns == 0) continue;
                     if (vector) {
                         vrun.row = base;
                         vrun.codes = codes;

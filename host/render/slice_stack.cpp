@@ -113,6 +113,14 @@ VisibleBlockRuns VisibleBlockRuns::build(const SliceStack& s,
     });
     r.offsets.assign(rows + 1, 0);
     for (std::size_t row = 0; row < rows; ++row) r.offsets[row + 1] = r.offsets[row] + count[row];
+    r.rowsWithRuns.assign(std::size_t(s.K), {s.J, -1});
+    for (int k = 0; k < s.K; ++k)
+        for (int j = 0; j < s.J; ++j)
+            if (count[std::size_t(k) * std::size_t(s.J) + std::size_t(j)]) {
+                std::array<int, 2>& range = r.rowsWithRuns[std::size_t(k)];
+                range[0] = std::min(range[0], j);
+                range[1] = j;
+            }
     r.bounds.assign(2 * std::size_t(r.offsets[rows]), 0);
     parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
         for (int64_t row = r0; row < r1; ++row) {

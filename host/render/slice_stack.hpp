@@ -68,6 +68,9 @@ struct VisibleBlockRuns {
     // bounds, stored contiguously in row-pair order (a band's rows share cache lines).
     std::vector<uint32_t> offsets;
     std::vector<uint16_t> bounds;
+    // Per slice k, the first and last j0 whose row pair has a run (first > last: none), so that
+    // a renderer need not visit the empty row pairs above and below them one by one.
+    std::vector<std::array<int, 2>> rowsWithRuns;
 
     // `transparent(lo, hi)`: whether a block with that min and max is skipped.
     static VisibleBlockRuns build(const SliceStack& s,
