@@ -121,6 +121,47 @@ TEST(Simd, ClassicAvx2LoopGivesThePortableImageFromCodedTaps) {
     expectSameImages<ClassicRenderer>("classic, coded taps", true, true);
 }
 
+// Rows of more than 64 blocks of eight pixels (the AVX2 loop's bit words): a volume 700 voxels
+// wide, with gaps and a zero tail, seen along its short axes and obliquely.
+TEST(Simd, ClassicAvx2LoopGivesThePortableImageOnWideRows) {
+    if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+    Avx2Switch keep;
+    Volume vol = test::noisyBlock({700, 18, 12}, {3, 2, 1}, {690, 16, 11}, 5);
+    for (int64_t x = 100; x < 180; ++x)  // a transparent gap of 80 voxels
+        for (int64_t y = 0; y < 18; ++y)
+            for (int64_t z = 0; z < 12; ++z) vol.setValueAt(vol.index(x, y, z), 0.0);
+    ClassicRenderer r(vol);
+    const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {1.0, 0.8, 0.9, 1, 0.7}});
+    int wide = 0;
+    for (const auto& ae : {std::pair{0.0, 0.0}, {8.0, 5.0}, {-12.0, 60.0}, {180.0, -20.0}})
+        for (const double ert : {0.5, 1.0})
+            for (const bool shaded : {false, true}) {
+                View view;
+                view.azimuth = ae.first;
+                view.elevation = ae.second;
+                view.width = 160;
+                view.height = 48;
+                RenderOptions o;
+                o.ertThreshold = ert;
+                o.shading.enabled = shaded;
+                o.threads = 2;
+                o.skipEmpty = !(shaded && ert == 1.0);
+                RenderStats portable, vector;
+                setAvx2Enabled(false);
+                const Image ref = r.render(tf, view, o, &portable);
+                setAvx2Enabled(true);
+                const Image img = r.render(tf, view, o, &vector);
+                wide += vector.interWidth > 64 * 8;
+                const std::string what = "az " + std::to_string(ae.first) + " el " +
+                                         std::to_string(ae.second) + ", ert " +
+                                         std::to_string(ert) + (shaded ? ", shaded" : "");
+                EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
+                EXPECT_EQ(vector.samples, portable.samples) << what;
+                EXPECT_GT(vector.samples, 0) << what;
+            }
+    EXPECT_GE(wide, 8);  // most frames' intermediate rows span several bit words
+}
+
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
     expectSameImages<PreintegratedRenderer>("pre-integrated", false, true);
 }

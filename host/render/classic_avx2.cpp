@@ -1,17 +1,24 @@
-// AVX2 compositing of a slice row in aligned blocks of eight pixels: eight samples interpolated,
-// tested and indexed at once (taps by unaligned loads, opaque pixels masked by the skip links
-// and jumped in runs), all eight classified two per register, transposed to planar channels
-// and composited at once onto planar rows (planar_rows.hpp), the pixels reaching the ERT
-// threshold marked opaque by one store. Measured against the alternatives: compositing the
+// AVX2 compositing of a slice row in aligned blocks of eight pixels: the row's blocks visited by
+// the set bits of its visible and not yet opaque blocks (one loop per row, whatever its runs:
+// engine 11% faster than a call and a loop per run, whose exits the branch predictor missed;
+// brainsmall, long runs, 2-4% slower), eight samples interpolated, tested and indexed at once
+// (taps by unaligned loads, opaque pixels masked), all eight classified two per register,
+// transposed to planar channels and composited at once onto planar rows (planar_rows.hpp), the
+// pixels reaching the ERT threshold marked opaque by one store. Measured against the
+// alternatives: compositing the
 // interleaved pixels two per register 11-19% slower on bonsai and brainsmall (the same on
 // engine); a test per pair, or a branch per opaque pixel, 4-16% slower (unpredictable on
 // sparse blocks); gathering the table into planar registers 1.7x slower (8 gathers of 8 per
 // 8 samples); 8-bit taps through a palette gather 1.4x slower than float taps.
 #include "render/classic_avx2.hpp"
 
+#include <algorithm>
+
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
 #include "render/avx2_shading.hpp"
+#include "render/slice_stack.hpp"
+#include "util/prefetch.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -70,6 +77,9 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), k.maxIndex);
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
+    // Through memory: eight loads of the indices instead of the eight extracts GCC would pick
+    // (1-2% faster).
+    __asm__("" : "+m"(at));
     const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
     alignas(32) double lit[8], spec[8];
     if (kShade) {
@@ -94,48 +104,120 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     return todo;
 }
 
+// kTapLanes[r][t]: the lanes of a pixel block whose taps start r past a tap block's start
+// (lanes l < 8 - r tap its block, the others the next) that tap a visible block, for
+// t = (this block visible) + 2 (the next visible).
+constexpr int32_t tapLane(int r, int t, int l) {
+    return ((l < 8 - r) ? (t & 1) : (t >> 1)) ? -1 : 0;
+}
+#define FSW_TAP_LANES(r, t)                                                                       \
+    {                                                                                             \
+        tapLane(r, t, 0), tapLane(r, t, 1), tapLane(r, t, 2), tapLane(r, t, 3), tapLane(r, t, 4), \
+            tapLane(r, t, 5), tapLane(r, t, 6), tapLane(r, t, 7)                                  \
+    }
+#define FSW_TAP_LANES_R(r) \
+    { FSW_TAP_LANES(r, 0), FSW_TAP_LANES(r, 1), FSW_TAP_LANES(r, 2), FSW_TAP_LANES(r, 3) }
+alignas(32) constexpr int32_t kTapLanes[8][4][8] = {
+    FSW_TAP_LANES_R(0), FSW_TAP_LANES_R(1), FSW_TAP_LANES_R(2), FSW_TAP_LANES_R(3),
+    FSW_TAP_LANES_R(4), FSW_TAP_LANES_R(5), FSW_TAP_LANES_R(6), FSW_TAP_LANES_R(7)};
+#undef FSW_TAP_LANES_R
+#undef FSW_TAP_LANES
+
+// Bits p .. p + 63 of the bit string `bits` (`words` words, zero outside them), p any integer.
+FSW_AVX2_INLINE uint64_t bitsFrom(const uint64_t* bits, int words, int64_t p) {
+    const int64_t w = p >= 0 ? p / 64 : -((63 - p) / 64);  // floor(p / 64)
+    const int sh = int(p - 64 * w);
+    const uint64_t lo = w >= 0 && w < words ? bits[w] : 0;
+    if (!sh) return lo;
+    const uint64_t hi = w + 1 >= 0 && w + 1 < words ? bits[w + 1] : 0;
+    return (lo >> sh) | (hi << (64 - sh));
+}
+
 template <bool kShade>
-FSW_AVX2_INLINE int64_t compositeRun(const ClassicRun& a, OpaqueLinks& links, int u, int end,
-                                     float* planarRow) {
+FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels& px,
+                                     OpaqueLinks& links, float* planarRow) {
+    static_assert(SliceStack::kBlock == planar::kPixels, "tap blocks and pixel blocks of eight");
+    if (px.first > px.end) return 0;
     const RunConstants k = runConstants(a);
-    const int* next = links.data();
+    int* const next = links.data();
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
+    // off = 8 q + r with 0 <= r < 8: lane l of pixel block p taps block p + q where l < 8 - r,
+    // block p + q + 1 in the other lanes.
+    const int q = a.off >= 0 ? a.off / 8 : -((7 - a.off) / 8), r = a.off - 8 * q;
+    const int32_t(*const tapLanes)[8] = kTapLanes[r];
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i lo = _mm256_set1_epi32(px.first), hi = _mm256_set1_epi32(px.end + 1);
+    const int firstBlock = px.first / 8, lastBlock = px.end / 8;
     int64_t walked = 0;
-    while (u <= end) {
-        // The block of pixel u; its pixels before u are masked.
-        const int first = u & ~(planar::kPixels - 1);
-        const __m256 valid = _mm256_castsi256_ps(avx2::openLanes(first, u, end, a.terminate, next));
-        const unsigned open = unsigned(_mm256_movemask_ps(valid));
-        if (!open) {
-            // The block's pixels from u on are opaque: jump the opaque run. Otherwise the next
-            // group is simply the next block (its opaque pixels masked), so that its loads need
-            // not wait for a walk of the skip links.
-            u = links.find(u);
-            continue;
+    for (int w = firstBlock / 64; w <= lastBlock / 64; ++w) {
+        const int p0 = 64 * w;
+        const uint64_t t0 = bitsFrom(px.tapBits, px.tapWords, int64_t(p0) + q);
+        const uint64_t t1 = r ? bitsFrom(px.tapBits, px.tapWords, int64_t(p0) + q + 1) : 0;
+        uint64_t m = (t0 | t1) & px.openBlocks[w];
+        if (firstBlock > p0) m &= ~uint64_t(0) << (firstBlock - p0);
+        if (lastBlock < p0 + 63) m &= ~uint64_t(0) >> (63 - (lastBlock - p0));
+        if (!m) continue;
+        if (px.prefetch) {
+            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m)));
+            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m)) + 7);
+            if (a.codes)
+                prefetchTapRows(a.codes, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
+                                px.prefetchTop);
+            else
+                prefetchTapRows(a.row, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
+                                px.prefetchTop);
         }
-        walked += __builtin_popcount(open);
-        __m256 vis, c2[4];
-        if (classifyBlock<kShade>(a, k, shade, first, valid, vis, c2))
+        uint64_t closed = 0;  // blocks whose pixels are all opaque now
+        while (m) {
+            const int bit = __builtin_ctzll(m);
+            m &= m - 1;
+            const int first = 8 * (p0 + bit);
+            // The lanes whose tap block is visible, inside [first, end] and not opaque.
+            const __m256i tapVisible = _mm256_load_si256(reinterpret_cast<const __m256i*>(
+                tapLanes[((t0 >> bit) & 1) | ((t1 >> bit) & 1) << 1]));
+            const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
+            const __m256i inside =
+                _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
+            __m256i lanes = _mm256_and_si256(tapVisible, inside);
+            if (a.terminate)
+                lanes = _mm256_and_si256(
+                    lanes,
+                    _mm256_cmpeq_epi32(
+                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first)), x));
+            const __m256 valid = _mm256_castsi256_ps(lanes);
+            const unsigned open = unsigned(_mm256_movemask_ps(valid));
+            if (!open) continue;
+            walked += __builtin_popcount(open);
+            __m256 vis, c2[4];
+            if (!classifyBlock<kShade>(a, k, shade, first, valid, vis, c2)) continue;
             avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, a.terminate, k.ert,
                                  links, first);
-        u = first + planar::kPixels;
+            if (a.terminate) {
+                const __m256i links8 =
+                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first));
+                const __m256i open8 = _mm256_cmpeq_epi32(links8, x);
+                closed |= uint64_t(_mm256_testz_si256(open8, open8)) << bit;
+            }
+        }
+        px.openBlocks[w] &= ~closed;
     }
     return walked;
 }
 
 }  // namespace
 
-__attribute__((target("avx2"))) int64_t compositeClassicRunAvx2(const ClassicRun& a,
-                                                                OpaqueLinks& links, int u, int end,
+__attribute__((target("avx2"))) int64_t compositeClassicRowAvx2(const ClassicRun& a,
+                                                                const ClassicRowPixels& px,
+                                                                OpaqueLinks& links,
                                                                 float* planarRow) {
-    return a.shader ? compositeRun<true>(a, links, u, end, planarRow)
-                    : compositeRun<false>(a, links, u, end, planarRow);
+    return a.shader ? compositeRow<true>(a, px, links, planarRow)
+                    : compositeRow<false>(a, px, links, planarRow);
 }
 
 #else
 
-int64_t compositeClassicRunAvx2(const ClassicRun&, OpaqueLinks&, int, int, float*) {
+int64_t compositeClassicRowAvx2(const ClassicRun&, const ClassicRowPixels&, OpaqueLinks&, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
 

@@ -34,13 +34,31 @@ struct ClassicRun {
     float codeZero = 0, codeScale = 0;
 };
 
-// Composites pixels [u, end] of `run` front to back onto a row of the intermediate image
-// stored planar (planar_rows.hpp, whole blocks), skipping the opaque pixels of `links`. Works
-// in aligned blocks of eight pixels, so the taps are read from up to 7 floats before
-// row[u + off] (SliceStack::kHeadPad) to 7 floats past row[end + off + 1] (kTailPad), the
-// gradients likewise. Returns the samples walked (the pixels of [u, end] not opaque). Only call
+// Which pixels of a slice row pair are composited: those of [first, end] whose tap block is
+// visible and which are not opaque. Tap i0 = x + off of pixel x lies in min-max block i0 / 8;
+// block b is visible when bit b % 64 of tapBits[b / 64] is set (tapWords words). `openBlocks`
+// (one bit per aligned block of eight pixels, the row's words) has the bit of a block cleared
+// once all its pixels are opaque: such blocks are not visited again. With `prefetch`, the next
+// slice's taps of the visited pixels (`nextSlice` taps on) are asked for, their top row only
+// with `prefetchTop`.
+struct ClassicRowPixels {
+    int first = 0, end = -1;
+    const uint64_t* tapBits = nullptr;
+    int tapWords = 0;
+    uint64_t* openBlocks = nullptr;
+    bool prefetch = false, prefetchTop = false;
+    int64_t nextSlice = 0;
+};
+
+// Composites the pixels `px` of `run` front to back onto a row of the intermediate image stored
+// planar (planar_rows.hpp, whole blocks), marking the pixels that reach `run.ert` opaque in
+// `links` (data()[x] != x: opaque; the links are not walked, only read and written as flags).
+// Works in aligned blocks of eight pixels, visited by the set bits of the visible and open
+// blocks (no branch per run of blocks), so the taps are read from up to 7 floats before
+// row[first + off] (SliceStack::kHeadPad) to 7 floats past row[end + off + 1] (kTailPad), the
+// gradients likewise. Returns the samples walked (the pixels composited or tested). Only call
 // when avx2Enabled().
-int64_t compositeClassicRunAvx2(const ClassicRun& run, OpaqueLinks& links, int u, int end,
-                                float* planarRow);
+int64_t compositeClassicRowAvx2(const ClassicRun& run, const ClassicRowPixels& px,
+                                OpaqueLinks& links, float* planarRow);
 
 }  // namespace fsw

@@ -212,6 +212,11 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         opt.skipEmpty ? &impl_->visibleRuns(sw.principalAxis, S, lut, threads) : nullptr;
     const double runsMs = runsTimer.ms();
     const uint16_t allBlocks[2] = {0, uint16_t(S.blocksPerRow)};
+    // The same as bits, for the AVX2 loop.
+    const int tapWords = runs ? runs->words : (S.blocksPerRow + 63) / 64;
+    std::vector<uint64_t> allTapBits(runs ? 0 : std::size_t(tapWords), 0);
+    for (int b = 0; b < (runs ? 0 : S.blocksPerRow); ++b)
+        allTapBits[std::size_t(b / 64)] |= uint64_t(1) << (b % 64);
 
     Timer comp;
     // Bands of rows, each walked slice by slice (front to back) so that a slice's rows are
@@ -239,6 +244,9 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         vrun.codeZero = S.codeZero;
         vrun.codeScale = S.codeScale;
         std::array<OpaqueLinks, kBand> bandLinks;
+        // The AVX2 loop's blocks of eight pixels not yet all opaque, a bit each, per band row.
+        const int openWords = (planar::blocks(W) + 63) / 64;
+        std::vector<uint64_t> openBlocks(vector ? std::size_t(kBand) * std::size_t(openWords) : 0);
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
         const planar::Band planarBand(W, vector ? kBand : 0);
@@ -251,6 +259,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             else
                 std::memset(inter.at(0, vBegin), 0, std::size_t(rows) * std::size_t(W) * 16);
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
+            std::fill(openBlocks.begin(), openBlocks.end(), ~uint64_t(0));
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const bool hasNext = kk + 1 < K;
@@ -285,6 +294,19 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         vrun.wi = wi;
                         vrun.wj = wj;
                         if (shade) vrun.gradients = &S.gradients[rowStart * 3];
+                        // The row's visible blocks by their bits, every run at once.
+                        ClassicRowPixels px;
+                        px.first = PI.first(I);
+                        px.end = uEnd;
+                        px.tapBits = runs ? runs->blockBits(rowPair) : allTapBits.data();
+                        px.tapWords = tapWords;
+                        px.openBlocks =
+                            &openBlocks[std::size_t(v - vBegin) * std::size_t(openWords)];
+                        px.prefetch = hasNext;
+                        px.prefetchTop = v == va;
+                        px.nextSlice = nextSlice;
+                        localSamples += compositeClassicRowAvx2(vrun, px, links, row);
+                        continue;
                     }
                     int u = links.find(PI.first(I));
                     for (int r = 0; r < nRuns && u <= uEnd; ++r) {
@@ -303,12 +325,6 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                             else
                                 prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
                                                 S.rowStride, v == va);
-                        }
-                        if (vector) {
-                            localSamples += compositeClassicRunAvx2(vrun, links, u, runEnd, row);
-                            u = runEnd + 1;
-                            if (terminate) u = links.find(std::min(u, W));
-                            continue;
                         }
                         while (u <= runEnd) {
                             float s;

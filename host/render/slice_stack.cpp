@@ -98,15 +98,21 @@ VisibleBlockRuns VisibleBlockRuns::build(const SliceStack& s,
     // Pass 1: which blocks are visible, and the runs per row pair; pass 2: the runs in place.
     std::vector<uint8_t> visible(s.blockMin.size());
     std::vector<uint32_t> count(rows + 1, 0);
+    r.words = (s.blocksPerRow + 63) / 64;
+    r.bits.assign(rows * std::size_t(r.words), 0);
     parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
         for (int64_t row = r0; row < r1; ++row) {
             const std::size_t b0 = std::size_t(row) * std::size_t(s.blocksPerRow);
+            uint64_t* bits = &r.bits[std::size_t(row) * std::size_t(r.words)];
             uint32_t n = 0;
             bool inRun = false;
-            for (std::size_t b = b0; b < b0 + std::size_t(s.blocksPerRow); ++b) {
-                visible[b] = !transparent(s.blockMin[b], s.blockMax[b]);
-                if (visible[b] && !inRun) ++n;
-                inRun = visible[b];
+            for (int b = 0; b < s.blocksPerRow; ++b) {
+                const bool vis =
+                    !transparent(s.blockMin[b0 + std::size_t(b)], s.blockMax[b0 + std::size_t(b)]);
+                visible[b0 + std::size_t(b)] = vis;
+                bits[b / 64] |= uint64_t(vis) << (b % 64);
+                if (vis && !inRun) ++n;
+                inRun = vis;
             }
             count[std::size_t(row)] = n;
         }

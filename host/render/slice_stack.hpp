@@ -68,6 +68,10 @@ struct VisibleBlockRuns {
     // bounds, stored contiguously in row-pair order (a band's rows share cache lines).
     std::vector<uint32_t> offsets;
     std::vector<uint16_t> bounds;
+    // The same as bits: block b of row pair r is visible when bit b % 64 of
+    // bits[r * words + b / 64] is set.
+    int words = 0;
+    std::vector<uint64_t> bits;
     // Per slice k, the first and last j0 whose row pair has a run (first > last: none), so that
     // a renderer need not visit the empty row pairs above and below them one by one.
     std::vector<std::array<int, 2>> rowsWithRuns;
@@ -80,6 +84,9 @@ struct VisibleBlockRuns {
         return bounds.data() + 2 * std::size_t(offsets[rowPair]);
     }
     int count(std::size_t rowPair) const { return int(offsets[rowPair + 1] - offsets[rowPair]); }
+    const uint64_t* blockBits(std::size_t rowPair) const {
+        return bits.data() + rowPair * std::size_t(words);
+    }
 };
 
 }  // namespace fsw

@@ -22,7 +22,16 @@ inline void prefetchTapRows(const T* p, int64_t offset, int64_t count, int64_t r
     const std::uintptr_t begin = std::uintptr_t(p) + std::uintptr_t(offset * kSize);
     const std::uintptr_t end = begin + std::uintptr_t(count * kSize);
     const std::uintptr_t below = std::uintptr_t(rowStride * kSize);
-    for (std::uintptr_t a = begin & ~(kLine - 1); a < end; a += kLine) {
+    // The first and last line without a loop (most runs span one or two: a loop's exit would
+    // be mispredicted once per run), the lines between them, if any, in a loop.
+    const std::uintptr_t first = begin & ~(kLine - 1), last = (end - 1) & ~(kLine - 1);
+    if (topRow) {
+        __builtin_prefetch(reinterpret_cast<const void*>(first), 0, 3);
+        __builtin_prefetch(reinterpret_cast<const void*>(last), 0, 3);
+    }
+    __builtin_prefetch(reinterpret_cast<const void*>(first + below), 0, 3);
+    __builtin_prefetch(reinterpret_cast<const void*>(last + below), 0, 3);
+    for (std::uintptr_t a = first + kLine; a < last; a += kLine) {
         if (topRow) __builtin_prefetch(reinterpret_cast<const void*>(a), 0, 3);
         __builtin_prefetch(reinterpret_cast<const void*>(a + below), 0, 3);
     }
