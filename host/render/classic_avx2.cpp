@@ -1,15 +1,14 @@
 // AVX2 compositing of a slice row in aligned blocks of eight pixels: the row's blocks visited by
 // the set bits of its visible and not yet opaque blocks (one loop per row, whatever its runs:
 // engine 11% faster than a call and a loop per run, whose exits the branch predictor missed;
-// brainsmall, long runs, 2-4% slower), eight samples interpolated, tested and indexed at once
-// (taps by unaligned loads, opaque pixels masked), all eight classified two per register,
-// transposed to planar channels and composited at once onto planar rows (planar_rows.hpp), the
-// pixels reaching the ERT threshold marked opaque by one store. Measured against the
-// alternatives: compositing the
-// interleaved pixels two per register 11-19% slower on bonsai and brainsmall (the same on
-// engine); a test per pair, or a branch per opaque pixel, 4-16% slower (unpredictable on
-// sparse blocks); gathering the table into planar registers 1.7x slower (8 gathers of 8 per
-// 8 samples); 8-bit taps through a palette gather 1.4x slower than float taps.
+// brainsmall, long runs, 2-4% slower), eight samples interpolated, tested and indexed at once (taps
+// by unaligned loads, opaque pixels masked), all eight classified two per register, transposed to
+// planar channels and composited at once onto planar rows (planar_rows.hpp), the pixels reaching
+// the ERT threshold marked opaque by one store. Measured against the alternatives: compositing the
+// interleaved pixels two per register 11-19% slower on bonsai and brainsmall (the same on engine);
+// a test per pair, or a branch per opaque pixel, 4-16% slower (unpredictable on sparse blocks);
+// gathering the table into planar registers 1.7x slower (8 gathers of 8 per 8 samples); 8-bit taps
+// through a palette gather 1.4x slower than float taps.
 #include "render/classic_avx2.hpp"
 
 #include <algorithm>
