@@ -111,17 +111,16 @@ FSW_AVX2_INLINE void markOpaqueLanes(OpaqueLinks& links, int first, __m256 opaqu
 }
 
 // Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back
-// onto the planar block at `block` (pixels first .. first + 7) where `visible` (a lane per
-// pixel, in pixel order) and the sample's alpha > 0. With `terminate`, a pixel reaching `ert`
-// is marked opaque.
-FSW_AVX2_INLINE void compositeBlock(const __m256 pairs[4], __m256 visible, float* block,
-                                    bool terminate, __m256 ert, OpaqueLinks& links, int first) {
+// onto the planar block at `block` where `visible` (a lane per pixel, in pixel order) and the
+// sample's alpha > 0. Returns the planar lanes composited whose alpha reached `ert`.
+FSW_AVX2_INLINE __m256 compositeBlock(const __m256 pairs[4], __m256 visible, float* block,
+                                      __m256 ert) {
     __m256 c[4], d[4];
     const __m256 m = planarSamples(pairs, toPlanarOrder(visible), c);
     for (int ch = 0; ch < 4; ++ch) d[ch] = _mm256_load_ps(block + 8 * ch);
     blendOver(d, c, m);
     for (int ch = 0; ch < 4; ++ch) _mm256_store_ps(block + 8 * ch, d[ch]);
-    if (terminate) markOpaqueLanes(links, first, reachedLanes(d, m, ert));
+    return reachedLanes(d, m, ert);
 }
 
 }  // namespace fsw::avx2

@@ -190,9 +190,12 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
             walked += __builtin_popcount(open);
             __m256 vis, c2[4];
             if (!classifyBlock<kShade>(a, k, shade, first, valid, vis, c2)) continue;
-            avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, a.terminate, k.ert,
-                                 links, first);
+            const __m256 reached =
+                avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, k.ert);
+            // Branchless: a branch on whether any lane reached it was 13% slower on engine
+            // (5% faster on brainsmall, whose pixels rarely become opaque).
             if (a.terminate) {
+                avx2::markOpaqueLanes(links, first, reached);
                 const __m256i links8 =
                     _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first));
                 const __m256i open8 = _mm256_cmpeq_epi32(links8, x);

@@ -138,8 +138,9 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
             if (kShade) c = avx2::shadePair(c, lit, spec, l);
             c2[pair] = c;
         }
-        avx2::compositeBlock(c2, _mm256_castsi256_ps(valid), planarRow + std::size_t(first) * 4,
-                             terminate, vert, links, first);
+        const __m256 reached = avx2::compositeBlock(c2, _mm256_castsi256_ps(valid),
+                                                    planarRow + std::size_t(first) * 4, vert);
+        if (terminate) avx2::markOpaqueLanes(links, first, reached);
         u = first + planar::kPixels;
     }
     return walked;
