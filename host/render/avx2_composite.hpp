@@ -95,19 +95,25 @@ FSW_AVX2_INLINE __m256 reachedLanes(const __m256 d[4], __m256 m, __m256 ert) {
 }
 
 // Marks the pixels of the block at pixel `first` in the planar lanes `opaque` opaque, without
-// a branch (which pixels they are is data, unpredictable): the block's eight links are
-// rewritten, the others unchanged.
-FSW_AVX2_INLINE void markOpaqueLanes(OpaqueLinks& links, int first, __m256 opaque) {
+// a branch (which pixels they are is data, unpredictable): the block's eight links (`old`, as
+// loaded before) are rewritten, the others unchanged. Returns the eight links written.
+FSW_AVX2_INLINE __m256i markOpaqueLanes(OpaqueLinks& links, int first, __m256 opaque, __m256i old) {
     alignas(32) static constexpr int kLaneOfPixel[8] = {
         planar::laneOf(0), planar::laneOf(1), planar::laneOf(2), planar::laneOf(3),
         planar::laneOf(4), planar::laneOf(5), planar::laneOf(6), planar::laneOf(7)};
     const __m256i mark = _mm256_castps_si256(_mm256_permutevar8x32_ps(
         opaque, _mm256_load_si256(reinterpret_cast<const __m256i*>(kLaneOfPixel))));
-    int* next = links.data() + first;
     const __m256i lane =
         _mm256_add_epi32(_mm256_set1_epi32(first), _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 8));
-    const __m256i old = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(next), _mm256_blendv_epi8(old, lane, mark));
+    const __m256i now = _mm256_blendv_epi8(old, lane, mark);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(links.data() + first), now);
+    return now;
+}
+
+// The same, the block's links loaded here.
+FSW_AVX2_INLINE void markOpaqueLanes(OpaqueLinks& links, int first, __m256 opaque) {
+    markOpaqueLanes(links, first, opaque,
+                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(links.data() + first)));
 }
 
 // Composites the samples `pairs` (two-pixel RGBA registers, pixels 0-1 .. 6-7) front to back

@@ -178,13 +178,12 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
             const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
             const __m256i inside =
                 _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
-            __m256i lanes = _mm256_and_si256(tapVisible, inside);
-            if (a.terminate)
-                lanes = _mm256_and_si256(
-                    lanes,
-                    _mm256_cmpeq_epi32(
-                        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first)), x));
-            const __m256 valid = _mm256_castsi256_ps(lanes);
+            // Without termination no pixel is opaque: the links are not read.
+            const __m256i links0 =
+                a.terminate ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first))
+                            : x;
+            const __m256 valid = _mm256_castsi256_ps(_mm256_and_si256(
+                _mm256_and_si256(tapVisible, inside), _mm256_cmpeq_epi32(links0, x)));
             const unsigned open = unsigned(_mm256_movemask_ps(valid));
             if (!open) continue;
             walked += __builtin_popcount(open);
@@ -195,9 +194,7 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
             // Branchless: a branch on whether any lane reached it was 13% slower on engine
             // (5% faster on brainsmall, whose pixels rarely become opaque).
             if (a.terminate) {
-                avx2::markOpaqueLanes(links, first, reached);
-                const __m256i links8 =
-                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first));
+                const __m256i links8 = avx2::markOpaqueLanes(links, first, reached, links0);
                 const __m256i open8 = _mm256_cmpeq_epi32(links8, x);
                 closed |= uint64_t(_mm256_testz_si256(open8, open8)) << bit;
             }
