@@ -121,16 +121,17 @@ TEST(Simd, ClassicAvx2LoopGivesThePortableImageFromCodedTaps) {
     expectSameImages<ClassicRenderer>("classic, coded taps", true, true);
 }
 
-// Rows of more than 64 blocks of eight pixels (the AVX2 loop's bit words): a volume 700 voxels
+// Rows of more than 64 blocks of eight pixels (the AVX2 loops' bit words): a volume 700 voxels
 // wide, with gaps and a zero tail, seen along its short axes and obliquely.
-TEST(Simd, ClassicAvx2LoopGivesThePortableImageOnWideRows) {
+template <typename Renderer>
+void expectSameImagesOnWideRows(bool sameSamples) {
     if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
     Avx2Switch keep;
     Volume vol = test::noisyBlock({700, 18, 12}, {3, 2, 1}, {690, 16, 11}, 5);
     for (int64_t x = 100; x < 180; ++x)  // a transparent gap of 80 voxels
         for (int64_t y = 0; y < 18; ++y)
             for (int64_t z = 0; z < 12; ++z) vol.setValueAt(vol.index(x, y, z), 0.0);
-    ClassicRenderer r(vol);
+    Renderer r(vol);
     const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {1.0, 0.8, 0.9, 1, 0.7}});
     int wide = 0;
     for (const auto& ae : {std::pair{0.0, 0.0}, {8.0, 5.0}, {-12.0, 60.0}, {180.0, -20.0}})
@@ -156,10 +157,20 @@ TEST(Simd, ClassicAvx2LoopGivesThePortableImageOnWideRows) {
                                          std::to_string(ae.second) + ", ert " +
                                          std::to_string(ert) + (shaded ? ", shaded" : "");
                 EXPECT_TRUE(img.pixels() == ref.pixels()) << what;
-                EXPECT_EQ(vector.samples, portable.samples) << what;
+                if (sameSamples) {
+                    EXPECT_EQ(vector.samples, portable.samples) << what;
+                }
                 EXPECT_GT(vector.samples, 0) << what;
             }
     EXPECT_GE(wide, 8);  // most frames' intermediate rows span several bit words
+}
+
+TEST(Simd, ClassicAvx2LoopGivesThePortableImageOnWideRows) {
+    expectSameImagesOnWideRows<ClassicRenderer>(true);
+}
+
+TEST(Simd, PreintegratedAvx2LoopGivesThePortableImageOnWideRows) {
+    expectSameImagesOnWideRows<PreintegratedRenderer>(false);
 }
 
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {

@@ -15,6 +15,7 @@
 
 #include "classify/classification_lut.hpp"
 #include "render/avx2_composite.hpp"
+#include "render/avx2_row_blocks.hpp"
 #include "render/avx2_shading.hpp"
 #include "render/slice_stack.hpp"
 #include "util/prefetch.hpp"
@@ -103,35 +104,6 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     return todo;
 }
 
-// kTapLanes[r][t]: the lanes of a pixel block whose taps start r past a tap block's start
-// (lanes l < 8 - r tap its block, the others the next) that tap a visible block, for
-// t = (this block visible) + 2 (the next visible).
-constexpr int32_t tapLane(int r, int t, int l) {
-    return ((l < 8 - r) ? (t & 1) : (t >> 1)) ? -1 : 0;
-}
-#define FSW_TAP_LANES(r, t)                                                                       \
-    {                                                                                             \
-        tapLane(r, t, 0), tapLane(r, t, 1), tapLane(r, t, 2), tapLane(r, t, 3), tapLane(r, t, 4), \
-            tapLane(r, t, 5), tapLane(r, t, 6), tapLane(r, t, 7)                                  \
-    }
-#define FSW_TAP_LANES_R(r) \
-    { FSW_TAP_LANES(r, 0), FSW_TAP_LANES(r, 1), FSW_TAP_LANES(r, 2), FSW_TAP_LANES(r, 3) }
-alignas(32) constexpr int32_t kTapLanes[8][4][8] = {
-    FSW_TAP_LANES_R(0), FSW_TAP_LANES_R(1), FSW_TAP_LANES_R(2), FSW_TAP_LANES_R(3),
-    FSW_TAP_LANES_R(4), FSW_TAP_LANES_R(5), FSW_TAP_LANES_R(6), FSW_TAP_LANES_R(7)};
-#undef FSW_TAP_LANES_R
-#undef FSW_TAP_LANES
-
-// Bits p .. p + 63 of the bit string `bits` (`words` words, zero outside them), p any integer.
-FSW_AVX2_INLINE uint64_t bitsFrom(const uint64_t* bits, int words, int64_t p) {
-    const int64_t w = p >= 0 ? p / 64 : -((63 - p) / 64);  // floor(p / 64)
-    const int sh = int(p - 64 * w);
-    const uint64_t lo = w >= 0 && w < words ? bits[w] : 0;
-    if (!sh) return lo;
-    const uint64_t hi = w + 1 >= 0 && w + 1 < words ? bits[w + 1] : 0;
-    return (lo >> sh) | (hi << (64 - sh));
-}
-
 template <bool kShade>
 FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels& px,
                                      OpaqueLinks& links, float* planarRow) {
@@ -141,25 +113,20 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
     int* const next = links.data();
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
-    // off = 8 q + r with 0 <= r < 8: lane l of pixel block p taps block p + q where l < 8 - r,
-    // block p + q + 1 in the other lanes.
-    const int q = a.off >= 0 ? a.off / 8 : -((7 - a.off) / 8), r = a.off - 8 * q;
-    const int32_t(*const tapLanes)[8] = kTapLanes[r];
+    const avx2::TapBlocks taps(px.tapBits, px.tapWords, a.off);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i lo = _mm256_set1_epi32(px.first), hi = _mm256_set1_epi32(px.end + 1);
     const int firstBlock = px.first / 8, lastBlock = px.end / 8;
     int64_t walked = 0;
     for (int w = firstBlock / 64; w <= lastBlock / 64; ++w) {
         const int p0 = 64 * w;
-        const uint64_t t0 = bitsFrom(px.tapBits, px.tapWords, int64_t(p0) + q);
-        const uint64_t t1 = r ? bitsFrom(px.tapBits, px.tapWords, int64_t(p0) + q + 1) : 0;
-        uint64_t m = (t0 | t1) & px.openBlocks[w];
-        if (firstBlock > p0) m &= ~uint64_t(0) << (firstBlock - p0);
-        if (lastBlock < p0 + 63) m &= ~uint64_t(0) >> (63 - (lastBlock - p0));
-        if (!m) continue;
+        const avx2::TapWord tw = taps.word(p0);
+        const uint64_t m0 =
+            tw.any() & px.openBlocks[w] & avx2::blockRange(p0, firstBlock, lastBlock);
+        if (!m0) continue;
         if (px.prefetch) {
-            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m)));
-            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m)) + 7);
+            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m0)));
+            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m0)) + 7);
             if (a.codes)
                 prefetchTapRows(a.codes, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
                                 px.prefetchTop);
@@ -168,13 +135,12 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
                                 px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
-        while (m) {
+        for (uint64_t m = m0; m;) {
             const int bit = __builtin_ctzll(m);
             m &= m - 1;
             const int first = 8 * (p0 + bit);
             // The lanes whose tap block is visible, inside [first, end] and not opaque.
-            const __m256i tapVisible = _mm256_load_si256(reinterpret_cast<const __m256i*>(
-                tapLanes[((t0 >> bit) & 1) | ((t1 >> bit) & 1) << 1]));
+            const __m256i tapVisible = taps.lanes(tw, bit);
             const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
             const __m256i inside =
                 _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));

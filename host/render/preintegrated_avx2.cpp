@@ -6,8 +6,10 @@
 #include <algorithm>
 
 #include "render/avx2_composite.hpp"
+#include "render/avx2_row_blocks.hpp"
 #include "render/avx2_shading.hpp"
 #include "render/slice_stack.hpp"
+#include "util/prefetch.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -19,6 +21,8 @@ namespace fsw {
 #if defined(FSW_HAVE_AVX2_LOOPS)
 
 namespace {
+
+using namespace avx2;
 
 // TableView::clamp01(s) * scale (NaN reads as 0).
 __attribute__((target("avx2"))) inline __m256 scaled8(__m256 s, __m256 scale) {
@@ -32,27 +36,112 @@ __attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) 
     return _mm256_cvttps_epi32(_mm256_add_ps(scaled8(s, scale), _mm256_set1_ps(0.5f)));
 }
 
-// kBilinear: TableView::bilinear's four entries and weights, else TableView::nearest.
-// kShade: a.shader shades each slab.
+// A slab row's frame-wide constants in registers.
+struct SlabConstants {
+    __m256 wiF, wjF, wiB, wjB, scale, vert, half;
+    __m256i size, sizeLess2;
+    std::size_t rowEntries;  // floats per table row
+    int64_t rowStride3;
+    ShadeConstants shade;
+};
+
+template <bool kShade>
+FSW_AVX2_INLINE SlabConstants slabConstants(const SlabRun& a) {
+    SlabConstants k;
+    k.wiF = _mm256_set1_ps(a.wiF);
+    k.wjF = _mm256_set1_ps(a.wjF);
+    k.wiB = _mm256_set1_ps(a.wiB);
+    k.wjB = _mm256_set1_ps(a.wjB);
+    k.scale = _mm256_set1_ps(a.table.scale);
+    k.vert = _mm256_set1_ps(a.ert);
+    k.half = _mm256_set1_ps(0.5f);
+    k.size = _mm256_set1_epi32(a.table.size);
+    k.sizeLess2 = _mm256_set1_epi32(a.table.size - 2);
+    k.rowEntries = std::size_t(a.table.size) * 4;
+    k.rowStride3 = a.rowStride * 3;
+    if (kShade) k.shade = shadeConstants(*a.shader);
+    return k;
+}
+
+// The slabs of pixels first .. first + 7 (kBilinear: TableView::bilinear's four entries and
+// weights, else TableView::nearest; kShade: a.shader shades each slab) composited onto the
+// planar block where `valid`; returns the planar lanes that reached the ERT threshold.
 template <bool kBilinear, bool kShade>
-__attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, OpaqueLinks& links,
-                                                         int u, int end, float* planarRow) {
-    constexpr int kB = SliceStack::kBlock;
-    const __m256 wiF = _mm256_set1_ps(a.wiF), wjF = _mm256_set1_ps(a.wjF);
-    const __m256 wiB = _mm256_set1_ps(a.wiB), wjB = _mm256_set1_ps(a.wjB);
-    const __m256 scale = _mm256_set1_ps(a.table.scale);
-    const __m256i size = _mm256_set1_epi32(a.table.size);
-    const __m256i sizeLess2 = _mm256_set1_epi32(a.table.size - 2);
-    const std::size_t rowEntries = std::size_t(a.table.size) * 4;  // floats per table row
-    const __m256 vert = _mm256_set1_ps(a.ert);
+FSW_AVX2_INLINE __m256 compositeSlabBlock(const SlabRun& a, const SlabConstants& k, int first,
+                                          __m256i valid, float* planarRow) {
+    const __m256 sf = bilerp8(a.front + (first + a.offF), a.rowStride, k.wiF, k.wjF);
+    const __m256 sb = bilerp8(a.back + (first + a.offB), a.rowStride, k.wiB, k.wjB);
     const float* rgba = a.table.rgba;
+    alignas(32) int at[8];
+    alignas(32) double lit[8], spec[8];
+    __m256 wf = _mm256_setzero_ps(), wb = _mm256_setzero_ps();
+    if (kBilinear) {
+        // qf = min(int(xf), size - 2), wf = xf - qf; likewise for the back scalar.
+        const __m256 xf = scaled8(sf, k.scale), xb = scaled8(sb, k.scale);
+        const __m256i qf = _mm256_min_epi32(_mm256_cvttps_epi32(xf), k.sizeLess2);
+        const __m256i qb = _mm256_min_epi32(_mm256_cvttps_epi32(xb), k.sizeLess2);
+        wf = _mm256_sub_ps(xf, _mm256_cvtepi32_ps(qf));
+        wb = _mm256_sub_ps(xb, _mm256_cvtepi32_ps(qb));
+        const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(qb, k.size), qf);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+    } else {
+        const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, k.scale), k.size),
+                                           nearest8(sf, k.scale));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
+    }
+    if (kShade) {
+        // g = 0.5f (front + back), per component, as the portable loop.
+        __m256 gf[3], gb[3], g[3];
+        gradient8(a.gradFront + int64_t(first + a.offF) * 3, k.rowStride3, k.wiF, k.wjF, gf);
+        gradient8(a.gradBack + int64_t(first + a.offB) * 3, k.rowStride3, k.wiB, k.wjB, gb);
+        for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(k.half, _mm256_add_ps(gf[c], gb[c]));
+        litSpec8(k.shade, g, lit, spec);
+    }
+    // Every lane's entries exist (its scalars are clamped), so every pair is looked up, open
+    // or not (the closed lanes are masked when compositing): testing each pair measured 1-4%
+    // slower, as in the classic loop.
+    __m256 c2[4];
+    for (int pair = 0; pair < 4; ++pair) {
+        const int l = 2 * pair;
+        const __m256i sel = pairLanes(l);
+        __m256 c;
+        if (kBilinear) {
+            // Entries (qf, qb), (qf + 1, qb) in one 32-byte load, the row qb + 1 in another;
+            // t = e0 + wf (e0' - e0), b likewise, c = t + wb (b - t) per channel.
+            const float* p0 = rgba + at[l];
+            const float* p1 = rgba + at[l + 1];
+            const __m256 r0 = _mm256_loadu_ps(p0), s0 = _mm256_loadu_ps(p1);
+            const __m256 r1 = _mm256_loadu_ps(p0 + k.rowEntries),
+                         s1 = _mm256_loadu_ps(p1 + k.rowEntries);
+            const __m256 lo0 = _mm256_permute2f128_ps(r0, s0, 0x20);
+            const __m256 hi0 = _mm256_permute2f128_ps(r0, s0, 0x31);
+            const __m256 lo1 = _mm256_permute2f128_ps(r1, s1, 0x20);
+            const __m256 hi1 = _mm256_permute2f128_ps(r1, s1, 0x31);
+            const __m256 wfp = _mm256_permutevar8x32_ps(wf, sel);
+            const __m256 wbp = _mm256_permutevar8x32_ps(wb, sel);
+            const __m256 t = _mm256_add_ps(lo0, _mm256_mul_ps(wfp, _mm256_sub_ps(hi0, lo0)));
+            const __m256 b = _mm256_add_ps(lo1, _mm256_mul_ps(wfp, _mm256_sub_ps(hi1, lo1)));
+            c = _mm256_add_ps(t, _mm256_mul_ps(wbp, _mm256_sub_ps(b, t)));
+        } else {
+            const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
+            const __m128 e1 = _mm_loadu_ps(rgba + at[l + 1]);
+            c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
+        }
+        if (kShade) c = shadePair(c, lit, spec, l);
+        c2[pair] = c;
+    }
+    return compositeBlock(c2, _mm256_castsi256_ps(valid), planarRow + std::size_t(first) * 4,
+                          k.vert);
+}
+
+// Pixels [u, end] block by block, the blocks tested against `a.zero` where it is given.
+template <bool kBilinear, bool kShade>
+FSW_AVX2_INLINE int64_t compositeSlabRun(const SlabRun& a, OpaqueLinks& links, int u, int end,
+                                         float* planarRow) {
+    constexpr int kB = SliceStack::kBlock;
+    const SlabConstants k = slabConstants<kShade>(a);
     const int* next = links.data();
     const bool terminate = a.terminate;
-    avx2::ShadeConstants shade;
-    if (kShade) shade = avx2::shadeConstants(*a.shader);
-    const int64_t rowStride3 = a.rowStride * 3;
-    const __m256 half = _mm256_set1_ps(0.5f);
-    alignas(32) double lit[8], spec[8];
     int64_t walked = 0;
     while (u <= end) {
         // The block of pixel u (planar_rows.hpp); its pixels before u are masked.
@@ -72,84 +161,81 @@ __attribute__((target("avx2"))) int64_t compositeSlabRun(const SlabRun& a, Opaqu
                 continue;
             }
         }
-        const __m256i valid = avx2::openLanes(first, u, end, terminate, next);
+        const __m256i valid = openLanes(first, u, end, terminate, next);
         const unsigned todo = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
         if (!todo) {
-            u = links.find(u);  // the block's open pixels are opaque: jump (see classic_avx2)
+            u = links.find(u);  // the block's open pixels are opaque: jump
             continue;
         }
         walked += __builtin_popcount(todo);
-        const __m256 sf = avx2::bilerp8(a.front + (first + a.offF), a.rowStride, wiF, wjF);
-        const __m256 sb = avx2::bilerp8(a.back + (first + a.offB), a.rowStride, wiB, wjB);
-        alignas(32) int at[8];
-        __m256 wf = _mm256_setzero_ps(), wb = _mm256_setzero_ps();
-        if (kBilinear) {
-            // qf = min(int(xf), size - 2), wf = xf - qf; likewise for the back scalar.
-            const __m256 xf = scaled8(sf, scale), xb = scaled8(sb, scale);
-            const __m256i qf = _mm256_min_epi32(_mm256_cvttps_epi32(xf), sizeLess2);
-            const __m256i qb = _mm256_min_epi32(_mm256_cvttps_epi32(xb), sizeLess2);
-            wf = _mm256_sub_ps(xf, _mm256_cvtepi32_ps(qf));
-            wb = _mm256_sub_ps(xb, _mm256_cvtepi32_ps(qb));
-            const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(qb, size), qf);
-            _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
-        } else {
-            const __m256i q = _mm256_add_epi32(_mm256_mullo_epi32(nearest8(sb, scale), size),
-                                               nearest8(sf, scale));
-            _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(q, 2));
-        }
-        if (kShade) {
-            // g = 0.5f (front + back), per component, as the portable loop.
-            __m256 gf[3], gb[3], g[3];
-            avx2::gradient8(a.gradFront + int64_t(first + a.offF) * 3, rowStride3, wiF, wjF, gf);
-            avx2::gradient8(a.gradBack + int64_t(first + a.offB) * 3, rowStride3, wiB, wjB, gb);
-            for (int c = 0; c < 3; ++c) g[c] = _mm256_mul_ps(half, _mm256_add_ps(gf[c], gb[c]));
-            avx2::litSpec8(shade, g, lit, spec);
-        }
-        // Every lane's entries exist (its scalars are clamped), so every pair is looked up, open
-        // or not (the closed lanes are masked when compositing): testing each pair measured 1-4%
-        // slower, as in the classic loop.
-        __m256 c2[4];
-        for (int pair = 0; pair < 4; ++pair) {
-            const int l = 2 * pair;
-            const __m256i sel = avx2::pairLanes(l);
-            __m256 c;
-            if (kBilinear) {
-                // Entries (qf, qb), (qf + 1, qb) in one 32-byte load, the row qb + 1 in another;
-                // t = e0 + wf (e0' - e0), b likewise, c = t + wb (b - t) per channel.
-                const float* p0 = rgba + at[l];
-                const float* p1 = rgba + at[l + 1];
-                const __m256 r0 = _mm256_loadu_ps(p0), s0 = _mm256_loadu_ps(p1);
-                const __m256 r1 = _mm256_loadu_ps(p0 + rowEntries),
-                             s1 = _mm256_loadu_ps(p1 + rowEntries);
-                const __m256 lo0 = _mm256_permute2f128_ps(r0, s0, 0x20);
-                const __m256 hi0 = _mm256_permute2f128_ps(r0, s0, 0x31);
-                const __m256 lo1 = _mm256_permute2f128_ps(r1, s1, 0x20);
-                const __m256 hi1 = _mm256_permute2f128_ps(r1, s1, 0x31);
-                const __m256 wfp = _mm256_permutevar8x32_ps(wf, sel);
-                const __m256 wbp = _mm256_permutevar8x32_ps(wb, sel);
-                const __m256 t = _mm256_add_ps(lo0, _mm256_mul_ps(wfp, _mm256_sub_ps(hi0, lo0)));
-                const __m256 b = _mm256_add_ps(lo1, _mm256_mul_ps(wfp, _mm256_sub_ps(hi1, lo1)));
-                c = _mm256_add_ps(t, _mm256_mul_ps(wbp, _mm256_sub_ps(b, t)));
-            } else {
-                const __m128 e0 = _mm_loadu_ps(rgba + at[l]);
-                const __m128 e1 = _mm_loadu_ps(rgba + at[l + 1]);
-                c = _mm256_insertf128_ps(_mm256_castps128_ps256(e0), e1, 1);
-            }
-            if (kShade) c = avx2::shadePair(c, lit, spec, l);
-            c2[pair] = c;
-        }
-        const __m256 reached = avx2::compositeBlock(c2, _mm256_castsi256_ps(valid),
-                                                    planarRow + std::size_t(first) * 4, vert);
-        if (terminate) avx2::markOpaqueLanes(links, first, reached);
+        const __m256 reached = compositeSlabBlock<kBilinear, kShade>(a, k, first, valid, planarRow);
+        if (terminate) markOpaqueLanes(links, first, reached);
         u = first + planar::kPixels;
+    }
+    return walked;
+}
+
+// The pixels `px` by the set bits of the row's blocks (as compositeClassicRowAvx2): those whose
+// front or back tap block is visible.
+template <bool kBilinear, bool kShade>
+FSW_AVX2_INLINE int64_t compositeSlabRow(const SlabRun& a, const SlabRowPixels& px,
+                                         OpaqueLinks& links, float* planarRow) {
+    if (px.first > px.end) return 0;
+    const SlabConstants k = slabConstants<kShade>(a);
+    int* const next = links.data();
+    const TapBlocks front(px.frontBits, px.tapWords, a.offF),
+        back(px.backBits, px.tapWords, a.offB);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i lo = _mm256_set1_epi32(px.first), hi = _mm256_set1_epi32(px.end + 1);
+    const int firstBlock = px.first / 8, lastBlock = px.end / 8;
+    int64_t walked = 0;
+    for (int w = firstBlock / 64; w <= lastBlock / 64; ++w) {
+        const int p0 = 64 * w;
+        const TapWord fw = front.word(p0), bw = back.word(p0);
+        const uint64_t m0 =
+            (fw.any() | bw.any()) & px.openBlocks[w] & blockRange(p0, firstBlock, lastBlock);
+        if (!m0) continue;
+        if (px.prefetch) {  // the next slab's back slice (its front is this one's back)
+            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m0)));
+            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m0)) + 7);
+            prefetchTapRows(a.back, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
+                            px.prefetchTop);
+        }
+        uint64_t closed = 0;  // blocks whose pixels are all opaque now
+        for (uint64_t m = m0; m;) {
+            const int bit = __builtin_ctzll(m);
+            m &= m - 1;
+            const int first = 8 * (p0 + bit);
+            const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
+            const __m256i inside =
+                _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
+            const __m256i links0 =
+                a.terminate ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first))
+                            : x;
+            const __m256i valid = _mm256_and_si256(
+                _mm256_and_si256(_mm256_or_si256(front.lanes(fw, bit), back.lanes(bw, bit)),
+                                 inside),
+                _mm256_cmpeq_epi32(links0, x));
+            const unsigned open = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+            if (!open) continue;
+            walked += __builtin_popcount(open);
+            const __m256 reached =
+                compositeSlabBlock<kBilinear, kShade>(a, k, first, valid, planarRow);
+            if (a.terminate) {
+                const __m256i open8 =
+                    _mm256_cmpeq_epi32(markOpaqueLanes(links, first, reached, links0), x);
+                closed |= uint64_t(_mm256_testz_si256(open8, open8)) << bit;
+            }
+        }
+        px.openBlocks[w] &= ~closed;
     }
     return walked;
 }
 
 }  // namespace
 
-int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end,
-                             float* planarRow) {
+__attribute__((target("avx2"))) int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links,
+                                                             int u, int end, float* planarRow) {
     if (run.shader)
         return run.bilinear ? compositeSlabRun<true, true>(run, links, u, end, planarRow)
                             : compositeSlabRun<false, true>(run, links, u, end, planarRow);
@@ -157,9 +243,23 @@ int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int 
                         : compositeSlabRun<false, false>(run, links, u, end, planarRow);
 }
 
+__attribute__((target("avx2"))) int64_t compositeSlabRowAvx2(const SlabRun& run,
+                                                             const SlabRowPixels& px,
+                                                             OpaqueLinks& links, float* planarRow) {
+    if (run.shader)
+        return run.bilinear ? compositeSlabRow<true, true>(run, px, links, planarRow)
+                            : compositeSlabRow<false, true>(run, px, links, planarRow);
+    return run.bilinear ? compositeSlabRow<true, false>(run, px, links, planarRow)
+                        : compositeSlabRow<false, false>(run, px, links, planarRow);
+}
+
 #else
 
 int64_t compositeSlabRunAvx2(const SlabRun&, OpaqueLinks&, int, int, float*) {
+    return -1;  // never called: avx2Enabled() is false here
+}
+
+int64_t compositeSlabRowAvx2(const SlabRun&, const SlabRowPixels&, OpaqueLinks&, float*) {
     return -1;  // never called: avx2Enabled() is false here
 }
 

@@ -46,4 +46,24 @@ struct SlabRun {
 int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end,
                              float* planarRow);
 
+// Which pixels of a slab row are composited (as ClassicRowPixels): those of [first, end] whose
+// front or back tap block is visible (frontBits, backBits: VisibleBlockRuns::bits of the two
+// row pairs, tapWords words each) and which are not opaque; `openBlocks` has the bit of each
+// aligned block of eight pixels not yet all opaque. With `prefetch`, the next slab's back
+// slice taps of the visited pixels (`nextSlice` taps past the back slice) are asked for.
+struct SlabRowPixels {
+    int first = 0, end = -1;
+    const uint64_t *frontBits = nullptr, *backBits = nullptr;
+    int tapWords = 0;
+    uint64_t* openBlocks = nullptr;
+    bool prefetch = false, prefetchTop = false;
+    int64_t nextSlice = 0;
+};
+
+// Composites the pixels `px` of `run` (its min-max blocks and `zero` unused) by the set bits of
+// their blocks: one loop per row whatever its runs (links read and written as flags, not
+// walked). Returns the slabs looked up. Only call when avx2Enabled().
+int64_t compositeSlabRowAvx2(const SlabRun& run, const SlabRowPixels& px, OpaqueLinks& links,
+                             float* planarRow);
+
 }  // namespace fsw

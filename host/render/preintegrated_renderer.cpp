@@ -74,38 +74,6 @@ struct Frame {
     const VisibleBlockRuns* runs = nullptr;
 };
 
-// Calls fn(a, b) for each maximal pixel interval [a, b] of the union of the front and back
-// row pairs' visible block runs (block r of a row pair with tap offset t covers pixels
-// [8 r - t, 8 r + 7 - t]), in increasing order.
-template <typename Fn>
-void forUnionOfRuns(const uint16_t* rf, int nf, int tf, const uint16_t* rb, int nb, int tb,
-                    Fn&& fn) {
-    constexpr int kB = SliceStack::kBlock;
-    int i = 0, j = 0, a = 0, b = -2;
-    bool open = false;
-    while (i < nf || j < nb) {
-        int s, e;
-        if (j >= nb || (i < nf && kB * rf[2 * i] - tf <= kB * rb[2 * j] - tb)) {
-            s = kB * rf[2 * i] - tf;
-            e = kB * rf[2 * i + 1] - 1 - tf;
-            ++i;
-        } else {
-            s = kB * rb[2 * j] - tb;
-            e = kB * rb[2 * j + 1] - 1 - tb;
-            ++j;
-        }
-        if (open && s <= b + 1) {
-            b = std::max(b, e);
-        } else {
-            if (open) fn(a, b);
-            a = s;
-            b = e;
-            open = true;
-        }
-    }
-    if (open) fn(a, b);
-}
-
 // Per-thread buffer rows. Slice: two rows of I entries (slice order m in row m & 1, at the
 // slice's tap column); Image: one row of W entries at the pixel. tag = slice order held.
 struct RowBuffers {
@@ -243,11 +211,15 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     const int64_t nextSlice = f.frontIsK0 ? S.sliceStride : -S.sliceStride;
     // The band's rows are composited planar (planar_rows.hpp), then copied into the image.
     const planar::Band planarBand(W, kBand);
+    // Blocks of eight pixels not yet all opaque, a bit each, per band row (the row loop).
+    const int openWords = (planar::blocks(W) + 63) / 64;
+    std::vector<uint64_t> openBlocks(std::size_t(kBand) * std::size_t(openWords));
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
         planarBand.clear(vEnd - vBegin);
         for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
+        std::fill(openBlocks.begin(), openBlocks.end(), ~uint64_t(0));
         for (int kk = 0; kk + 1 < K; ++kk) {
             const int kf = f.frontIsK0 ? kk : K - 1 - kk;
             const int kb = f.frontIsK0 ? kk + 1 : K - 2 - kk;
@@ -299,12 +271,22 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     samples += compositeSlabRunAvx2(run, links, u, b, row);
                 };
                 if (f.skipEmpty && f.runs) {
-                    // The union of the two row pairs' visible runs; the groups of eight inside
-                    // need no test of their own.
+                    // The union of the two row pairs' visible blocks, by their bits; the groups
+                    // of eight inside need no test of their own.
                     const std::size_t pf = std::size_t(kf) * std::size_t(J) + std::size_t(j0f);
                     const std::size_t pb = std::size_t(kb) * std::size_t(J) + std::size_t(j0b);
-                    forUnionOfRuns(f.runs->runs(pf), f.runs->count(pf), tf0, f.runs->runs(pb),
-                                   f.runs->count(pb), tb0, composite);
+                    if (!f.runs->count(pf) && !f.runs->count(pb)) continue;
+                    SlabRowPixels px;
+                    px.first = uBegin;
+                    px.end = uEnd;
+                    px.frontBits = f.runs->blockBits(pf);
+                    px.backBits = f.runs->blockBits(pb);
+                    px.tapWords = f.runs->words;
+                    px.openBlocks = &openBlocks[std::size_t(v - vBegin) * std::size_t(openWords)];
+                    px.prefetch = hasNext;
+                    px.prefetchTop = v == va;
+                    px.nextSlice = nextSlice;
+                    samples += compositeSlabRowAvx2(run, px, links, row);
                 } else {
                     composite(uBegin, uEnd);
                 }
