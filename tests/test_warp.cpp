@@ -233,7 +233,8 @@ TEST(Warp, ZeroIntermediateGivesZeroImage) {
 // Frames warped one after another into one image: each frame zeroes only the pixels the
 // image's record of nonzero spans (kept by the last warp) names, and must still give the fresh
 // image. The footprint shrinks from frame to frame, so a record too narrow leaves old pixels.
-// Any write through at() or pixels() forgets the record; the next warp then clears everything.
+// Any write through at() or pixels(), or forgetSpans(), drops the record; the next warp then
+// clears everything.
 TEST(Warp, RecordedSpansClearTheLastFrame) {
     std::mt19937 rng(4242);
     const Dims dims{36, 30, 28};
@@ -258,9 +259,13 @@ TEST(Warp, RecordedSpansClearTheLastFrame) {
                 const std::string what =
                     std::string(f == WarpFilter::Bilinear ? "bilinear" : "catmull-rom") +
                     " threads " + std::to_string(threads) + " frame " + std::to_string(n);
+                if (n == 2) {  // a pointer kept from before, written, then the record dropped
+                    const_cast<float*>(seen.at(0, 0))[1] = 0.75f;
+                    out.forgetSpans();
+                }
                 if (n == 3) out.at(1, 1)[2] = 0.25f;  // outside any footprint; forgets
                 if (n == 4) out.pixels()[0] = 0.5f;
-                EXPECT_EQ(seen.knownSpans() != nullptr, n == 1 || n == 2) << what;
+                EXPECT_EQ(seen.knownSpans() != nullptr, n == 1) << what;
                 warpImageInto(out, inter, sw, 90, 70, f, threads);
                 EXPECT_TRUE(sameBits(seen, warpImage(inter, sw, 90, 70, f, 1))) << what;
                 // The record after the frame: every pixel outside it is zero.

@@ -2,6 +2,7 @@
 #include "render/planar_rows.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -23,6 +24,7 @@ void Band::clear(int rows) const {
 }
 
 void Band::copyInto(Image& image, std::array<int, 2>* spans, int v0, int rows) const {
+    assert(image.width() == width_ && v0 + rows <= image.height());
     float* const pixels = ImageSpanAccess::pixels(image);
     for (int r = 0; r < rows; ++r)
         spans[v0 + r] =

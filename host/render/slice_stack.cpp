@@ -103,14 +103,14 @@ VisibleBlockRuns VisibleBlockRuns::build(const SliceStack& s,
     parallelFor(int64_t(rows), threads, 64, [&](int64_t r0, int64_t r1) {
         for (int64_t row = r0; row < r1; ++row) {
             const std::size_t b0 = std::size_t(row) * std::size_t(s.blocksPerRow);
-            uint64_t* bits = &r.bits[std::size_t(row) * std::size_t(r.words)];
+            uint64_t* rowBits = &r.bits[std::size_t(row) * std::size_t(r.words)];
             uint32_t n = 0;
             bool inRun = false;
             for (int b = 0; b < s.blocksPerRow; ++b) {
                 const bool vis =
                     !transparent(s.blockMin[b0 + std::size_t(b)], s.blockMax[b0 + std::size_t(b)]);
                 visible[b0 + std::size_t(b)] = vis;
-                bits[b / 64] |= uint64_t(vis) << (b % 64);
+                rowBits[b / 64] |= uint64_t(vis) << (b % 64);
                 if (vis && !inRun) ++n;
                 inRun = vis;
             }

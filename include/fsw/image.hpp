@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fsw {
@@ -26,6 +27,7 @@ class Image {
     }
     Image& operator=(const Image& o) {
         if (this != &o) {
+            forgetSpans();  // until the copy is whole
             w_ = o.w_;
             h_ = o.h_;
             px_ = o.px_;
@@ -84,17 +86,22 @@ class Image {
     // every pixel of the row is zero (first > last: the whole row), or nullptr when not known.
     // The renderers' writers that know it keep it (the warp, so that a frame rendered into a
     // reused image clears only what the last one drew); every mutable access above forgets
-    // it, so a pointer or reference into the pixels must not be written through once a
-    // renderer has written the image.
+    // it. A pointer or reference into the pixels kept from before a render into the image
+    // must therefore not be written through after it without a call of forgetSpans() (else
+    // the next render into the image may leave those pixels as they are).
     const std::vector<std::array<int, 2>>* knownSpans() const {
         return known() && spans_.size() == std::size_t(h_) ? &spans_ : nullptr;
     }
+    // Drops the record: the next render into the image clears all of it.
+    void forgetSpans() {
+        // Stored only when set: at() runs on several threads at once, and a store on every
+        // call would move the flag's cache line between their cores.
+        if (known()) known_.store(false, std::memory_order_relaxed);
+    }
 
   private:
-    friend struct ImageSpanAccess;  // host/util/image_spans.hpp
+    friend struct ImageSpanAccess;  // host/util/image_spans.hpp (the renderers' writers)
     bool known() const { return known_.load(std::memory_order_relaxed); }
-    // Relaxed atomic: rows are written through at() on several threads at once.
-    void forgetSpans() { known_.store(false, std::memory_order_relaxed); }
 
     int w_ = 0, h_ = 0;
     std::vector<float> px_;
