@@ -127,6 +127,10 @@ def rows_volpack(j):
         out.append((s, "median frame", r["median_ms"], "ms"))
         if r["renderer"] != "volpack":
             out.append((s, "/ VolPack (median)", r["ratio_median"], "x"))
+        elif len(r.get("by_cpu", [])) > 1:
+            # How unequal the CPUs were: fsw's threads run on all of them (bench/README.md).
+            times = [c["median_ms"] for c in r["by_cpu"]]
+            out.append((s, "slowest CPU / fastest (VolPack)", max(times) / min(times), "x"))
     return out
 
 
@@ -165,8 +169,7 @@ BENCHES = [
     ("threads", ["--max", "{nproc_plus_1}", "--plot", "{out}/threads.png"],
      ["--frames", "1", "--classic-frames", "5", "--plot", "{out}/threads.png"], rows_threads),
     ("backends", [], ["--quick"], rows_backends),
-    ("volpack", ["--dataset", "brainsmall"], ["--dataset", "brainsmall", "--frames", "10"],
-     rows_volpack),
+    ("volpack", [], ["--dataset", "brainsmall", "--frames", "10"], rows_volpack),
     ("gradient-error", [], ["--fields", "ml-extended", "--step", "0.1"], rows_gradient_error),
     ("images", [], [], rows_images),
     ("fd-vs-spatial", [], ["--frames", "1"], rows_fd_vs_spatial),
