@@ -8,6 +8,7 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include "render/avx2_composite.hpp"
@@ -81,6 +82,49 @@ struct TapBlocks {
             kTapLanes[r][((w.t0 >> bit) & 1) | ((w.t1 >> bit) & 1) << 1]));
     }
 };
+
+// The pixels [first, end] of a row visit (first <= end): its blocks of eight, and the lanes of
+// a block inside it and not opaque.
+struct RowVisit {
+    int first, end, firstBlock, lastBlock;
+    __m256i lo, hi, lane;
+    FSW_AVX2_INLINE RowVisit(int firstPixel, int endPixel)
+        : first(firstPixel),
+          end(endPixel),
+          firstBlock(firstPixel / 8),
+          lastBlock(endPixel / 8),
+          lo(_mm256_set1_epi32(firstPixel)),
+          hi(_mm256_set1_epi32(endPixel + 1)),
+          lane(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)) {}
+    // Word w of the row's blocks: blocks 64 w .. 64 w + 63, those of the row set in `range`.
+    int firstWord() const { return firstBlock / 64; }
+    int lastWord() const { return lastBlock / 64; }
+    FSW_AVX2_INLINE uint64_t range(int w) const {
+        return blockRange(64 * w, firstBlock, lastBlock);
+    }
+    // The pixels of the row the blocks m of word w span (m not zero), for prefetching.
+    FSW_AVX2_INLINE void pixels(int w, uint64_t m, int& xa, int& xb) const {
+        xa = std::max(first, 8 * (64 * w + __builtin_ctzll(m)));
+        xb = std::min(end, 8 * (64 * w + 63 - __builtin_clzll(m)) + 7);
+    }
+    // Block `block`'s pixels x (a lane each) and, where `terminate`, their links as read
+    // (`links0`; else x, none opaque); returns the lanes inside the row and not opaque.
+    FSW_AVX2_INLINE __m256i openLanes(int block, bool terminate, const int* next, __m256i& x,
+                                      __m256i& links0) const {
+        x = _mm256_add_epi32(_mm256_set1_epi32(8 * block), lane);
+        links0 =
+            terminate ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + 8 * block)) : x;
+        const __m256i inside =
+            _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
+        return _mm256_and_si256(inside, _mm256_cmpeq_epi32(links0, x));
+    }
+};
+
+// 1 when the eight links `links` of the pixels x mark them all opaque, else 0.
+FSW_AVX2_INLINE uint64_t allOpaque(__m256i links, __m256i x) {
+    const __m256i open = _mm256_cmpeq_epi32(links, x);
+    return uint64_t(_mm256_testz_si256(open, open));
+}
 
 }  // namespace fsw::avx2
 

@@ -114,19 +114,15 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
     avx2::ShadeConstants shade;
     if (kShade) shade = avx2::shadeConstants(*a.shader);
     const avx2::TapBlocks taps(px.tapBits, px.tapWords, a.off);
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i lo = _mm256_set1_epi32(px.first), hi = _mm256_set1_epi32(px.end + 1);
-    const int firstBlock = px.first / 8, lastBlock = px.end / 8;
+    const avx2::RowVisit row(px.first, px.end);
     int64_t walked = 0;
-    for (int w = firstBlock / 64; w <= lastBlock / 64; ++w) {
-        const int p0 = 64 * w;
-        const avx2::TapWord tw = taps.word(p0);
-        const uint64_t m0 =
-            tw.any() & px.openBlocks[w] & avx2::blockRange(p0, firstBlock, lastBlock);
+    for (int w = row.firstWord(); w <= row.lastWord(); ++w) {
+        const avx2::TapWord tw = taps.word(64 * w);
+        const uint64_t m0 = tw.any() & px.openBlocks[w] & row.range(w);
         if (!m0) continue;
         if (px.prefetch) {
-            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m0)));
-            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m0)) + 7);
+            int xa, xb;
+            row.pixels(w, m0, xa, xb);
             if (a.codes)
                 prefetchTapRows(a.codes, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
                                 px.prefetchTop);
@@ -135,21 +131,12 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
                                 px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
-        for (uint64_t m = m0; m;) {
-            const int bit = __builtin_ctzll(m);
-            m &= m - 1;
-            const int first = 8 * (p0 + bit);
-            // The lanes whose tap block is visible, inside [first, end] and not opaque.
-            const __m256i tapVisible = taps.lanes(tw, bit);
-            const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
-            const __m256i inside =
-                _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
-            // Without termination no pixel is opaque: the links are not read.
-            const __m256i links0 =
-                a.terminate ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first))
-                            : x;
+        for (uint64_t m = m0; m; m &= m - 1) {
+            const int bit = __builtin_ctzll(m), first = 8 * (64 * w + bit);
+            // The lanes whose tap block is visible, inside the row and not opaque.
+            __m256i x, links0;
             const __m256 valid = _mm256_castsi256_ps(_mm256_and_si256(
-                _mm256_and_si256(tapVisible, inside), _mm256_cmpeq_epi32(links0, x)));
+                taps.lanes(tw, bit), row.openLanes(first / 8, a.terminate, next, x, links0)));
             const unsigned open = unsigned(_mm256_movemask_ps(valid));
             if (!open) continue;
             walked += __builtin_popcount(open);
@@ -159,11 +146,9 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
                 avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, k.ert);
             // Branchless: a branch on whether any lane reached it was 13% slower on engine
             // (5% faster on brainsmall, whose pixels rarely become opaque).
-            if (a.terminate) {
-                const __m256i links8 = avx2::markOpaqueLanes(links, first, reached, links0);
-                const __m256i open8 = _mm256_cmpeq_epi32(links8, x);
-                closed |= uint64_t(_mm256_testz_si256(open8, open8)) << bit;
-            }
+            if (a.terminate)
+                closed |= avx2::allOpaque(avx2::markOpaqueLanes(links, first, reached, links0), x)
+                          << bit;
         }
         px.openBlocks[w] &= ~closed;
     }

@@ -183,49 +183,34 @@ FSW_AVX2_INLINE int64_t compositeSlabRow(const SlabRun& a, const SlabRowPixels& 
     if (px.first > px.end) return 0;
     const SlabConstants k = slabConstants<kShade>(a);
     int* const next = links.data();
-    const TapBlocks front(px.frontBits, px.tapWords, a.offF),
-        back(px.backBits, px.tapWords, a.offB);
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i lo = _mm256_set1_epi32(px.first), hi = _mm256_set1_epi32(px.end + 1);
-    const int firstBlock = px.first / 8, lastBlock = px.end / 8;
+    const TapBlocks front(px.frontBits, px.tapWords, a.offF);
+    const TapBlocks back(px.backBits, px.tapWords, a.offB);
+    const RowVisit row(px.first, px.end);
     int64_t walked = 0;
-    for (int w = firstBlock / 64; w <= lastBlock / 64; ++w) {
-        const int p0 = 64 * w;
-        const TapWord fw = front.word(p0), bw = back.word(p0);
-        const uint64_t m0 =
-            (fw.any() | bw.any()) & px.openBlocks[w] & blockRange(p0, firstBlock, lastBlock);
+    for (int w = row.firstWord(); w <= row.lastWord(); ++w) {
+        const TapWord fw = front.word(64 * w), bw = back.word(64 * w);
+        const uint64_t m0 = (fw.any() | bw.any()) & px.openBlocks[w] & row.range(w);
         if (!m0) continue;
         if (px.prefetch) {  // the next slab's back slice (its front is this one's back)
-            const int xa = std::max(px.first, 8 * (p0 + __builtin_ctzll(m0)));
-            const int xb = std::min(px.end, 8 * (p0 + 63 - __builtin_clzll(m0)) + 7);
+            int xa, xb;
+            row.pixels(w, m0, xa, xb);
             prefetchTapRows(a.back, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
                             px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
-        for (uint64_t m = m0; m;) {
-            const int bit = __builtin_ctzll(m);
-            m &= m - 1;
-            const int first = 8 * (p0 + bit);
-            const __m256i x = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
-            const __m256i inside =
-                _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, x), _mm256_cmpgt_epi32(hi, x));
-            const __m256i links0 =
-                a.terminate ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(next + first))
-                            : x;
-            const __m256i valid = _mm256_and_si256(
+        for (uint64_t m = m0; m; m &= m - 1) {
+            const int bit = __builtin_ctzll(m), first = 8 * (64 * w + bit);
+            __m256i x, links0;
+            const __m256i valid =
                 _mm256_and_si256(_mm256_or_si256(front.lanes(fw, bit), back.lanes(bw, bit)),
-                                 inside),
-                _mm256_cmpeq_epi32(links0, x));
+                                 row.openLanes(first / 8, a.terminate, next, x, links0));
             const unsigned open = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
             if (!open) continue;
             walked += __builtin_popcount(open);
             const __m256 reached =
                 compositeSlabBlock<kBilinear, kShade>(a, k, first, valid, planarRow);
-            if (a.terminate) {
-                const __m256i open8 =
-                    _mm256_cmpeq_epi32(markOpaqueLanes(links, first, reached, links0), x);
-                closed |= uint64_t(_mm256_testz_si256(open8, open8)) << bit;
-            }
+            if (a.terminate)
+                closed |= allOpaque(markOpaqueLanes(links, first, reached, links0), x) << bit;
         }
         px.openBlocks[w] &= ~closed;
     }
