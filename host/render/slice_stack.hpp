@@ -62,7 +62,8 @@ struct SliceStack {
 
 // The runs of visible min-max blocks of every row pair (k, j0) of a slice stack for one
 // transfer function: a renderer walks these instead of testing every block (VolPack's
-// run-length skipping of transparent voxels, at block granularity).
+// run-length skipping of transparent voxels, at block granularity); the AVX2 loops visit the
+// same blocks by their bits (avx2_row_blocks.hpp), the portable loops by the runs.
 struct VisibleBlockRuns {
     // Row pair r = k * J + j0 has runs offsets[r] .. offsets[r + 1] - 1, each a [b0, b1) pair in
     // bounds, stored contiguously in row-pair order (a band's rows share cache lines).
