@@ -34,9 +34,14 @@ alignas(32) constexpr int32_t kTapLanes[8][4][8] = {
 #undef FSW_TAP_LANES_R
 #undef FSW_TAP_LANES
 
+// floor(a / n) for n > 0 and any a.
+constexpr int64_t floorDiv(int64_t a, int64_t n) {
+    return a >= 0 ? a / n : -((n - 1 - a) / n);
+}
+
 // Bits p .. p + 63 of the bit string `bits` (`words` words, zero outside them), p any integer.
 FSW_AVX2_INLINE uint64_t bitsFrom(const uint64_t* bits, int words, int64_t p) {
-    const int64_t w = p >= 0 ? p / 64 : -((63 - p) / 64);  // floor(p / 64)
+    const int64_t w = floorDiv(p, 64);
     const int sh = int(p - 64 * w);
     const uint64_t lo = w >= 0 && w < words ? bits[w] : 0;
     if (!sh) return lo;
@@ -67,10 +72,7 @@ struct TapBlocks {
     const uint64_t* bits;
     int words, q, r;
     TapBlocks(const uint64_t* tapBits, int tapWords, int off)
-        : bits(tapBits),
-          words(tapWords),
-          q(off >= 0 ? off / 8 : -((7 - off) / 8)),
-          r(off - 8 * (off >= 0 ? off / 8 : -((7 - off) / 8))) {}
+        : bits(tapBits), words(tapWords), q(int(floorDiv(off, 8))), r(off - 8 * q) {}
     // Pixel blocks p0 .. p0 + 63.
     FSW_AVX2_INLINE TapWord word(int p0) const {
         return {bitsFrom(bits, words, int64_t(p0) + q),

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "render/row_visit.hpp"
 #include "render/slice_placement.hpp"
 
 namespace fsw {
@@ -35,19 +36,12 @@ struct ClassicRun {
 };
 
 // Which pixels of a slice row pair are composited: those of [first, end] whose tap block is
-// visible and which are not opaque. Tap i0 = x + off of pixel x lies in min-max block i0 / 8;
-// block b is visible when bit b % 64 of tapBits[b / 64] is set (tapWords words). `openBlocks`
-// (one bit per aligned block of eight pixels, the row's words) has the bit of a block cleared
-// once all its pixels are opaque: such blocks are not visited again. With `prefetch`, the next
-// slice's taps of the visited pixels (`nextSlice` taps on) are asked for, their top row only
-// with `prefetchTop`.
-struct ClassicRowPixels {
-    int first = 0, end = -1;
+// visible and which are not opaque (RowVisitPixels). Tap i0 = x + off of pixel x lies in
+// min-max block i0 / 8; block b is visible when bit b % 64 of tapBits[b / 64] is set (tapWords
+// words).
+struct ClassicRowPixels : RowVisitPixels {
     const uint64_t* tapBits = nullptr;
     int tapWords = 0;
-    uint64_t* openBlocks = nullptr;
-    bool prefetch = false, prefetchTop = false;
-    int64_t nextSlice = 0;
 };
 
 // Composites the pixels `px` of `run` front to back onto a row of the intermediate image stored

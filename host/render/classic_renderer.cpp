@@ -245,8 +245,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         vrun.codeScale = S.codeScale;
         std::array<OpaqueLinks, kBand> bandLinks;
         // The AVX2 loop's blocks of eight pixels not yet all opaque, a bit each, per band row.
-        const int openWords = (planar::blocks(W) + 63) / 64;
-        std::vector<uint64_t> openBlocks(vector ? std::size_t(kBand) * std::size_t(openWords) : 0);
+        OpenBlocks openBlocks(W, vector ? kBand : 0);
         // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
         // intermediate image when the band is done; the portable loop into the image itself.
         const planar::Band planarBand(W, vector ? kBand : 0);
@@ -259,7 +258,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
             else
                 std::memset(inter.at(0, vBegin), 0, std::size_t(rows) * std::size_t(W) * 16);
             for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
-            std::fill(openBlocks.begin(), openBlocks.end(), ~uint64_t(0));
+            openBlocks.reset();
             for (int kk = 0; kk < K; ++kk) {
                 const int k = sw.frontIsK0 ? kk : K - 1 - kk;
                 const bool hasNext = kk + 1 < K;
@@ -300,8 +299,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                         px.end = uEnd;
                         px.tapBits = runs ? runs->blockBits(rowPair) : allTapBits.data();
                         px.tapWords = tapWords;
-                        px.openBlocks =
-                            &openBlocks[std::size_t(v - vBegin) * std::size_t(openWords)];
+                        px.openBlocks = openBlocks.row(v - vBegin);
                         px.prefetch = hasNext;
                         px.prefetchTop = v == va;
                         px.nextSlice = nextSlice;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "render/preintegrated_table.hpp"
+#include "render/row_visit.hpp"
 #include "render/slice_placement.hpp"
 
 namespace fsw {
@@ -46,18 +47,13 @@ struct SlabRun {
 int64_t compositeSlabRunAvx2(const SlabRun& run, OpaqueLinks& links, int u, int end,
                              float* planarRow);
 
-// Which pixels of a slab row are composited (as ClassicRowPixels): those of [first, end] whose
-// front or back tap block is visible (frontBits, backBits: VisibleBlockRuns::bits of the two
-// row pairs, tapWords words each) and which are not opaque; `openBlocks` has the bit of each
-// aligned block of eight pixels not yet all opaque. With `prefetch`, the next slab's back
-// slice taps of the visited pixels (`nextSlice` taps past the back slice) are asked for.
-struct SlabRowPixels {
-    int first = 0, end = -1;
+// Which pixels of a slab row are composited: those of [first, end] whose front or back tap
+// block is visible (frontBits, backBits: VisibleBlockRuns::bits of the two row pairs,
+// tapWords words each) and which are not opaque (RowVisitPixels; the prefetch is of the next
+// slab's back slice, `nextSlice` taps past this one's).
+struct SlabRowPixels : RowVisitPixels {
     const uint64_t *frontBits = nullptr, *backBits = nullptr;
     int tapWords = 0;
-    uint64_t* openBlocks = nullptr;
-    bool prefetch = false, prefetchTop = false;
-    int64_t nextSlice = 0;
 };
 
 // Composites the pixels `px` of `run` (its min-max blocks and `zero` unused) by the set bits of

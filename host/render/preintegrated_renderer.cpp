@@ -212,14 +212,13 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     // The band's rows are composited planar (planar_rows.hpp), then copied into the image.
     const planar::Band planarBand(W, kBand);
     // Blocks of eight pixels not yet all opaque, a bit each, per band row (the row loop).
-    const int openWords = (planar::blocks(W) + 63) / 64;
-    std::vector<uint64_t> openBlocks(std::size_t(kBand) * std::size_t(openWords));
+    OpenBlocks openBlocks(W, kBand);
     int64_t samples = 0;
     for (int band = band0; band < band1; ++band) {
         const int vBegin = band * kBand, vEnd = std::min(H, vBegin + kBand);
         planarBand.clear(vEnd - vBegin);
         for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
-        std::fill(openBlocks.begin(), openBlocks.end(), ~uint64_t(0));
+        openBlocks.reset();
         for (int kk = 0; kk + 1 < K; ++kk) {
             const int kf = f.frontIsK0 ? kk : K - 1 - kk;
             const int kb = f.frontIsK0 ? kk + 1 : K - 2 - kk;
@@ -282,7 +281,7 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     px.frontBits = f.runs->blockBits(pf);
                     px.backBits = f.runs->blockBits(pb);
                     px.tapWords = f.runs->words;
-                    px.openBlocks = &openBlocks[std::size_t(v - vBegin) * std::size_t(openWords)];
+                    px.openBlocks = openBlocks.row(v - vBegin);
                     px.prefetch = hasNext;
                     px.prefetchTop = v == va;
                     px.nextSlice = nextSlice;
