@@ -1,6 +1,14 @@
 cmake_minimum_required(VERSION 3.18)
-project(fsw VERSION 0.1.0 LANGUAGES C CXX
+project(fsw VERSION 1.0.0 LANGUAGES C CXX
         DESCRIPTION "Fourier-domain and pre-integrated shear-warp volume rendering")
+
+# include/fsw/version.hpp is the one place of the version; the project's must agree.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/fsw/version.hpp FSW_HEADER_VERSION
+     REGEX "#define FSW_VERSION_STRING")
+if(NOT FSW_HEADER_VERSION MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/fsw/version.hpp (${FSW_HEADER_VERSION}) disagrees with the "
+                      "project version ${PROJECT_VERSION}")
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -57,38 +65,65 @@ endif()
 set(FSW_WARNINGS -Wall -Wextra)
 
 # ---- library ----
+# One set of objects, compiled once with hidden visibility, makes two libraries:
+#   fsw          the shared library users link: exports only what include/fsw/ declares
+#                (FSW_API, fsw/export.hpp) and, by cmake/fsw.map, nothing outside fsw::;
+#   fsw_internal a static library of the same objects for the tests and benchmarks, which
+#                reach internals (host/); not installed.
+# Research code (the thesis's experiments, host/research/) is the static fsw_research, linked
+# by tests and benchmarks only.
 file(GLOB_RECURSE FSW_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
-list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/cli/")
-add_library(fsw SHARED ${FSW_LIB_SOURCES})
-add_library(fsw::fsw ALIAS fsw)
-set_target_properties(fsw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                     EXPORT_NAME fsw)
-target_include_directories(fsw
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/(cli|research)/")
+file(GLOB FSW_RESEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/research/*.cpp)
+
+set(FSW_PRIVATE_DEPS PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY}
+    PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
+    nlohmann_json::nlohmann_json TBB::tbb OpenCL::OpenCL ${FSW_CLFFT_LIBRARY})
+
+add_library(fsw_objects OBJECT ${FSW_LIB_SOURCES})
+set_target_properties(fsw_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                             VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(fsw_objects
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
-target_compile_options(fsw PRIVATE ${FSW_WARNINGS})
+target_compile_options(fsw_objects PRIVATE ${FSW_WARNINGS})
 # The AVX2 loops and the portable loops compute the same values operation for operation
 # (tests/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(fsw PRIVATE -ffp-contract=off)
+  target_compile_options(fsw_objects PRIVATE -ffp-contract=off)
 endif()
-target_link_libraries(fsw
-  PUBLIC Threads::Threads
-  PRIVATE PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY} PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
-          nlohmann_json::nlohmann_json TBB::tbb)
-# OpenCL backend: the loader and clFFT (private), kernels/*.cl embedded at build time.
-target_link_libraries(fsw PRIVATE OpenCL::OpenCL ${FSW_CLFFT_LIBRARY})
+target_link_libraries(fsw_objects PUBLIC Threads::Threads PRIVATE ${FSW_PRIVATE_DEPS})
+# OpenCL backend: kernels/*.cl embedded at build time.
 include(FswEmbedKernels)
-fsw_embed_kernels(fsw ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+fsw_embed_kernels(fsw_objects ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+
+add_library(fsw SHARED $<TARGET_OBJECTS:fsw_objects>)
+add_library(fsw::fsw ALIAS fsw)
+set_target_properties(fsw PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                     EXPORT_NAME fsw)
+target_include_directories(fsw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fsw PUBLIC Threads::Threads PRIVATE ${FSW_PRIVATE_DEPS})
+target_link_options(fsw PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/fsw.map")
+set_target_properties(fsw PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/fsw.map)
+
+add_library(fsw_internal STATIC $<TARGET_OBJECTS:fsw_objects>)
+target_include_directories(fsw_internal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/host)
+target_link_libraries(fsw_internal PUBLIC Threads::Threads ${FSW_PRIVATE_DEPS})
+
+add_library(fsw_research STATIC ${FSW_RESEARCH_SOURCES})
+target_compile_options(fsw_research PRIVATE ${FSW_WARNINGS})
+target_link_libraries(fsw_research PUBLIC fsw_internal)
 
 # ---- command-line tool ----
 file(GLOB FSW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(fsw-cli ${FSW_CLI_SOURCES})
 set_target_properties(fsw-cli PROPERTIES OUTPUT_NAME fsw)
 target_compile_options(fsw-cli PRIVATE ${FSW_WARNINGS})
-target_include_directories(fsw-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
+# The tool uses the public API only (the shared library), as any user program would.
+target_include_directories(fsw-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/cli)
 target_link_libraries(fsw-cli PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # ---- benchmarks ----
@@ -108,18 +143,13 @@ if(FSW_BUILD_BENCH)
     target_link_libraries(fsw-bench PRIVATE ${VOLPACK_LIBRARY})
   endif()
   target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
-  target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
-  target_link_libraries(fsw-bench PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
-  # fsw-bench spectral uses the private OpenCL layer (cl:: types) directly.
-  target_link_libraries(fsw-bench PRIVATE OpenCL::OpenCL)
+  target_link_libraries(fsw-bench PRIVATE fsw_research CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()
 
 # ---- tests ----
 if(FSW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  # The OpenCL runtime tests use the private OpenCL layer (cl:: types) directly.
-  target_link_libraries(fsw_tests PRIVATE OpenCL::OpenCL)
 endif()
 
 # ---- install: headers, library, CMake package, pkg-config ----

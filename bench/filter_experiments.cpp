@@ -10,7 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "filters/experiments.hpp"
+#include "research/experiments.hpp"
 #include "fsw/error.hpp"
 #include "plot.hpp"
 

@@ -13,7 +13,7 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "filters/gradient_error.hpp"
+#include "research/gradient_error.hpp"
 #include "fsw/image.hpp"
 #include "montage.hpp"
 #include "plot.hpp"

@@ -13,10 +13,10 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "fsw/classic_renderer.hpp"
-#include "fsw/fourier_renderer.hpp"
+#include "render/classic_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 #include "fsw/image.hpp"
-#include "fsw/preintegrated_renderer.hpp"
+#include "render/preintegrated_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "montage.hpp"
 #include "standard_setup.hpp"

@@ -22,7 +22,7 @@
 #include "fsw/error.hpp"
 #include "opencl/runtime.hpp"
 #include "spectral/clfft_plans.hpp"
-#include "spectral/problems.hpp"
+#include "research/spectral_problems.hpp"
 #include "spectral/spectral_opencl.hpp"
 #include "util/parallel.hpp"
 #include "util/timer.hpp"

@@ -16,9 +16,9 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "fsw/fourier_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 #include "plot.hpp"
 #include "standard_setup.hpp"
 #include "util/parallel.hpp"

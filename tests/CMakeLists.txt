@@ -5,11 +5,19 @@ file(GLOB FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 add_executable(fsw_tests ${FSW_TEST_SOURCES})
 target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
 target_include_directories(fsw_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fsw_tests PRIVATE fsw GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(fsw_tests PRIVATE fsw_research GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_link_libraries(fsw_tests PRIVATE ${TEEM_LIBRARY})  # Teem: the filter tests' oracle
 target_compile_definitions(fsw_tests PRIVATE
+  FSW_PROJECT_VERSION="${PROJECT_VERSION}"
+  FSW_LIBRARY_FILE="$<TARGET_FILE:fsw>"
+  FSW_PUBLIC_INCLUDE_DIR="${PROJECT_SOURCE_DIR}/include/fsw"
   FSW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   FSW_CLI_PATH="$<TARGET_FILE:fsw-cli>")
+if(FSW_SANITIZE)
+  target_compile_definitions(fsw_tests PRIVATE FSW_TEST_SANITIZED)
+endif()
+# The exported-symbols test reads libfsw.so; the CLI tests run the tool.
+add_dependencies(fsw_tests fsw fsw-cli)
 gtest_discover_tests(fsw_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Builds a tiny out-of-tree consumer against an install in a temporary prefix and runs it.

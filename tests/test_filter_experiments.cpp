@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "filters/experiments.hpp"
+#include "research/experiments.hpp"
 #include "fsw/generators.hpp"
 
 using namespace fsw;

@@ -12,6 +12,7 @@
 
 #include "fsw/error.hpp"
 #include "fsw/filters.hpp"
+#include "research/resample.hpp"
 
 using namespace fsw;
 

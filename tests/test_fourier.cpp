@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "fsw/fourier_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/fourier_frame.hpp"

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <string>
 
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "fsw/preintegrated_renderer.hpp"
+#include "render/preintegrated_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/preintegrated_table.hpp"
 #include "test_views.hpp"

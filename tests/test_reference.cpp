@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 
 using namespace fsw;

@@ -12,9 +12,9 @@
 
 #include "avx2_switch.hpp"
 #include "coded_taps.hpp"
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "fsw/preintegrated_renderer.hpp"
+#include "render/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
 #include "render/planar_rows.hpp"
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "filters/gradient_error.hpp"
+#include "research/gradient_error.hpp"
 #include "fsw/error.hpp"
-#include "fsw/fourier_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/fourier_frame.hpp"

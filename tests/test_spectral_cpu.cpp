@@ -14,7 +14,7 @@
 
 #include "spectral/factors.hpp"
 #include "spectral/hermitian.hpp"
-#include "spectral/problems.hpp"
+#include "research/spectral_problems.hpp"
 #include "spectral/resize.hpp"
 #include "spectral/spectrum.hpp"
 

@@ -7,7 +7,7 @@
 
 #include "spectral/factors.hpp"
 #include "spectral/hermitian.hpp"
-#include "spectral/problems.hpp"
+#include "research/spectral_problems.hpp"
 
 using namespace fsw::spectral;
 

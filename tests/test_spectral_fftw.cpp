@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "spectral/fftw_plans.hpp"
-#include "spectral/problems.hpp"
+#include "research/spectral_problems.hpp"
 #include "spectral/resize.hpp"
 #include "spectral/spectrum.hpp"
 

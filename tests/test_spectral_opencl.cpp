@@ -16,7 +16,7 @@
 #include "opencl/runtime.hpp"
 #include "spectral/clfft_plans.hpp"
 #include "spectral/factors.hpp"
-#include "spectral/problems.hpp"
+#include "research/spectral_problems.hpp"
 #include "spectral/resize.hpp"
 #include "spectral/spectral_opencl.hpp"
 

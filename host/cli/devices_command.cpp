@@ -2,9 +2,8 @@
 #include <cstdio>
 #include <string>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "fsw/backend.hpp"
-#include "spectral/clfft_version.hpp"
 
 namespace fsw::cli {
 
@@ -21,7 +20,7 @@ std::function<int()> addDevicesCommand(CLI::App& app) {
             return 0;
         }
         std::printf("OpenCL devices (%zu; clFFT %s):\n", devs.size(),
-                    spectral::ocl::clfftVersion().c_str());
+                    clfftVersion().c_str());
         std::string platform;
         for (const DeviceInfo& d : devs) {
             if (d.platform != platform) {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.hpp"
-#include "cli/volume_options.hpp"
+#include "commands.hpp"
+#include "volume_options.hpp"
 
 namespace fsw::cli {
 

@@ -4,8 +4,51 @@
 #include <cstdio>
 #include <exception>
 
-#include "cli/commands.hpp"
+#include <string>
+#include <utility>
+
+#include "commands.hpp"
 #include "fsw/error.hpp"
+
+namespace {
+
+// The library names its fields (RenderOptions::fourier.step); the tool's user typed a flag:
+// the message is prefixed with the flag it came from.
+std::string withFlag(const std::string& message) {
+    static const std::pair<const char*, const char*> kFields[] = {
+        {"fourier.step", "--step"},
+        {"fourier step", "--step"},
+        {"fourier.zoom", "--zoom"},
+        {"fourier.border", "--border"},
+        {"fourier window", "--window"},
+        {"fourier.doublePrecision", "--precision"},
+        {"fourier.classify", "--classify"},
+        {"fourier.filter", "--filter"},
+        {"Method::Spatial: not yet on OpenCL", "--method spatial"},
+        {"preintegrated.tableSize", "--table-size"},
+        {"RenderOptions::preintegrated", "--lookup/--buffer/--opacity-correction/--table-size"},
+        {"RenderOptions::fourier", "--step/--zoom/--window/--border/--precision/--classify"},
+        {"RenderOptions::threads", "--threads"},
+        {"RenderOptions::ertThreshold", "--ert"},
+        {"View::azimuth", "--azimuth"},
+        {"View::elevation", "--elevation"},
+        {"View::roll", "--roll"},
+        {"View::zoom", "--magnify"},
+        {"View size", "--size"},
+        {"method: unknown", "--method"},
+        {"warp: unknown", "--warp"},
+        {"backend: unknown", "--backend"},
+    };
+    for (const auto& [field, flag] : kFields)
+        if (message.find(field) != std::string::npos) return std::string(flag) + ": " + message;
+    if (message.rfind("device ", 0) == 0) return "--" + message;
+    if (message.find("use the CPU backend") != std::string::npos ||
+        message.find("use Backend::Cpu") != std::string::npos)
+        return message + " [--backend cpu]";
+    return message;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"fsw: high-quality direct volume rendering with the shear-warp factorization"};
@@ -28,7 +71,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("info")) return info();
         if (app.got_subcommand("devices")) return devices();
     } catch (const fsw::InputError& e) {
-        std::fprintf(stderr, "fsw: error: %s\n", e.what());
+        std::fprintf(stderr, "fsw: error: %s\n", withFlag(e.what()).c_str());
         return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fsw: failed: %s\n", e.what());

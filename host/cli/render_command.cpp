@@ -1,14 +1,16 @@
 // fsw render: render a volume (or the built-in dataset) to an image file.
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
 
-#include "cli/commands.hpp"
-#include "cli/volume_options.hpp"
+#include "commands.hpp"
+#include "volume_options.hpp"
 #include "fsw/backend.hpp"
 #include "fsw/error.hpp"
 #include "fsw/render.hpp"
+#include "fsw/renderer.hpp"
 
 namespace fsw::cli {
 
@@ -63,6 +65,40 @@ bool parseBackground(const std::string& s, std::array<float, 3>& rgb) {
             throw InputError("--background: '" + s + "' (components must lie in [0, 1])");
     return true;
 }
+
+// A progress line on stderr for renders that take longer than half a second, redrawn at most
+// every 0.2 s (through RenderControl::progress).
+class ProgressBar {
+  public:
+    ProgressBar(std::string what, bool enabled) : what_(std::move(what)), enabled_(enabled) {}
+    void update(double fraction) {
+        if (!enabled_) return;
+        const double t = seconds();
+        if (t < 0.5 || t - last_ < 0.2) return;
+        last_ = t;
+        shown_ = true;
+        const int width = 30, filled = int(fraction * width + 0.5);
+        std::fprintf(stderr, "\r%s [%s%s] %3d%%", what_.c_str(), std::string(filled, '#').c_str(),
+                     std::string(width - filled, ' ').c_str(), int(fraction * 100 + 0.5));
+        std::fflush(stderr);
+    }
+    void finish() {
+        if (!shown_) return;
+        last_ = 0;  // the last line always drawn
+        update(1.0);
+        std::fprintf(stderr, "\n");
+    }
+
+  private:
+    double seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    std::string what_;
+    bool enabled_;
+    bool shown_ = false;
+    double last_ = 0;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
 
 }  // namespace
 
@@ -165,7 +201,6 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         o.fourier.classify = a->classify == "preintegrated"
                                  ? FourierOptions::Classify::Preintegrated
                                  : FourierOptions::Classify::Point;
-        o.fourier.progress = !a->quiet;
         if (!a->filter.empty()) {
             if (o.method != Method::Spatial)
                 throw InputError("--filter " + a->filter + ": only for --method spatial");
@@ -218,7 +253,12 @@ std::function<int()> addRenderCommand(CLI::App& app) {
             tfSpec = "iso " + std::to_string(a->iso);
         }
         RenderStats stats;
-        Image img = render(vol, tf, view, o, &stats);
+        std::unique_ptr<Renderer> renderer = makeRenderer(vol, o);
+        ProgressBar bar(a->method, !a->quiet);
+        RenderControl control;
+        control.progress = [&bar](double f) { bar.update(f); };
+        Image img = renderer->render(tf, view, &stats, &control);
+        bar.finish();
         if (opaque) img = overBackground(img, bg);
         writeImage(a->output, img);
         if (!a->quiet)

@@ -1,5 +1,5 @@
 // Volume loading for the command-line tool.
-#include "cli/volume_options.hpp"
+#include "volume_options.hpp"
 
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"

@@ -5,13 +5,14 @@
 
 #include "fsw/error.hpp"
 #include "opencl/runtime.hpp"
+#include "spectral/clfft_version.hpp"
 
 namespace fsw {
 
 Backend parseBackend(const std::string& name) {
     if (name == "cpu") return Backend::Cpu;
     if (name == "opencl") return Backend::OpenCL;
-    throw InputError("--backend: unknown backend '" + name + "' (expected cpu or opencl)");
+    throw InputError("backend: unknown backend '" + name + "' (expected cpu or opencl)");
 }
 
 const char* backendName(Backend b) {
@@ -34,11 +35,11 @@ std::vector<DeviceInfo> listOpenCLDevices() {
 }
 
 int resolveOpenCLDevice(int requested) {
-    std::string source = "--device";
+    std::string source = "device";
     int index = requested;
     if (requested < -1)
-        throw InputError("--device " + std::to_string(requested) +
-                         ": expected a device index >= 0 (see `fsw devices`)");
+        throw InputError("device " + std::to_string(requested) +
+                         ": expected a device index >= 0 (see listOpenCLDevices)");
     if (requested == -1) {
         index = 0;
         source = "default device";
@@ -58,16 +59,20 @@ int resolveOpenCLDevice(int requested) {
         throw InputError(
             "OpenCL backend: no OpenCL platform found (the OpenCL ICD loader found no "
             "platform or device; install a driver such as pocl-opencl-icd, check "
-            "OCL_ICD_VENDORS, or use --backend cpu)");
+            "OCL_ICD_VENDORS, or use the CPU backend)");
     if (index >= int(list.size())) {
         std::string names;
         for (const auto& d : list)
             names +=
                 (names.empty() ? "" : ", ") + std::to_string(d.info.index) + " = " + d.info.name;
         throw InputError(source + " " + std::to_string(index) + ": no such OpenCL device (" +
-                         std::to_string(list.size()) + " found: " + names + "; see `fsw devices`)");
+                         std::to_string(list.size()) + " found: " + names + ")");
     }
     return index;
+}
+
+std::string clfftVersion() {
+    return spectral::ocl::clfftVersion();
 }
 
 }  // namespace fsw

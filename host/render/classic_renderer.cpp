@@ -3,7 +3,7 @@
 // whole bands of rows and walks all slices for them), so the image does not depend on the
 // thread count. Transparent voxels are skipped in runs of min-max blocks (cached per stack
 // and transfer-function transparency), opaque pixels by skip links.
-#include "fsw/classic_renderer.hpp"
+#include "render/classic_renderer.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -27,6 +27,7 @@
 #include "util/prefetch.hpp"
 #include "util/simd.hpp"
 #include "util/timer.hpp"
+#include "volume/view_samples.hpp"
 
 namespace fsw {
 
@@ -140,17 +141,17 @@ struct ClassicRenderer::Impl {
     }
 };
 
-ClassicRenderer::ClassicRenderer(const Volume& volume) : impl_(std::make_unique<Impl>()) {
+ClassicRenderer::ClassicRenderer(const VolumeView& volume) : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = volume.normalizedFloats();
+    impl_->normalized = normalizedSamples(volume);
     // No stack is larger than (X + 1) (Y + 1) (Z + 1) floats.
     const Dims& d = impl_->dims;
     const double most = 4.0 * double(d[0] + 1) * double(d[1] + 1) * double(d[2] + 1);
-    const double lo = volume.rangeMin(), hi = volume.rangeMax();
+    const double lo = volume.range().lo, hi = volume.range().hi;
     if (volume.type() == ScalarType::UInt8 && hi > lo &&
         most >= double(SliceStack::codedTapsMinBytes())) {
-        impl_->codes.assign(volume.bytes(), volume.bytes() + volume.voxelCount());
+        impl_->codes = denseCodes(volume);
         impl_->codeZero = float(lo);
         impl_->codeScale = float(1.0 / (hi - lo));
     }

@@ -57,11 +57,18 @@ double autoZoom(const ShearWarp& sw) {
 FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, double zoom,
                               int maxPrime) {
     if (zoom == 0) zoom = autoZoom(sw);
-    if (!(step > 0) || !std::isfinite(step))
-        throw InputError("--step: expected a positive ray sampling distance in voxels");
-    if (!(zoom >= 1) || !std::isfinite(zoom) || zoom > 64)
-        throw InputError("--zoom: expected a zoom factor between 1 and 64 (or 0: automatic)");
-    if (border < 0 || border > 64) throw InputError("--border: expected 0..64 voxels");
+    if (!(step > 0) || !std::isfinite(step)) {
+        std::ostringstream m;
+        m << "fourier step is " << step << " (expected a positive ray sampling distance in voxels)";
+        throw InputError(m.str());
+    }
+    if (!(zoom >= 1) || !std::isfinite(zoom) || zoom > 64) {
+        std::ostringstream m;
+        m << "fourier zoom is " << zoom << " (expected 1..64 pixels per voxel, or 0: automatic)";
+        throw InputError(m.str());
+    }
+    if (border < 0 || border > 64)
+        throw InputError("fourier border is " + std::to_string(border) + " (expected 0..64 voxels)");
     FourierFrame f;
     f.sw = sw;
     f.border = border;
@@ -75,7 +82,7 @@ FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, doub
     const double want = std::ceil(double(f.Pk) * s / step - kEps);
     if (want > 1e6) {
         std::ostringstream m;
-        m << "--step " << step << ": " << want << " slices along the ray (at most 1e6)";
+        m << "fourier step " << step << " needs " << want << " slices along the ray (at most 1e6)";
         throw InputError(m.str());
     }
     f.Kr = fftLength(std::max<int64_t>(1, int64_t(want)), maxPrime);

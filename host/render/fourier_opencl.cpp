@@ -7,6 +7,7 @@
 // the last, partial batch (its unused slots are zero spectra). Stage times are wall times
 // with the queue finished at each stage boundary (a handful of waits per batch).
 #include "render/fourier_opencl.hpp"
+#include "render/render_control.hpp"
 
 #include <algorithm>
 #include <array>
@@ -351,6 +352,7 @@ Image FourierOpenCL::render(const FourierDeviceFrame& df, Image& interImage,
     const int n = int(fr.slices.size());
     double synthMs = 0, fftMs = 0, compMs = 0;
     for (int b0 = 0; b0 < n; b0 += slots) {
+        checkCancel(df.control);
         const int nb = std::min(slots, n - b0);
         Timer t;
         ctx.setArgs(st.synthesize, "synthesize", st.mixed.buf, dkVolume, st.sliceInfo.buf,
@@ -372,7 +374,9 @@ Image FourierOpenCL::render(const FourierDeviceFrame& df, Image& interImage,
         ctx.run2d(st.composite, "composite", std::size_t(W), std::size_t(H), st.lx, st.ly);
         ctx.finish();
         compMs += t.ms();
+        reportProgress(df.control, 0.98 * double(b0 + nb) / double(n));
     }
+    checkCancel(df.control);
     Timer tr;
     interImage = Image(W, H);
     ctx.read(st.inter.buf, interBytes, interImage.pixels().data());

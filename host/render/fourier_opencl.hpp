@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "classify/classification_lut.hpp"
-#include "fsw/fourier_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 #include "fsw/image.hpp"
 #include "fsw/math.hpp"
 #include "fsw/render.hpp"
@@ -30,6 +30,7 @@ struct FourierDeviceFrame {
     double ertThreshold = 0.99;
     WarpFilter warp = WarpFilter::CatmullRom;
     int width = 0, height = 0;  // output image
+    const RenderControl* control = nullptr;  // cancel checked and progress reported per batch
 };
 
 class FourierOpenCL {
@@ -44,6 +45,7 @@ class FourierOpenCL {
     // Renders the frame: fills `inter` (the zoomed intermediate image, frame->W x frame->H,
     // read back) and the stage times it measured (K and per-slice stages, compositing,
     // warp, bytes held on the device), returns the warped image.
+    // Throws Cancelled (between batches) when frame.control's flag is raised.
     Image render(const FourierDeviceFrame& frame, Image& inter, FourierStageTimes& stages);
 
   private:

@@ -4,7 +4,7 @@
 // does not depend on the thread count). Rows that early ray termination has made opaque
 // and rows the transfer function makes transparent skip the inverse transforms of the
 // gradient channels or the whole row.
-#include "fsw/fourier_renderer.hpp"
+#include "render/fourier_renderer.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -23,11 +23,14 @@
 #include "render/fourier_opencl.hpp"
 #include "render/fourier_slices.hpp"
 #include "render/fourier_volume.hpp"
+#include "render/options_check.hpp"
+#include "render/render_control.hpp"
 #include "render/spatial_slices.hpp"
 #include "render/warp.hpp"
 #include "util/memory.hpp"
 #include "util/parallel.hpp"
 #include "util/timer.hpp"
+#include "volume/view_samples.hpp"
 
 namespace fsw {
 
@@ -105,8 +108,8 @@ struct FourierRenderer::Impl {
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
 
     template <typename T>
-    Image render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
-                 RenderStats* stats);
+    void render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
+                Image& image, RenderStats* stats, const RenderControl* control);
 };
 
 template <>
@@ -152,8 +155,9 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
 }
 
 template <typename T>
-Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view,
-                                    const RenderOptions& opt, RenderStats* stats) {
+void FourierRenderer::Impl::render(const TransferFunction& tf, const View& view,
+                                   const RenderOptions& opt, Image& image, RenderStats* stats,
+                                   const RenderControl* control) {
     Timer total;
     const int threads = resolveThreads(opt.threads);
     const FourierOptions& fo = opt.fourier;
@@ -174,6 +178,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
              << " slices of " << fr.Iz << "x" << fr.Jz << ")";
         checkMemory(need, what.str());
     }
+    checkCancel(control);
     stages = FourierStageTimes();
     if (rebuild) {
         st = State<T>();
@@ -189,6 +194,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         st.orientedPerm = sw.perm;
     }
     stages.reindexMs = tr.ms();
+    checkCancel(control);
 
     const bool shade = opt.shading.enabled;
     const double dref = std::min({spacing[0], spacing[1], spacing[2]});
@@ -205,8 +211,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
             df.warp = opt.warp;
             df.width = view.width;
             df.height = view.height;
+            df.control = control;
             const double pre = stages.preprocessMs, reindex = stages.reindexMs;
-            Image result = openCL(opt.device).render(df, inter, stages);
+            image = openCL(opt.device).render(df, inter, stages);
             stages.preprocessMs = pre;
             stages.reindexMs = reindex;
             stages.frameMs = total.ms();
@@ -223,7 +230,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                 stats->zoom[0] = fr.zi;
                 stats->zoom[1] = fr.zj;
             }
-            return result;
+            return;
         }
     }
     const int B = batchSize(threads);
@@ -247,6 +254,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         stages.kPadMs = kt.padMs;
         stages.kDeriveMs = kt.deriveMs;
         stages.kInverseMs = kt.inverseMs;
+        checkCancel(control);
         map = ZoomMap::make(fr);
         if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
             st.inverse->cols() != map.cols)
@@ -358,9 +366,8 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
     std::atomic<int64_t> samples{0};
     double compositeMs = 0, slicesMs = 0;
     const int n = int(fr.slices.size());
-    Timer progressTimer;
-    double lastProgress = 0;
     for (int b0 = 0; b0 < n; b0 += B) {
+        checkCancel(control);
         const int nb = std::min(B, n - b0);
         Timer ts;
         parallelFor(nb, threads, 1, [&](int64_t s0, int64_t s1) {
@@ -433,14 +440,9 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
             samples += local;
         });
         compositeMs += tc.ms();
-        if (fo.progress && progressTimer.ms() - lastProgress > 500) {
-            lastProgress = progressTimer.ms();
-            std::fprintf(stderr, "\r%s: slice %d/%d", spatial ? "spatial" : "fourier", b0 + nb, n);
-            std::fflush(stderr);
-        }
+        reportProgress(control, 0.98 * double(b0 + nb) / double(n));
     }
-    if (fo.progress && lastProgress > 0)
-        std::fprintf(stderr, "\r%s: slice %d/%d\n", spatial ? "spatial" : "fourier", n, n);
+    checkCancel(control);
 
     SliceStageTimes sum;
     for (const auto& sy : synth) sum.add(sy->times);
@@ -462,7 +464,7 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
                    store.size() * sizeof(T);
 
     Timer tw;
-    Image result = warpImage(inter, sw, view.width, view.height, opt.warp, threads, {fr.zi, fr.zj});
+    warpImageInto(image, inter, sw, view.width, view.height, opt.warp, threads, {fr.zi, fr.zj});
     stages.warpMs = tw.ms();
     stages.frameMs = total.ms();
     if (stats) {
@@ -479,30 +481,31 @@ Image FourierRenderer::Impl::render(const TransferFunction& tf, const View& view
         stats->zoom[0] = fr.zi;
         stats->zoom[1] = fr.zj;
     }
-    return result;
 }
 
-FourierRenderer::FourierRenderer(const Volume& volume) : impl_(std::make_unique<Impl>()) {
+FourierRenderer::FourierRenderer(const VolumeView& volume) : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = volume.normalizedFloats();
+    impl_->normalized = normalizedSamples(volume);
 }
 
 FourierRenderer::~FourierRenderer() = default;
 
+void FourierRenderer::render(const TransferFunction& tf, const View& view,
+                             const RenderOptions& options, Image& out, RenderStats* stats,
+                             const RenderControl* control) {
+    checkFourierBackend(options);
+    if (options.fourier.doublePrecision)
+        impl_->render<double>(tf, view, options, out, stats, control);
+    else
+        impl_->render<float>(tf, view, options, out, stats, control);
+}
+
 Image FourierRenderer::render(const TransferFunction& tf, const View& view,
                               const RenderOptions& options, RenderStats* stats) {
-    if (options.method == Method::Spatial && options.backend == Backend::OpenCL)
-        throw InputError("--method spatial: not yet on OpenCL (use --backend cpu)");
-    if (options.backend == Backend::OpenCL && options.fourier.doublePrecision)
-        throw InputError("--precision double: the Fourier method on OpenCL runs in float only");
-    if (options.backend == Backend::OpenCL &&
-        options.fourier.classify == FourierOptions::Classify::Preintegrated)
-        throw InputError(
-            "--classify preintegrated: not yet on OpenCL for the Fourier method (use --backend "
-            "cpu)");
-    if (options.fourier.doublePrecision) return impl_->render<double>(tf, view, options, stats);
-    return impl_->render<float>(tf, view, options, stats);
+    Image out;
+    render(tf, view, options, out, stats);
+    return out;
 }
 
 uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& options) const {

@@ -8,7 +8,7 @@
 // (Image); an entry carries the slice it holds, and a scalar that is not buffered (the pixel
 // was skipped or not covered by the previous slab) is interpolated afresh by the very same
 // expression, so both buffers, and no buffer, give bit-identical images.
-#include "fsw/preintegrated_renderer.hpp"
+#include "render/preintegrated_renderer.hpp"
 
 #include <algorithm>
 #include <array>
@@ -30,6 +30,7 @@
 #include "util/prefetch.hpp"
 #include "util/simd.hpp"
 #include "util/timer.hpp"
+#include "volume/view_samples.hpp"
 
 namespace fsw {
 
@@ -420,11 +421,11 @@ struct PreintegratedRenderer::Impl {
     }
 };
 
-PreintegratedRenderer::PreintegratedRenderer(const Volume& volume)
+PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = volume.normalizedFloats();
+    impl_->normalized = normalizedSamples(volume);
 }
 
 PreintegratedRenderer::~PreintegratedRenderer() = default;

@@ -1,10 +1,7 @@
 // One-call rendering entry point and option parsing.
 #include "fsw/render.hpp"
 
-#include "fsw/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "fsw/fourier_renderer.hpp"
-#include "fsw/preintegrated_renderer.hpp"
 
 namespace fsw {
 
@@ -13,7 +10,7 @@ Method parseMethod(const std::string& name) {
     if (name == "fourier") return Method::Fourier;
     if (name == "preintegrated") return Method::Preintegrated;
     if (name == "spatial") return Method::Spatial;
-    throw InputError("--method: unknown method '" + name +
+    throw InputError("method: unknown method '" + name +
                      "' (expected fourier, classic, preintegrated or spatial)");
 }
 
@@ -22,34 +19,14 @@ SpectralWindow parseSpectralWindow(const std::string& name) {
     if (name == "bartlett") return SpectralWindow::Bartlett;
     if (name == "hann") return SpectralWindow::Hann;
     if (name == "hamming") return SpectralWindow::Hamming;
-    throw InputError("--window: unknown window '" + name +
+    throw InputError("fourier window: unknown window '" + name +
                      "' (expected none, bartlett, hann or hamming)");
 }
 
 WarpFilter parseWarpFilter(const std::string& name) {
     if (name == "bilinear") return WarpFilter::Bilinear;
     if (name == "catmull-rom" || name == "cubic") return WarpFilter::CatmullRom;
-    throw InputError("--warp: unknown filter '" + name + "' (expected bilinear or catmull-rom)");
-}
-
-Image render(const Volume& volume, const TransferFunction& tf, const View& view,
-             const RenderOptions& options, RenderStats* stats) {
-    switch (options.method) {
-        case Method::Classic: {
-            ClassicRenderer r(volume);
-            return r.render(tf, view, options, stats);
-        }
-        case Method::Fourier:
-        case Method::Spatial: {
-            FourierRenderer r(volume);
-            return r.render(tf, view, options, stats);
-        }
-        case Method::Preintegrated: {
-            PreintegratedRenderer r(volume);
-            return r.render(tf, view, options, stats);
-        }
-    }
-    throw Error("render: unhandled method");
+    throw InputError("warp: unknown filter '" + name + "' (expected bilinear or catmull-rom)");
 }
 
 }  // namespace fsw

@@ -128,7 +128,7 @@ double Volume::valueAt(int64_t i) const {
 }
 
 void Volume::setValueAt(int64_t i, double v) {
-    uint8_t* p = data_.data();
+    uint8_t* p = bytes();
     switch (type_) {
         case ScalarType::UInt8:
             p[i] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
@@ -152,14 +152,21 @@ void Volume::setValueAt(int64_t i, double v) {
 }
 
 void Volume::setRange(double lo, double hi) {
+    if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
+        std::ostringstream s;
+        s << "volume range [" << lo << ", " << hi << "] (expected finite lo <= hi)";
+        throw InputError(s.str());
+    }
     rangeMin_ = lo;
     rangeMax_ = hi;
+    rangeState_ = RangeState::Given;
 }
 
 void Volume::updateRange() {
     const int64_t n = voxelCount();
     if (n == 0) {
         rangeMin_ = rangeMax_ = 0;
+        rangeState_ = RangeState::Computed;
         return;
     }
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -178,6 +185,7 @@ void Volume::updateRange() {
     }
     rangeMin_ = lo;
     rangeMax_ = hi;
+    rangeState_ = RangeState::Computed;
 }
 
 float Volume::normalized(int64_t x, int64_t y, int64_t z) const {

@@ -2,6 +2,7 @@
 // platforms (platform order of the ICD loader, then device order within each platform), the
 // numbering `fsw devices` prints.
 #pragma once
+#include "fsw/export.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,13 +12,13 @@ namespace fsw {
 enum class Backend { Cpu, OpenCL };
 
 // "cpu" or "opencl"; throws InputError (naming --backend) for anything else.
-Backend parseBackend(const std::string& name);
-const char* backendName(Backend b);
+FSW_API Backend parseBackend(const std::string& name);
+FSW_API const char* backendName(Backend b);
 // The backend named by the environment variable FSW_BACKEND (cpu|opencl), Cpu when unset
 // or empty; throws InputError naming FSW_BACKEND for any other value.
-Backend backendFromEnv();
+FSW_API Backend backendFromEnv();
 
-struct DeviceInfo {
+struct FSW_API DeviceInfo {
     int index = 0;  // flat index over all platforms
     std::string platform, name, version;
     std::string type;  // "CPU", "GPU", "accelerator", "custom" or "default"
@@ -29,11 +30,14 @@ struct DeviceInfo {
 // Every OpenCL device of every platform. Empty (no exception, no hang) when there is no
 // platform or the ICD loader finds none (CL_PLATFORM_NOT_FOUND_KHR); enumerated once per
 // process. Throws Error for any other OpenCL failure.
-std::vector<DeviceInfo> listOpenCLDevices();
+FSW_API std::vector<DeviceInfo> listOpenCLDevices();
 
 // Resolves a device index: `requested` >= 0 as given, -1 = the environment variable
 // FSW_DEVICE, else 0. Throws InputError when there is no OpenCL platform/device or no such
 // index (the message lists the devices found).
-int resolveOpenCLDevice(int requested = -1);
+FSW_API int resolveOpenCLDevice(int requested = -1);
+
+// The version of clFFT, the OpenCL backend's FFT library ("2.12.2"; needs no device).
+FSW_API std::string clfftVersion();
 
 }  // namespace fsw

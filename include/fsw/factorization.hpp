@@ -2,6 +2,7 @@
 // permutation to standard object space (i, j, k), shear, translation, warp, compositing
 // order and intermediate image size.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 
 #include "fsw/math.hpp"
@@ -9,7 +10,7 @@
 
 namespace fsw {
 
-struct ShearWarp {
+struct FSW_API ShearWarp {
     int principalAxis = 2;             // 0 = x, 1 = y, 2 = z
     std::array<int, 3> perm{0, 1, 2};  // object axis of i, j, k: (i,j,k) = (p[perm[0]], ...)
     Dims permDims{0, 0, 0};            // I, J, K
@@ -45,10 +46,10 @@ struct ShearWarp {
 
 // Viewing direction in object space (cross product of the first two rows of M), not
 // normalized.
-Vec3 viewDirection(const Mat4& m);
+FSW_API Vec3 viewDirection(const Mat4& m);
 
 // Factorizes M_view for a volume of `dims` with `spacing`. Throws Error when the view is
 // degenerate (singular projection).
-ShearWarp factorize(const Mat4& mView, const Dims& dims, const Vec3d& spacing);
+FSW_API ShearWarp factorize(const Mat4& mView, const Dims& dims, const Vec3d& spacing);
 
 }  // namespace fsw

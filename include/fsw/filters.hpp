@@ -1,7 +1,7 @@
 // Spatial-domain reconstruction filters of Möller, Mueller, Machiraju and Yagel ("Evaluation
 // and design of filters using a Taylor series expansion", IEEE TVCG 1997), the comparison set
-// of the thesis (ch. 6), each with its analytic first derivative, and separable resampling of
-// 1D and 2D arrays with them (zoom, sub-sample shift, derivatives).
+// of the thesis (ch. 6), each with its analytic first derivative (separable resampling with them, the thesis's
+// experiments: host/research/resample.hpp).
 //
 // Names (Möller et al.; the thesis text reads "DO" for D0): D0 = interpolating (k(0) = 1,
 // k(n) = 0 for integers n != 0), DN = approximating (not interpolating); Cc = the
@@ -25,6 +25,7 @@
 // (with respect to the sample index). k(t) = 0 for |t| >= radius; the support is 2 radius
 // samples. At a knot where k' jumps (only DO C0 1EF) k' is the one-sided value from the right.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <cstdint>
 #include <string>
@@ -38,7 +39,7 @@ inline constexpr std::array<Filter, 6> kAllFilters = {Filter::DoC0_1EF, Filter::
                                                       Filter::DnC2_2EF, Filter::DoC2_2EF,
                                                       Filter::DoC3_4EF, Filter::DnC3_4EF};
 
-struct FilterInfo {
+struct FSW_API FilterInfo {
     const char* name;         // CLI name, "do-c0-1ef"
     const char* displayName;  // the thesis's name, "DO C0 1EF"
     const char* commonName;   // the thesis's: "Linear", "CR-Spline", "B-Spline" or ""
@@ -48,15 +49,15 @@ struct FilterInfo {
     int radius;               // k(t) = 0 for |t| >= radius
 };
 
-const FilterInfo& filterInfo(Filter f);
+FSW_API const FilterInfo& filterInfo(Filter f);
 // "do-c0-1ef".
-std::string filterName(Filter f);
+FSW_API std::string filterName(Filter f);
 // "DO C0 1EF", or "DO C0 1EF (Linear)" with the common name where there is one.
-std::string filterDisplayName(Filter f, bool withCommonName = false);
+FSW_API std::string filterDisplayName(Filter f, bool withCommonName = false);
 // Accepts the CLI name, the display name, D0 for DO, any case, '-', '_' or ' ' as separator,
 // and the common names ("linear", "cr-spline" or "catmull-rom", "b-spline"). Throws InputError
 // naming the choices otherwise.
-Filter parseFilter(const std::string& text);
+FSW_API Filter parseFilter(const std::string& text);
 
 inline int filterRadius(Filter f) {
     return filterInfo(f).radius;
@@ -67,41 +68,7 @@ inline int filterSupport(Filter f) {
 }
 
 // k(t) and k'(t).
-double filterValue(Filter f, double t);
-double filterDerivative(Filter f, double t);
-
-// ---- separable resampling ----
-
-// Samples outside [0, n): Zero = 0 (the thesis's experiments), Clamp = the nearest edge sample.
-enum class Boundary { Zero, Clamp };
-// Which kernel an axis uses: k (values) or k' (derivative along that axis, per input sample).
-enum class KernelPart { Value, Derivative };
-
-// out[j] = sum_n in[n] k(x[j] - n), x in input sample units. Derivatives are per input
-// sample. Throws std::invalid_argument for n < 1 or a position that is not finite or beyond
-// 1e15 in magnitude.
-std::vector<double> resample1D(const double* in, int64_t n, const std::vector<double>& x, Filter f,
-                               Boundary boundary, KernelPart part = KernelPart::Value);
-// in: nx * ny samples, x fastest. out[i + xs.size() j] =
-// sum_{n,m} in[n + nx m] kx(xs[i] - n) ky(ys[j] - m), kx and ky chosen by partX and partY.
-std::vector<double> resample2D(const double* in, int64_t nx, int64_t ny,
-                               const std::vector<double>& xs, const std::vector<double>& ys,
-                               Filter f, Boundary boundary, KernelPart partX = KernelPart::Value,
-                               KernelPart partY = KernelPart::Value);
-
-// The positions of a zoom from n to m samples, t_j = j n / m for j in [0, m): the same
-// positions as a zero-padding zoom (spectral::zeroPad), so t_j > n - 1 for the last
-// ceil(m / n) - 1 samples.
-std::vector<double> zoomPositions(int64_t n, int64_t m);
-// The positions of a shift by s samples, t_i = i + s for i in [0, n).
-std::vector<double> shiftPositions(int64_t n, double s);
-
-// Zoom of an nx * ny array to mx * my samples, and a shift by (sx, sy) samples.
-std::vector<double> zoom2D(const double* in, int64_t nx, int64_t ny, int64_t mx, int64_t my,
-                           Filter f, Boundary boundary, KernelPart partX = KernelPart::Value,
-                           KernelPart partY = KernelPart::Value);
-std::vector<double> shift2D(const double* in, int64_t nx, int64_t ny, double sx, double sy,
-                            Filter f, Boundary boundary, KernelPart partX = KernelPart::Value,
-                            KernelPart partY = KernelPart::Value);
+FSW_API double filterValue(Filter f, double t);
+FSW_API double filterDerivative(Filter f, double t);
 
 }  // namespace fsw

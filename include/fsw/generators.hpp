@@ -3,6 +3,7 @@
 // index coordinates (x, y, z) (sample (i, j, k) sits at (i, j, k)); value() at integer
 // positions equals the generated volume's samples.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <memory>
 #include <vector>
@@ -11,7 +12,7 @@
 
 namespace fsw {
 
-class Field {
+class FSW_API Field {
   public:
     virtual ~Field() = default;
     virtual double value(const Vec3d& p) const = 0;
@@ -32,7 +33,7 @@ class Field {
 // samples per axis, fM = 6, a = 0.25 by default. Values lie in [0, 1].
 // Standard: n = 41^3, z in [-1, 1] (endpoints included). Extended (design.md §5):
 // 41x41x80 over z in [-1, 3) (z endpoint excluded, periodic in z).
-class MarschnerLobbField : public Field {
+class FSW_API MarschnerLobbField : public Field {
   public:
     MarschnerLobbField(const Dims& n, double zMin, double zMax, bool zEndpointIncluded,
                        double fM = 6.0, double alpha = 0.25);
@@ -59,7 +60,7 @@ class MarschnerLobbField : public Field {
 
 // Periodic sum of cosines, every frequency strictly below Nyquist on the n-sample grid:
 // f(p) = offset + sum_c amp_c cos(2 pi (k_c . p) / n + phase_c), k_c integer vectors.
-class BandLimitedField : public Field {
+class FSW_API BandLimitedField : public Field {
   public:
     struct Term {
         std::array<int, 3> k;  // integer frequency per axis, |k[a]| < n[a] / 2
@@ -85,7 +86,7 @@ class BandLimitedField : public Field {
 
 // Smooth sphere of radius r (voxels) at the centre: value 1 inside, 0 outside, with a
 // smooth (tanh) edge of the given width. And an isotropic Gaussian exp(-|p-c|^2 / 2 sigma^2).
-class SphereField : public Field {
+class FSW_API SphereField : public Field {
   public:
     SphereField(const Dims& n, double radius, double edge = 1.0);
     double value(const Vec3d& p) const override;
@@ -99,7 +100,7 @@ class SphereField : public Field {
 };
 
 // A homogeneous volume: value 1 everywhere (normalized range [0, 1]), zero gradient.
-class ConstantField : public Field {
+class FSW_API ConstantField : public Field {
   public:
     explicit ConstantField(const Dims& n) : n_(n) {}
     double value(const Vec3d&) const override { return 1.0; }
@@ -111,7 +112,7 @@ class ConstantField : public Field {
     Dims n_;
 };
 
-class GaussianField : public Field {
+class FSW_API GaussianField : public Field {
   public:
     GaussianField(const Dims& n, double sigma);
     double value(const Vec3d& p) const override;

@@ -1,5 +1,6 @@
 // RGBA float images (premultiplied alpha) and writing them with OpenImageIO.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <atomic>
 #include <string>
@@ -10,7 +11,7 @@ namespace fsw {
 
 struct ImageSpanAccess;
 
-class Image {
+class FSW_API Image {
   public:
     Image() = default;
     Image(int width, int height)
@@ -110,20 +111,20 @@ class Image {
 };
 
 // Composites the image over an opaque background colour: result alpha 1.
-Image overBackground(const Image& img, const std::array<float, 3>& background);
+FSW_API Image overBackground(const Image& img, const std::array<float, 3>& background);
 
 // Writes by extension: .png (8-bit RGBA), .exr (float RGBA), .tif/.tiff (16-bit RGBA),
 // also .jpg/.ppm (8-bit RGB, over black unless composited before). Colour is un-premultiplied
 // for the integer formats. Writes to a temporary file and renames, so no half-written file is
 // left. Throws InputError for an unknown extension, Error for a failed write.
-void writeImage(const std::string& path, const Image& img);
+FSW_API void writeImage(const std::string& path, const Image& img);
 // Reads an image back (any format OpenImageIO reads) as premultiplied RGBA float.
-Image readImage(const std::string& path);
+FSW_API Image readImage(const std::string& path);
 
 // Image comparison metrics over all four channels.
-struct ImageDiff {
+struct FSW_API ImageDiff {
     double rmse = 0, maxError = 0, psnr = 0;  // psnr in dB for a peak of 1
 };
-ImageDiff compareImages(const Image& a, const Image& b);
+FSW_API ImageDiff compareImages(const Image& a, const Image& b);
 
 }  // namespace fsw

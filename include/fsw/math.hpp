@@ -1,12 +1,13 @@
 // Small fixed-size linear algebra: 4x4 matrices (row-major) for views and warps.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 
 namespace fsw {
 
 using Vec3 = std::array<double, 3>;
 
-struct Mat4 {
+struct FSW_API Mat4 {
     // m[r][c], row-major; a point is a column vector (x, y, z, 1).
     std::array<std::array<double, 4>, 4> m{};
 
@@ -28,12 +29,12 @@ struct Mat4 {
 };
 
 // Inverse of an affine 4x4 (last row 0 0 0 1). Throws Error when singular.
-Mat4 inverseAffine(const Mat4& a);
+FSW_API Mat4 inverseAffine(const Mat4& a);
 
 inline double dot(const Vec3& a, const Vec3& b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-Vec3 cross(const Vec3& a, const Vec3& b);
-Vec3 normalize(const Vec3& a);
+FSW_API Vec3 cross(const Vec3& a, const Vec3& b);
+FSW_API Vec3 normalize(const Vec3& a);
 
 }  // namespace fsw

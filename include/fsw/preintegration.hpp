@@ -9,6 +9,7 @@
 // Exact: numerical integration with self-attenuation, to a stated tolerance. Fast: integral
 // functions T(s) = int tau, K(s) = int tau c (no self-attenuation inside the segment).
 #pragma once
+#include "fsw/export.hpp"
 #include <vector>
 
 #include "fsw/transfer_function.hpp"
@@ -18,7 +19,7 @@ namespace fsw {
 enum class PreintegrationMethod { Exact, Fast };
 enum class TableLookup { Nearest, Bilinear };
 
-struct PreintegrationTable {
+struct FSW_API PreintegrationTable {
     int size = 0;       // entries per axis; entry q holds scalar q / (size - 1)
     double length = 1;  // segment length d in units of the TF's reference length
     PreintegrationMethod method = PreintegrationMethod::Exact;
@@ -31,7 +32,7 @@ struct PreintegrationTable {
 
 // Builds the table on the CPU (threads: 0 = all cores). Throws InputError for size < 2 or
 // > 4096, or a length that is not positive and finite.
-PreintegrationTable buildPreintegrationTable(
+FSW_API PreintegrationTable buildPreintegrationTable(
     const TransferFunction& tf, double length, int size = 256,
     PreintegrationMethod method = PreintegrationMethod::Exact, int threads = 0);
 
@@ -60,13 +61,13 @@ constexpr double kPreintegrationColourTolerance = 1e-6;
 
 // Opacity and colour correction of one premultiplied entry for a segment `ratio` = d'/d times
 // as long (design.md §4): a' = 1 - (1 - a)^ratio, C' = C a'/a (C' = 0 where a = 0).
-void correctEntryForLength(const float in[4], double ratio, float out[4]);
+FSW_API void correctEntryForLength(const float in[4], double ratio, float out[4]);
 
 // `table` corrected entry by entry to the segment length `newLength` (same size and method).
 // Exact for a constant TF; for a varying one an approximation (the paper's colour
 // correction), since the table is not a function of the opacity alone. Throws InputError for
 // a newLength that is not positive and finite or a malformed table.
-PreintegrationTable correctForLength(const PreintegrationTable& table, double newLength,
+FSW_API PreintegrationTable correctForLength(const PreintegrationTable& table, double newLength,
                                      int threads = 0);
 
 }  // namespace fsw

@@ -3,12 +3,13 @@
 // compositing model as the shear-warp renderers, with a very fine step; its image is the
 // yardstick the renderers' errors are measured against.
 #pragma once
+#include "fsw/export.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/render.hpp"
 
 namespace fsw {
 
-struct ReferenceOptions {
+struct FSW_API ReferenceOptions {
     // Ray step in units of the finest voxel spacing.
     double step = 0.05;
     Shading shading;
@@ -18,7 +19,7 @@ struct ReferenceOptions {
 // Casts one ray per output pixel through the sample hull [0, n - 1]^3 of the field's grid
 // (the region the shear-warp renderers sample), evaluating value and gradient analytically.
 // The value is normalized with the field's known range (or [0, 1]).
-Image renderReference(const Field& field, const TransferFunction& tf, const View& view,
+FSW_API Image renderReference(const Field& field, const TransferFunction& tf, const View& view,
                       const ReferenceOptions& options);
 
 }  // namespace fsw

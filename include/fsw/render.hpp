@@ -1,5 +1,6 @@
 // Rendering options shared by every pipeline, and the one-call entry point.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <cstdint>
 #include <string>
@@ -11,6 +12,7 @@
 #include "fsw/transfer_function.hpp"
 #include "fsw/view.hpp"
 #include "fsw/volume.hpp"
+#include "fsw/volume_view.hpp"
 
 namespace fsw {
 
@@ -21,21 +23,21 @@ enum class WarpFilter { Bilinear, CatmullRom };
 
 // Parses "classic", "fourier", "preintegrated" or "spatial"; throws InputError naming the
 // option and the choices for unknown methods.
-Method parseMethod(const std::string& name);
-WarpFilter parseWarpFilter(const std::string& name);
+FSW_API Method parseMethod(const std::string& name);
+FSW_API WarpFilter parseWarpFilter(const std::string& name);
 
 // Blinn-Phong with a headlight (light and eye along the viewing direction), two-sided.
-struct Shading {
+struct FSW_API Shading {
     bool enabled = false;
     double ambient = 0.3, diffuse = 0.7, specular = 0.3, shininess = 24;
 };
 
 // Window applied to the volume's spectrum (signed-index forms, design.md §3).
 enum class SpectralWindow { Rectangular, Bartlett, Hann, Hamming };
-SpectralWindow parseSpectralWindow(const std::string& name);  // none|bartlett|hann|hamming
+FSW_API SpectralWindow parseSpectralWindow(const std::string& name);  // none|bartlett|hann|hamming
 
 // Settings of the Fourier-domain shear-warp (thesis ch. 4).
-struct FourierOptions {
+struct FSW_API FourierOptions {
     // Ray sampling distance in voxels along the ray, the same for every view direction.
     // The slice count is rounded up to an FFT-friendly length, so the distance used is at
     // most this (RenderStats::sampleDistance reports it).
@@ -50,8 +52,6 @@ struct FourierOptions {
     int border = 1;
     // Double precision throughout (the reference path); float otherwise.
     bool doublePrecision = false;
-    // Progress on stderr for long renders.
-    bool progress = false;
     // Classification of the samples: point sampling through the opacity-corrected transfer
     // function, or the pre-integration table of the slab between consecutive (ray-aligned)
     // slices (table settings from RenderOptions::preintegrated: lookup, size, integration).
@@ -65,7 +65,7 @@ struct FourierOptions {
 
 // Settings of the pre-integrated shear-warp (Schulze et al. 2003): slabs between adjacent
 // slices classified by a pre-integration table lookup T[s_f][s_b].
-struct PreintegratedOptions {
+struct FSW_API PreintegratedOptions {
     // Nearest or bilinear interpolation between the table's entries.
     TableLookup lookup = TableLookup::Nearest;
     // Where the back slice's interpolated scalars wait for the next slab: two slice-sized
@@ -80,8 +80,10 @@ struct PreintegratedOptions {
     PreintegrationMethod integration = PreintegrationMethod::Exact;
 };
 
-struct RenderOptions {
-    Method method = Method::Classic;
+// Every setting of a frame. The defaults render the Fourier method on the CPU; makeRenderer
+// and validateOptions check a set of options against its method (fsw/renderer.hpp).
+struct FSW_API RenderOptions {
+    Method method = Method::Fourier;
     Shading shading;
     WarpFilter warp = WarpFilter::CatmullRom;
     // Early ray termination: rays stop once their accumulated opacity reaches this
@@ -100,7 +102,7 @@ struct RenderOptions {
     PreintegratedOptions preintegrated;
 };
 
-struct RenderStats {
+struct FSW_API RenderStats {
     double totalMs = 0, compositeMs = 0, warpMs = 0, preprocessMs = 0;
     int64_t samples = 0;  // samples classified and composited
     int slices = 0;
@@ -109,9 +111,10 @@ struct RenderStats {
     double zoom[2] = {1, 1};    // intermediate pixels per voxel along i and j
 };
 
-// Renders a volume with the given method (a fresh renderer each call; for many frames of
-// one volume keep a renderer object, e.g. ClassicRenderer, to reuse its preprocessing).
-Image render(const Volume& volume, const TransferFunction& tf, const View& view,
-             const RenderOptions& options, RenderStats* stats = nullptr);
+// Renders a volume with options.method (a fresh renderer each call: for many frames of one
+// volume keep a renderer, makeRenderer in fsw/renderer.hpp, to reuse its preprocessing).
+// A Volume converts to a VolumeView. Throws as Renderer::render does.
+FSW_API Image render(const VolumeView& volume, const TransferFunction& tf, const View& view,
+                     const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
 }  // namespace fsw

@@ -2,13 +2,14 @@
 // range [0, 1] of a volume. Opacity is given per unit length (one voxel of the finest
 // spacing), so renderers can correct it for their actual sample distance.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <string>
 #include <vector>
 
 namespace fsw {
 
-struct TFPoint {
+struct FSW_API TFPoint {
     double position;  // normalized scalar in [0, 1]
     double r, g, b;   // colour in [0, 1], not premultiplied
     double alpha;     // opacity per unit length, in [0, 1]
@@ -21,7 +22,7 @@ inline bool operator!=(const TFPoint& a, const TFPoint& b) {
     return !(a == b);
 }
 
-class TransferFunction {
+class FSW_API TransferFunction {
   public:
     TransferFunction() = default;
     // Points must be sorted by position, positions in [0, 1], colours and alpha in [0, 1];

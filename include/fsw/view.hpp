@@ -1,5 +1,6 @@
 // A view: parallel projection of a volume onto an image of width x height pixels.
 #pragma once
+#include "fsw/export.hpp"
 #include <optional>
 
 #include "fsw/math.hpp"
@@ -7,7 +8,7 @@
 
 namespace fsw {
 
-struct View {
+struct FSW_API View {
     // Rotation of the volume in degrees, applied azimuth (about the vertical axis) first,
     // then elevation (about the horizontal axis), then roll (about the viewing axis).
     // All zero: the viewer looks along -z of the volume, x to the right, y up.
@@ -23,14 +24,14 @@ struct View {
 // M_view: maps object voxel coordinates (x, y, z) (sample (i, j, k) at (i, j, k)) to image
 // coordinates (pixel column, pixel row (y down), depth growing away from the viewer).
 // Physical spacing is folded in.
-Mat4 viewMatrix(const View& view, const Dims& dims, const Vec3d& spacing);
+FSW_API Mat4 viewMatrix(const View& view, const Dims& dims, const Vec3d& spacing);
 
 // Rotation part alone (world -> eye, eye: x right, y up, z toward the viewer).
-Mat4 viewRotation(const View& view);
+FSW_API Mat4 viewRotation(const View& view);
 
 // A view whose rotation turns the object-space `direction` toward the viewer (eye z), with
 // object y as close to up as it can be (object x when `direction` is along y); e.g. (1, 1, 1)
 // for the thesis's standard setup. Throws InputError for a zero or non-finite direction.
-View viewAlong(const Vec3& direction, int width, int height);
+FSW_API View viewAlong(const Vec3& direction, int width, int height);
 
 }  // namespace fsw

@@ -1,5 +1,6 @@
 // Volume: a 3D grid of scalars (x fastest in memory) with physical spacing.
 #pragma once
+#include "fsw/export.hpp"
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -11,12 +12,12 @@ namespace fsw {
 enum class ScalarType { UInt8, UInt16, Int16, Float32 };
 
 // Bytes per sample of a scalar type.
-std::size_t scalarSize(ScalarType t);
+FSW_API std::size_t scalarSize(ScalarType t);
 // "uint8", "uint16", "int16", "float32".
-const char* scalarName(ScalarType t);
+FSW_API const char* scalarName(ScalarType t);
 // Parses the names above (plus common aliases: uchar, ushort, short, float, ...);
 // throws InputError naming `what` when unknown.
-ScalarType parseScalarType(const std::string& name, const std::string& what = "type");
+FSW_API ScalarType parseScalarType(const std::string& name, const std::string& what = "type");
 
 using Dims = std::array<int64_t, 3>;
 using Vec3d = std::array<double, 3>;
@@ -27,9 +28,9 @@ constexpr int64_t kMaxVoxels = int64_t(1) << 32;
 // Checks dims are positive and their product (times bytesPerVoxel) neither overflows nor
 // exceeds kMaxVoxels or the machine's available memory. `what` names the source (file) in
 // the error message. Throws InputError.
-void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what);
+FSW_API void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what);
 
-class Volume {
+class FSW_API Volume {
   public:
     Volume() = default;
     // Allocates a zeroed volume. Throws InputError for absurd sizes.
@@ -42,8 +43,13 @@ class Volume {
     int64_t voxelCount() const { return dims_[0] * dims_[1] * dims_[2]; }
     bool empty() const { return voxelCount() == 0; }
 
-    // Raw sample storage, native endianness, x fastest.
-    uint8_t* bytes() { return data_.data(); }
+    // Raw sample storage, native endianness, x fastest. Writing through the mutable form
+    // makes a range computed by updateRange() stale (hasRange() false) until it runs again; a
+    // range given by setRange() stays.
+    uint8_t* bytes() {
+        if (rangeState_ == RangeState::Computed) rangeState_ = RangeState::None;
+        return data_.data();
+    }
     const uint8_t* bytes() const { return data_.data(); }
     std::size_t byteSize() const { return data_.size(); }
 
@@ -55,10 +61,14 @@ class Volume {
     double valueAt(int64_t linearIndex) const;
     void setValueAt(int64_t linearIndex, double v);
 
-    // Value range [lo, hi] used for normalization; by default the data's min and max
-    // (computed by updateRange()). Readers and generators set it.
+    // Value range [lo, hi] used for normalization: given by setRange() or computed from the
+    // data (min, max) by updateRange(). Readers and generators set it. A view of the volume
+    // (VolumeView) takes it while hasRange(), else computes its own from the data, so a
+    // forgotten updateRange() never renders a blank image.
     double rangeMin() const { return rangeMin_; }
     double rangeMax() const { return rangeMax_; }
+    bool hasRange() const { return rangeState_ != RangeState::None; }
+    // Throws InputError unless lo and hi are finite and lo <= hi.
     void setRange(double lo, double hi);
     // Recomputes the range from the data (min, max). Throws InputError if float data holds
     // NaN or Inf.
@@ -75,6 +85,8 @@ class Volume {
     ScalarType type_ = ScalarType::UInt8;
     std::vector<uint8_t> data_;
     double rangeMin_ = 0, rangeMax_ = 0;
+    enum class RangeState { None, Given, Computed };
+    RangeState rangeState_ = RangeState::None;
 };
 
 }  // namespace fsw

@@ -2,6 +2,7 @@
 // MetaImage (.mhd/.mha), VolPack (.den). The reader is chosen by extension and the
 // content is checked (magic, header fields, data size).
 #pragma once
+#include "fsw/export.hpp"
 #include <string>
 
 #include "fsw/volume.hpp"
@@ -11,7 +12,7 @@ namespace fsw {
 enum class Endian { Little, Big };
 
 // Layout of a headerless raw file; required for .raw (or any file read as raw).
-struct RawLayout {
+struct FSW_API RawLayout {
     Dims dims{0, 0, 0};
     ScalarType type = ScalarType::UInt8;
     Endian endian = Endian::Little;
@@ -25,17 +26,17 @@ struct RawLayout {
 // naming the file and the problem: unknown extension, missing file, truncated data,
 // header dims that disagree with the data size, sizes that overflow or exceed memory,
 // unsupported types or encodings, a missing detached data file, NaN/Inf in float data.
-Volume readVolume(const std::string& path, const RawLayout* raw = nullptr);
+FSW_API Volume readVolume(const std::string& path, const RawLayout* raw = nullptr);
 
 // Individual readers (readVolume dispatches to these).
-Volume readRaw(const std::string& path, const RawLayout& layout);
-Volume readNrrd(const std::string& path);
-Volume readNifti(const std::string& path);
-Volume readMetaImage(const std::string& path);
-Volume readDen(const std::string& path);
+FSW_API Volume readRaw(const std::string& path, const RawLayout& layout);
+FSW_API Volume readNrrd(const std::string& path);
+FSW_API Volume readNifti(const std::string& path);
+FSW_API Volume readMetaImage(const std::string& path);
+FSW_API Volume readDen(const std::string& path);
 
 // Writers used by tests and tools (NRRD attached raw encoding; raw samples).
-void writeNrrd(const std::string& path, const Volume& v);
-void writeRaw(const std::string& path, const Volume& v);
+FSW_API void writeNrrd(const std::string& path, const Volume& v);
+FSW_API void writeRaw(const std::string& path, const Volume& v);
 
 }  // namespace fsw

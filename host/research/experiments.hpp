@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "fsw/filters.hpp"
+#include "research/resample.hpp"
 
 namespace fsw::experiments {
 

@@ -1,5 +1,5 @@
 // Zoom-error and shift-error experiments (thesis Figs. 6.6 and 6.9) on ML extended, z = 0.
-#include "filters/experiments.hpp"
+#include "research/experiments.hpp"
 
 #include <cmath>
 #include <complex>

@@ -11,6 +11,7 @@
 #include "fsw/factorization.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/render.hpp"
+#include "fsw/renderer.hpp"
 
 namespace fsw {
 
@@ -50,7 +51,7 @@ struct AngularError {
 // comparison (Table 6.4); CPU only.
 class FourierRenderer {
   public:
-    explicit FourierRenderer(const Volume& volume);
+    explicit FourierRenderer(const VolumeView& volume);
     ~FourierRenderer();
     FourierRenderer(const FourierRenderer&) = delete;
     FourierRenderer& operator=(const FourierRenderer&) = delete;
@@ -60,6 +61,10 @@ class FourierRenderer {
     // fit in memory (naming the size it would need).
     Image render(const TransferFunction& tf, const View& view, const RenderOptions& options,
                  RenderStats* stats = nullptr);
+    // The same into `out` (its buffer reused when it has the view's size); `control`: progress
+    // per slice batch, cancel checked per batch (throws Cancelled).
+    void render(const TransferFunction& tf, const View& view, const RenderOptions& options,
+                Image& out, RenderStats* stats = nullptr, const RenderControl* control = nullptr);
 
     const Image& intermediate() const;
     const ShearWarp& lastFactorization() const;

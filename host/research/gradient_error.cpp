@@ -1,5 +1,5 @@
 // Gradient angular error at an iso-surface: FD against the spatial filters.
-#include "filters/gradient_error.hpp"
+#include "research/gradient_error.hpp"
 
 #include "fsw/math.hpp"
 #include "util/timer.hpp"

@@ -11,6 +11,7 @@
 #include "fsw/factorization.hpp"
 #include "fsw/preintegration.hpp"
 #include "fsw/render.hpp"
+#include "fsw/renderer.hpp"
 
 namespace fsw {
 
@@ -20,7 +21,7 @@ class PreintegratedRenderer {
     // blocks and gradients are built on first use and cached, as is the pre-integration
     // table (rebuilt when the transfer function, table size or integration method changes;
     // its opacity-corrected copy when, in addition, the slab length changes).
-    explicit PreintegratedRenderer(const Volume& volume);
+    explicit PreintegratedRenderer(const VolumeView& volume);
     ~PreintegratedRenderer();
     PreintegratedRenderer(const PreintegratedRenderer&) = delete;
     PreintegratedRenderer& operator=(const PreintegratedRenderer&) = delete;

@@ -8,6 +8,7 @@
 
 #include "fsw/factorization.hpp"
 #include "fsw/render.hpp"
+#include "fsw/renderer.hpp"
 
 namespace fsw {
 
@@ -15,7 +16,7 @@ class ClassicRenderer {
   public:
     // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
     // blocks and gradients are built on first use and cached.
-    explicit ClassicRenderer(const Volume& volume);
+    explicit ClassicRenderer(const VolumeView& volume);
     ~ClassicRenderer();
     ClassicRenderer(const ClassicRenderer&) = delete;
     ClassicRenderer& operator=(const ClassicRenderer&) = delete;

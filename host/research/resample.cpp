@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fsw/filters.hpp"
+#include "research/resample.hpp"
 
 namespace fsw {
 

@@ -1,0 +1,125 @@
+// makeRenderer and the Renderer behind it: one class template over the three pipelines
+// (the Fourier pipeline renders the spatial method too), which checks the options and the
+// view, runs the cancel check and progress, and turns failures from below into fsw errors.
+#include "fsw/renderer.hpp"
+
+#include <new>
+#include <stdexcept>
+#include <type_traits>
+
+#include "fsw/factorization.hpp"
+#include "render/classic_renderer.hpp"
+#include "render/fourier_renderer.hpp"
+#include "render/options_check.hpp"
+#include "render/preintegrated_renderer.hpp"
+#include "render/render_control.hpp"
+
+namespace fsw {
+
+Renderer::~Renderer() = default;
+
+Image Renderer::render(const TransferFunction& tf, const View& view, RenderStats* stats,
+                       const RenderControl* control) {
+    Image out;
+    render(tf, view, out, stats, control);
+    return out;
+}
+
+void Renderer::setOptions(const RenderOptions& options) {
+    validateOptions(options);
+    if (options.method != options_.method)
+        throw InputError(std::string("RenderOptions::method: this renderer renders ") +
+                         methodName(options_.method) + ", not " + methodName(options.method) +
+                         " (make another with makeRenderer)");
+    if (options.backend == Backend::OpenCL) resolveOpenCLDevice(options.device);
+    options_ = options;
+}
+
+namespace {
+
+// Runs fn, passing fsw errors through and turning anything else into one.
+template <typename Fn>
+void guarded(Fn&& fn) {
+    try {
+        fn();
+    } catch (const Error&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw Error("out of memory while rendering (try a smaller image, step or zoom)");
+    } catch (const std::exception& e) {
+        throw Error(std::string("internal error while rendering: ") + e.what());
+    }
+}
+
+template <class Pipeline>
+class PipelineRenderer final : public Renderer {
+  public:
+    PipelineRenderer(const VolumeView& volume, const RenderOptions& options)
+        : Renderer(options), dims_(volume.dims()), spacing_(volume.spacing()) {
+        guarded([&] { pipeline_ = std::make_unique<Pipeline>(volume); });
+    }
+
+    void render(const TransferFunction& tf, const View& view, Image& out, RenderStats* stats,
+                const RenderControl* control) override {
+        checkView(view);
+        checkCancel(control);
+        guarded([&] {
+            if constexpr (std::is_same_v<Pipeline, FourierRenderer>)
+                pipeline_->render(tf, view, options(), out, stats, control);
+            else
+                pipeline_->render(tf, view, options(), out, stats);
+        });
+        reportProgress(control, 1.0);
+    }
+
+    void invalidate(const VolumeView& volume) override {
+        std::unique_ptr<Pipeline> fresh;
+        guarded([&] { fresh = std::make_unique<Pipeline>(volume); });
+        pipeline_ = std::move(fresh);  // the old one stays if the new one failed
+        dims_ = volume.dims();
+        spacing_ = volume.spacing();
+    }
+
+    const Image& intermediate() const override { return pipeline_->intermediate(); }
+
+    uint64_t estimateFrameBytes(const View& view) const override {
+        checkView(view);
+        if constexpr (std::is_same_v<Pipeline, FourierRenderer>) {
+            return pipeline_->estimateBytes(view, options());
+        } else {
+            const ShearWarp sw = factorize(viewMatrix(view, dims_, spacing_), dims_, spacing_);
+            const uint64_t inter = uint64_t(sw.interWidth) * uint64_t(sw.interHeight);
+            return (inter + uint64_t(view.width) * uint64_t(view.height)) * 4 * sizeof(float);
+        }
+    }
+
+  private:
+    Dims dims_;
+    Vec3d spacing_;
+    std::unique_ptr<Pipeline> pipeline_;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> makeRenderer(const VolumeView& volume, const RenderOptions& options) {
+    validateOptions(options);
+    if (volume.empty()) throw InputError("makeRenderer: the volume view is empty (no data)");
+    if (options.backend == Backend::OpenCL) resolveOpenCLDevice(options.device);
+    switch (options.method) {
+        case Method::Classic:
+            return std::make_unique<PipelineRenderer<ClassicRenderer>>(volume, options);
+        case Method::Preintegrated:
+            return std::make_unique<PipelineRenderer<PreintegratedRenderer>>(volume, options);
+        case Method::Fourier:
+        case Method::Spatial:
+            return std::make_unique<PipelineRenderer<FourierRenderer>>(volume, options);
+    }
+    throw InputError("RenderOptions::method: unknown method");
+}
+
+Image render(const VolumeView& volume, const TransferFunction& tf, const View& view,
+             const RenderOptions& options, RenderStats* stats) {
+    return makeRenderer(volume, options)->render(tf, view, stats);
+}
+
+}  // namespace fsw
