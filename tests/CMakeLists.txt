@@ -18,7 +18,17 @@ if(FSW_SANITIZE)
 endif()
 # The exported-symbols test reads libfsw.so; the CLI tests run the tool.
 add_dependencies(fsw_tests fsw fsw-cli)
-gtest_discover_tests(fsw_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# CTest labels, one family each (ctest -L opencl): unit, opencl (CPU against OpenCL, on
+# PoCL in CI), real-data (volumes of ../shared/data and Debian packages, skipped when absent),
+# install (the exported symbols and the installed package's consumers).
+gtest_discover_tests(fsw_tests TEST_FILTER "-*RealData*:*OpenCL*:Exports.*"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
+gtest_discover_tests(fsw_tests TEST_FILTER "*OpenCL*"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS opencl)
+gtest_discover_tests(fsw_tests TEST_FILTER "*RealData*"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS real-data)
+gtest_discover_tests(fsw_tests TEST_FILTER "Exports.*"
+                     DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS install)
 
 # Builds a tiny out-of-tree consumer against an install in a temporary prefix and runs it.
 add_test(NAME install_consumer
@@ -27,4 +37,4 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DSANITIZE=${FSW_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)

@@ -138,7 +138,7 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
     EXPECT_FALSE(fs::exists(out)) << "a failed render left an output file";
 }
 
-TEST(Cli, InfoPrintsDimsTypeRangeAndHistogram) {
+TEST(CliRealData, InfoPrintsDimsTypeRangeAndHistogram) {
     const std::string nucleon = std::string(FSW_SHARED_DATA_DIR) + "/nucleon-41x41x41-uint8.raw";
     if (!fs::exists(nucleon)) GTEST_SKIP() << "missing " << nucleon;
     const Result r = run("info " + nucleon + " --dims 41 41 41 --type uint8");

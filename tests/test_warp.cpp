@@ -265,11 +265,11 @@ TEST(Warp, RecordedSpansClearTheLastFrame) {
                 }
                 if (n == 3) out.at(1, 1)[2] = 0.25f;  // outside any footprint; forgets
                 if (n == 4) out.pixels()[0] = 0.5f;
-                EXPECT_EQ(seen.knownSpans() != nullptr, n == 1) << what;
+                EXPECT_EQ(ImageSpanAccess::knownSpans(seen) != nullptr, n == 1) << what;
                 warpImageInto(out, inter, sw, 90, 70, f, threads);
                 EXPECT_TRUE(sameBits(seen, warpImage(inter, sw, 90, 70, f, 1))) << what;
                 // The record after the frame: every pixel outside it is zero.
-                const auto* spans = seen.knownSpans();
+                const auto* spans = ImageSpanAccess::knownSpans(seen);
                 ASSERT_NE(spans, nullptr) << what;
                 int drawnRows = 0;
                 for (int y = 0; y < 70; ++y) {
@@ -295,7 +295,7 @@ TEST(Warp, IntermediateRecordGivesTheScannedImage) {
     for (const WarpCase& c : warpCases()) {
         const ShearWarp sw = factorize(viewMatrix(c.view, c.dims, c.spacing), c.dims, c.spacing);
         const Image plain = randomIntermediate(sw.interWidth, sw.interHeight, 2, rng);
-        ASSERT_EQ(plain.knownSpans(), nullptr);
+        ASSERT_EQ(ImageSpanAccess::knownSpans(plain), nullptr);
         for (bool tight : {true, false}) {
             Image inter = plain;
             std::vector<std::array<int, 2>>& spans = ImageSpanAccess::spans(inter);
@@ -314,7 +314,7 @@ TEST(Warp, IntermediateRecordGivesTheScannedImage) {
                                                std::min(inter.width() - 1, hi + 3)};
             }
             ImageSpanAccess::declareKnown(inter);
-            ASSERT_NE(seen.knownSpans(), nullptr);
+            ASSERT_NE(ImageSpanAccess::knownSpans(seen), nullptr);
             for (WarpFilter f : {WarpFilter::Bilinear, WarpFilter::CatmullRom})
                 EXPECT_TRUE(sameBits(warpImage(seen, sw, c.view.width, c.view.height, f, 2),
                                      warpImage(plain, sw, c.view.width, c.view.height, f, 2)))

@@ -51,7 +51,7 @@ class Band {
     // Rows [0, rows) to transparent black.
     void clear(int rows) const;
     // Rows [0, rows) into rows v0 .. v0 + rows - 1 of `image` (width_ wide), and their spans
-    // of nonzero pixels into spans[v0 ..] (Image::knownSpans; the caller sized them with
+    // of nonzero pixels into spans[v0 ..] (ImageSpanAccess::knownSpans; the caller sized them with
     // ImageSpanAccess::spans and declares them known when every band is done). Only call when
     // avx2Enabled().
     void copyInto(Image& image, std::array<int, 2>* spans, int v0, int rows) const;

@@ -4,7 +4,8 @@
 // Per output row, the span of pixels whose (u, v) can reach the intermediate image is computed
 // first (clipSpan); pixels outside it are zeroed, but only where the image may be nonzero: a
 // fresh image is zero already, and a reused one whose record of nonzero spans is known
-// (Image::knownSpans, kept by the last warp into it) is zeroed only within them. Inside it each
+// (ImageSpanAccess::knownSpans, kept by the last warp into it) is zeroed only within them.
+// Inside it each
 // pixel's floor(v) selects a precomputed, conservative range of floor(u) whose taps can touch
 // nonzero texels (the per-row extents dilated by the filter's footprint); pixels outside that range
 // are zero, the others are filtered. Filtering a pixel whose taps are all zero gives +0 exactly, so
@@ -539,7 +540,7 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
     // A fresh image is zero; a reused one gets its unreached pixels zeroed row by row, where
     // its record says they may be nonzero (everywhere when it has none).
     const bool reused = out.width() == width && out.height() == height;
-    const bool recorded = reused && out.knownSpans();
+    const bool recorded = reused && ImageSpanAccess::knownSpans(out);
     if (!reused) out = Image(width, height);
     // Inverse warp is affine: (u, v) = A (x, y) + b, scaled for a zoomed intermediate image.
     const std::array<double, 6> A = sw.inverseWarpAffine();
@@ -550,7 +551,7 @@ void warpImageInto(Image& out, const Image& inter, const ShearWarp& sw, int widt
     const bool bilinear = filter == WarpFilter::Bilinear;
     // Columns [lo, hi] of each intermediate row outside which it is all zero: the image's own
     // record, else a scan.
-    const std::vector<std::array<int, 2>>* known = inter.knownSpans();
+    const std::vector<std::array<int, 2>>* known = ImageSpanAccess::knownSpans(inter);
     std::vector<std::array<int, 2>> scanned;
     if (!known) scanned.assign(std::size_t(H), {W, -1});
     if (!known)

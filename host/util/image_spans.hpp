@@ -1,4 +1,4 @@
-// Writers that keep an Image's record of where it is zero (Image::knownSpans): access to its
+// Writers that keep an Image's record of where it is zero (ImageSpanAccess::knownSpans): access to its
 // pixels and its per-row spans without forgetting them.
 #pragma once
 #include <array>
@@ -9,6 +9,11 @@
 namespace fsw {
 
 struct ImageSpanAccess {
+    // Per row y, the columns [first, last] outside which every pixel of the row is zero
+    // (first > last: the whole row), or nullptr when not known.
+    static const std::vector<std::array<int, 2>>* knownSpans(const Image& img) {
+        return img.known() && img.spans_.size() == std::size_t(img.h_) ? &img.spans_ : nullptr;
+    }
     // The pixels, for writing, the record kept.
     static float* pixels(Image& img) { return img.px_.data(); }
     // The per-row spans, sized to the image's height (contents unspecified where they were not

@@ -83,16 +83,11 @@ class FSW_API Image {
     }
     const std::vector<float>& pixels() const { return px_; }
 
-    // Where the image is known to be zero: per row y, the columns [first, last] outside which
-    // every pixel of the row is zero (first > last: the whole row), or nullptr when not known.
-    // The renderers' writers that know it keep it (the warp, so that a frame rendered into a
-    // reused image clears only what the last one drew); every mutable access above forgets
-    // it. A pointer or reference into the pixels kept from before a render into the image
-    // must therefore not be written through after it without a call of forgetSpans() (else
-    // the next render into the image may leave those pixels as they are).
-    const std::vector<std::array<int, 2>>* knownSpans() const {
-        return known() && spans_.size() == std::size_t(h_) ? &spans_ : nullptr;
-    }
+    // The library's writers (the warp) keep a record of where they drew, so that a frame
+    // rendered into a reused image clears only what the last one drew; every mutable access
+    // above drops it. A pointer into the pixels kept from before a render must therefore not
+    // be written through after it without a call of forgetSpans() (else the next render into
+    // the image may leave those pixels as they are).
     // Drops the record: the next render into the image clears all of it.
     void forgetSpans() {
         // Stored only when set: at() runs on several threads at once, and a store on every
@@ -101,7 +96,7 @@ class FSW_API Image {
     }
 
   private:
-    friend struct ImageSpanAccess;  // host/util/image_spans.hpp (the renderers' writers)
+    friend struct ImageSpanAccess;  // the library's writers (internal)
     bool known() const { return known_.load(std::memory_order_relaxed); }
 
     int w_ = 0, h_ = 0;
