@@ -6,7 +6,7 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/volume_io.hpp"
 #include "util/parallel.hpp"

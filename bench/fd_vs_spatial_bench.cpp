@@ -9,7 +9,7 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "plot.hpp"
 #include "standard_setup.hpp"
 #include "util/parallel.hpp"

@@ -11,7 +11,7 @@
 #include "bench_common.hpp"
 #include "commands.hpp"
 #include "fsw/backend.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/volume_io.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"

@@ -13,10 +13,10 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "render/classic_renderer.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/image.hpp"
-#include "render/preintegrated_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "montage.hpp"
 #include "standard_setup.hpp"

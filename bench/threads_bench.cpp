@@ -16,9 +16,9 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "plot.hpp"
 #include "standard_setup.hpp"
 #include "util/parallel.hpp"

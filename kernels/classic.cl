@@ -1,5 +1,5 @@
-// Classic shear-warp on OpenCL: the same arithmetic as host/render/classic_renderer.cpp and
-// host/render/warp.cpp, operation for operation, so the images agree with the CPU backend to
+// Classic shear-warp on OpenCL: the same arithmetic as host/render/classic/classic_renderer.cpp and
+// host/render/warp/warp.cpp, operation for operation, so the images agree with the CPU backend to
 // float rounding (tests/test_classic_opencl.cpp).
 //
 // composite: one work item per intermediate-image pixel walks the slices front to back:
@@ -7,10 +7,9 @@
 //   LUT, optional Blinn-Phong headlight shading from interpolated gradients, front-to-back
 //   "over", early ray termination. (The CPU's empty-space skipping only skips samples whose
 //   LUT entries are all transparent, i.e. that contribute nothing, so it is left out here.)
-// warp: one work item per output pixel, bilinear or Catmull-Rom resampling of the
-//   intermediate image through the inverse warp, colour clamped to [0, alpha].
+// (The warp of every renderer is kernels/warp.cl.)
 //
-// Build-time defines (host/render/classic_opencl.cpp):
+// Build-time defines (host/render/classic/classic_opencl.cpp):
 //   FSW_REAL         double or float: warp coordinates and shading (double on fp64 devices,
 //                    as on the CPU)
 //   FSW_FP64         1 when FSW_REAL is double
@@ -73,59 +72,4 @@ __kernel void composite(__global const float* values,    // padded slice stack
     }
     inter[(long)v * W + u] = acc;
     if (n) atomic_add(samples, n);
-}
-
-// Catmull-Rom weights for fractional offset t in [0, 1) of taps -1, 0, 1, 2.
-inline void catmullRom(const float t, float w[4]) {
-    const float t2 = t * t, t3 = t2 * t;
-    w[0] = 0.5f * (-t3 + 2 * t2 - t);
-    w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
-    w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
-    w[3] = 0.5f * (t3 - t2);
-}
-
-inline float4 texel(__global const float4* img, const int W, const int H, const int x,
-                    const int y) {
-    if (x < 0 || y < 0 || x >= W || y >= H) return (float4)(0.0f);
-    return img[(long)y * W + x];
-}
-
-// (u, v) = (a00 x + a01 y + b0, a10 x + a11 y + b1): the inverse warp, output pixel (x, y).
-__kernel void warp(__global const float4* inter, const int W, const int H,
-                   __global float4* out, const int width, const int height, const real a00,
-                   const real a01, const real a10, const real a11, const real b0,
-                   const real b1, const int catmull) {
-    const int x = get_global_id(0), y = get_global_id(1);
-    if (x >= width || y >= height) return;
-    float4 res = (float4)(0.0f);
-    const real u = a00 * x + a01 * (real)y + b0;
-    const real v = a10 * x + a11 * (real)y + b1;
-    if (!(u < -2 || v < -2 || u > W + 1 || v > H + 1)) {
-        const int iu = (int)floor(u), iv = (int)floor(v);
-        const float fu = (float)(u - iu), fv = (float)(v - iv);
-        float4 acc = (float4)(0.0f);
-        if (!catmull) {
-            const float wu[2] = {1 - fu, fu}, wv[2] = {1 - fv, fv};
-            for (int dy = 0; dy < 2; ++dy)
-                for (int dx = 0; dx < 2; ++dx) {
-                    const float w = wu[dx] * wv[dy];
-                    acc += w * texel(inter, W, H, iu + dx, iv + dy);
-                }
-        } else {
-            float wu[4], wv[4];
-            catmullRom(fu, wu);
-            catmullRom(fv, wv);
-            for (int dy = 0; dy < 4; ++dy)
-                for (int dx = 0; dx < 4; ++dx) {
-                    const float w = wu[dx] * wv[dy];
-                    acc += w * texel(inter, W, H, iu + dx - 1, iv + dy - 1);
-                }
-        }
-        // Catmull-Rom overshoots: keep premultiplied colour within [0, alpha].
-        res.w = clamp(acc.w, 0.0f, 1.0f);
-        res.x = clamp(acc.x, 0.0f, res.w);
-        res.y = clamp(acc.y, 0.0f, res.w);
-        res.z = clamp(acc.z, 0.0f, res.w);
-    }
-    out[(long)y * width + x] = res;
 }

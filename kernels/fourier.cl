@@ -1,6 +1,6 @@
 // Fourier-domain shear-warp on OpenCL: the per-slice spectral synthesis and the compositing
-// (host/render/fourier_opencl.cpp runs them around clFFT; the warp is classic.cl's `warp`).
-// The arithmetic repeats the CPU's (host/render/fourier_slices.cpp, fourier_renderer.cpp)
+// (host/render/fourier/fourier_opencl.cpp runs them around clFFT; the warp is classic.cl's `warp`).
+// The arithmetic repeats the CPU's (host/render/fourier/fourier_slices.cpp, fourier_renderer.cpp)
 // operation for operation; the images differ from the CPU's by clFFT vs FFTW rounding only.
 //
 // synthesize  one work item per bin (c, r) of a zoomed Iz x Jz half spectrum (c < Iz/2+1) of

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "render/slice_stack.hpp"
+#include "render/common/slice_stack.hpp"
 
 namespace fsw::test {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "render/slice_stack.hpp"
+#include "render/common/slice_stack.hpp"
 
 using namespace fsw;
 

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "coded_taps.hpp"
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "render/preintegrated_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
 
 using namespace fsw;

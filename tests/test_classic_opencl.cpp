@@ -8,7 +8,7 @@
 #include <set>
 
 #include "backend_compare.hpp"
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "test_views.hpp"

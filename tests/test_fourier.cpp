@@ -6,12 +6,12 @@
 #include <cmath>
 #include <random>
 
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
-#include "render/fourier_frame.hpp"
+#include "render/fourier/fourier_frame.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/smooth.hpp"

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "fsw/error.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "test_views.hpp"
 

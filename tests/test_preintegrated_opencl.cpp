@@ -11,7 +11,7 @@
 #include "backend_compare.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
-#include "render/preintegrated_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "test_views.hpp"
 
 using namespace fsw;

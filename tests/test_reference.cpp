@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
 
 using namespace fsw;

@@ -12,11 +12,11 @@
 
 #include "avx2_switch.hpp"
 #include "coded_taps.hpp"
-#include "render/classic_renderer.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "render/preintegrated_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "noisy_block.hpp"
-#include "render/planar_rows.hpp"
+#include "render/common/planar_rows.hpp"
 
 using namespace fsw;
 using test::Avx2Switch;

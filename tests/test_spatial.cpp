@@ -10,11 +10,11 @@
 
 #include "research/gradient_error.hpp"
 #include "fsw/error.hpp"
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
-#include "render/fourier_frame.hpp"
-#include "render/spatial_slices.hpp"
+#include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/spatial_slices.hpp"
 
 namespace fsw {
 namespace {

@@ -10,7 +10,7 @@
 #include "avx2_switch.hpp"
 #include "fsw/factorization.hpp"
 #include "fsw/view.hpp"
-#include "render/warp.hpp"
+#include "render/warp/warp.hpp"
 #include "util/image_spans.hpp"
 
 using namespace fsw;

@@ -8,11 +8,11 @@
 #include <type_traits>
 
 #include "fsw/factorization.hpp"
-#include "render/classic_renderer.hpp"
-#include "render/fourier_renderer.hpp"
-#include "render/options_check.hpp"
-#include "render/preintegrated_renderer.hpp"
-#include "render/render_control.hpp"
+#include "render/classic/classic_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
+#include "render/common/options_check.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
+#include "render/common/render_control.hpp"
 
 namespace fsw {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "render/fourier_renderer.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/view.hpp"
 
