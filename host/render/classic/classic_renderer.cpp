@@ -18,6 +18,7 @@
 #include "classify/shading.hpp"
 #include "render/classic/classic_avx2.hpp"
 #include "render/classic/classic_opencl.hpp"
+#include "render/common/frame_stats.hpp"
 #include "render/common/planar_rows.hpp"
 #include "render/common/slice_placement.hpp"
 #include "render/common/slice_stack.hpp"
@@ -129,6 +130,18 @@ struct ClassicRenderer::Impl {
         return *s;
     }
 
+    // The transfer function's table, opacity-corrected for the frame's sample distance (its
+    // samples cached while the transfer function stays the same). Opacity is per unit length
+    // of the finest spacing.
+    ClassificationLut classification(const TransferFunction& tf, const ShearWarp& sw, int threads) {
+        const double dref = std::min({spacing[0], spacing[1], spacing[2]});
+        if (tfSamples.empty() || tfPoints != tf.points()) {
+            tfSamples = ClassificationLut::sample(tf);
+            tfPoints = tf.points();
+        }
+        return ClassificationLut(tfSamples, sw.sampleDistancePhysical() / dref, threads);
+    }
+
     const VisibleBlockRuns& visibleRuns(int axis, const SliceStack& s, const ClassificationLut& lut,
                                         int threads) {
         std::vector<uint8_t> key = transparencyKey(lut);
@@ -166,6 +179,238 @@ const ShearWarp& ClassicRenderer::lastFactorization() const {
     return impl_->sw;
 }
 
+namespace {
+
+// What every band of a CPU frame reads: the stack, the tables, the placements, the visible
+// block runs and the frame-wide settings (read-only while the bands run).
+struct ClassicFrame {
+    ClassicFrame(const ShearWarp& sw_, const SliceStack& S_, const ClassificationLut& lut_,
+                 const HeadlightShader& shader_, const SlicePlacements& placements_,
+                 const VisibleBlockRuns* runs_)
+        : sw(sw_), S(S_), lut(lut_), shader(shader_), placements(placements_), runs(runs_) {}
+    const ShearWarp& sw;
+    const SliceStack& S;
+    const ClassificationLut& lut;
+    const HeadlightShader& shader;
+    const SlicePlacements& placements;
+    const VisibleBlockRuns* runs;  // null: no skipping, every row pair one run of all blocks
+    uint16_t allBlocks[2] = {0, 0};
+    std::vector<uint64_t> allTapBits;  // the same as bits, for the AVX2 loop
+    int tapWords = 0;
+    bool vector = false;  // the AVX2 loop (the same image as the portable one)
+    bool shade = false, terminate = false;
+    float ert = 1;
+    int W = 0, H = 0;
+};
+
+// Slice k's row that pixel row v taps (row pair j0, j0 + 1) and its pixel range.
+struct SliceRow {
+    int k = 0, j0 = 0;
+    float wi = 0, wj = 0;
+    int first = 0, uEnd = 0;  // pixels first..uEnd are covered
+    int i0OfU0 = 0;           // tap index i0 = u + i0OfU0
+    std::size_t rowStart = 0, rowPair = 0;
+    const float* base = nullptr;
+    const uint8_t* codes = nullptr;  // coded taps where the stack has them
+    const uint16_t* run = nullptr;   // runs of visible blocks [run[2r], run[2r + 1])
+    int nRuns = 0;
+};
+
+SliceRow sliceRow(const ClassicFrame& f, int k, int v) {
+    const SliceStack& S = f.S;
+    const AxisPlacement& PJ = f.placements.j[std::size_t(k)];
+    const AxisPlacement& PI = f.placements.i[std::size_t(k)];
+    SliceRow r;
+    r.k = k;
+    r.j0 = PJ.tap(v);
+    r.wj = PJ.w;
+    r.wi = PI.w;
+    r.first = PI.first(S.I);
+    r.uEnd = PI.last(S.I);
+    r.i0OfU0 = PI.tap(0);
+    r.rowStart = std::size_t(S.index(0, r.j0, k));
+    r.base = &S.values[r.rowStart];
+    r.codes = S.codes.empty() ? nullptr : &S.codes[r.rowStart];
+    r.rowPair = std::size_t(k) * std::size_t(S.J) + std::size_t(r.j0);
+    r.run = f.runs ? f.runs->runs(r.rowPair) : f.allBlocks;
+    r.nRuns = f.runs ? f.runs->count(r.rowPair) : 1;
+    return r;
+}
+
+// The portable twin of compositeClassicRowAvx2 (classic_avx2.cpp): the row's visible runs
+// composited into the image row `row` pixel by pixel, skipping opaque pixels by `links`.
+// `prefetch`: the next slice's taps are fetched ahead (`top`: the band's first row).
+// Returns the samples classified.
+int64_t compositeClassicRowPortable(const ClassicFrame& f, const SliceRow& r, bool prefetch,
+                                    bool top, OpaqueLinks& links, float* row) {
+    const SliceStack& S = f.S;
+    const ClassificationLut& lut = f.lut;
+    const bool shade = f.shade, terminate = f.terminate;
+    const float ert = f.ert;
+    const float* const lutTable = lut.table().data();
+    const int64_t nextSlice = f.sw.frontIsK0 ? S.sliceStride : -S.sliceStride;
+    const float wi = r.wi, wj = r.wj;
+    const int uEnd = r.uEnd, i0OfU0 = r.i0OfU0;
+    const float* const base = r.base;
+    const uint8_t* const codes = r.codes;
+    int64_t samples = 0;
+    int u = links.find(r.first);
+    for (int q = 0; q < r.nRuns && u <= uEnd; ++q) {
+        // Pixels ua..runEnd tap the visible blocks [run[0], run[1]).
+        const int ua = int(r.run[2 * q]) * SliceStack::kBlock - i0OfU0;
+        const int runEnd = std::min(uEnd, int(r.run[2 * q + 1]) * SliceStack::kBlock - 1 - i0OfU0);
+        if (runEnd < u) continue;
+        if (u < ua) u = terminate ? links.find(ua) : ua;
+        // The next slice's taps for these pixels (those left open are a subset): its row
+        // pairs are walked after this band's other rows.
+        if (prefetch && u <= runEnd) {
+            if (codes)
+                prefetchTapRows(codes, nextSlice + u + i0OfU0, runEnd - u + 2, S.rowStride, top);
+            else
+                prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2, S.rowStride, top);
+        }
+        while (u <= runEnd) {
+            float s;
+            if (codes) {
+                const uint8_t* p = codes + (u + i0OfU0);
+                const uint8_t* p2 = p + S.rowStride;
+                const float upper = float(p[0]) + wi * (float(p[1]) - float(p[0]));
+                const float lower = float(p2[0]) + wi * (float(p2[1]) - float(p2[0]));
+                s = S.codeValue(upper + wj * (lower - upper));
+            } else {
+                const float* p = base + (u + i0OfU0);
+                const float upper = p[0] + wi * (p[1] - p[0]);
+                const float* p2 = p + S.rowStride;
+                const float lower = p2[0] + wi * (p2[1] - p2[0]);
+                s = upper + wj * (lower - upper);
+            }
+            ++samples;
+            if (!lut.mayBeVisible(s)) {
+                // certainly transparent: nothing to composite
+            } else if (!shade) {
+                const float alpha = compositeUnshaded(lutTable, s, row + std::size_t(u) * 4);
+                if (terminate && alpha >= ert) links.markOpaque(u);
+            } else {
+                float c[4];
+                lut.lookup(s, c);
+                if (c[3] > 0) {
+                    const std::size_t g00 = std::size_t(S.index(u + i0OfU0, r.j0, r.k)) * 3;
+                    const std::size_t g01 = g00 + std::size_t(S.rowStride) * 3;
+                    const float* G = S.gradients.data();
+                    float g[3];
+                    for (int a = 0; a < 3; ++a) {
+                        const float t = G[g00 + a] + wi * (G[g00 + 3 + a] - G[g00 + a]);
+                        const float b2 = G[g01 + a] + wi * (G[g01 + 3 + a] - G[g01 + a]);
+                        g[a] = t + wj * (b2 - t);
+                    }
+                    f.shader.shade(g, c);
+                    float* d = row + std::size_t(u) * 4;
+                    const float tr = 1.0f - d[3];
+                    for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
+                    if (terminate && d[3] >= ert) links.markOpaque(u);
+                }
+            }
+            u = terminate ? links.find(u + 1) : u + 1;
+        }
+    }
+    return samples;
+}
+
+// A thread's bands of rows, each walked slice by slice (front to back) so that a slice's rows
+// are read in memory order; every pixel still sees the slices in the same order, so the image
+// does not depend on the band size or the thread count.
+class ClassicBands {
+  public:
+    static constexpr int kBand = 8;
+
+    explicit ClassicBands(const ClassicFrame& f)
+        : f_(f), openBlocks_(f.W, f.vector ? kBand : 0), planar_(f.W, f.vector ? kBand : 0) {
+        // The AVX2 loop's frame-wide settings; each slice row sets its taps and weights.
+        run_.rowStride = f.S.rowStride;
+        run_.table = f.lut.table().data();
+        run_.lo = f.lut.visibleLo();
+        run_.hi = f.lut.visibleHi();
+        run_.terminate = f.terminate;
+        run_.ert = f.ert;
+        run_.shader = f.shade ? &f.shader : nullptr;
+        run_.codeZero = f.S.codeZero;
+        run_.codeScale = f.S.codeScale;
+    }
+
+    // Composites band `band` into `inter` (the AVX2 loop through planar rows, recording the
+    // rows' nonzero spans in interSpans); returns the samples classified.
+    int64_t composite(int64_t band, Image& inter, std::array<int, 2>* interSpans) {
+        const ClassicFrame& f = f_;
+        const int vBegin = int(band) * kBand, vEnd = std::min(f.H, vBegin + kBand);
+        const int rows = vEnd - vBegin;
+        if (f.vector)
+            planar_.clear(rows);
+        else
+            std::memset(inter.at(0, vBegin), 0, std::size_t(rows) * std::size_t(f.W) * 16);
+        for (int v = vBegin; v < vEnd; ++v) links_[std::size_t(v - vBegin)].reset(f.W);
+        openBlocks_.reset();
+        int64_t samples = 0;
+        const int K = f.S.K;
+        for (int kk = 0; kk < K; ++kk) {
+            const int k = f.sw.frontIsK0 ? kk : K - 1 - kk;
+            const bool hasNext = kk + 1 < K;
+            const AxisPlacement& PJ = f.placements.j[std::size_t(k)];
+            int va = std::max(vBegin, PJ.first(f.S.J)), vb = std::min(vEnd - 1, PJ.last(f.S.J));
+            if (f.runs) {  // rows v tap row pair j0 = v + tap(0)
+                const std::array<int, 2>& has = f.runs->rowsWithRuns[std::size_t(k)];
+                va = std::max(va, has[0] - PJ.tap(0));
+                vb = std::min(vb, has[1] - PJ.tap(0));
+            }
+            for (int v = va; v <= vb; ++v) {
+                const SliceRow r = sliceRow(f, k, v);
+                if (r.nRuns == 0) continue;
+                OpaqueLinks& links = links_[std::size_t(v - vBegin)];
+                if (f.vector)
+                    samples += compositeVector(r, v - vBegin, hasNext, v == va, links);
+                else
+                    samples +=
+                        compositeClassicRowPortable(f, r, hasNext, v == va, links, inter.at(0, v));
+            }
+        }
+        if (f.vector) planar_.copyInto(inter, interSpans, vBegin, rows);
+        return samples;
+    }
+
+  private:
+    int64_t compositeVector(const SliceRow& r, int bandRow, bool prefetch, bool top,
+                            OpaqueLinks& links) {
+        const ClassicFrame& f = f_;
+        run_.row = r.base;
+        run_.codes = r.codes;
+        run_.off = r.i0OfU0;
+        run_.wi = r.wi;
+        run_.wj = r.wj;
+        if (f.shade) run_.gradients = &f.S.gradients[r.rowStart * 3];
+        // The row's visible blocks by their bits, every run at once.
+        ClassicRowPixels px;
+        px.first = r.first;
+        px.end = r.uEnd;
+        px.tapBits = f.runs ? f.runs->blockBits(r.rowPair) : f.allTapBits.data();
+        px.tapWords = f.tapWords;
+        px.openBlocks = openBlocks_.row(bandRow);
+        px.prefetch = prefetch;
+        px.prefetchTop = top;
+        px.nextSlice = f.sw.frontIsK0 ? f.S.sliceStride : -f.S.sliceStride;
+        return compositeClassicRowAvx2(run_, px, links, planar_.row(bandRow));
+    }
+
+    const ClassicFrame& f_;
+    ClassicRun run_;
+    std::array<OpaqueLinks, kBand> links_;
+    // The AVX2 loop's blocks of eight pixels not yet all opaque, a bit each, per band row.
+    OpenBlocks openBlocks_;
+    // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
+    // intermediate image when the band is done; the portable loop into the image itself.
+    const planar::Band planar_;
+};
+
+}  // namespace
+
 void ClassicRenderer::render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
                              Image& out, RenderStats* stats) {
     Timer total;
@@ -174,226 +419,70 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     impl_->sw = sw;
     ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
-    // CPU frames take the AVX2 loop where there is one (the same image).
-    const bool vector = !gpu && avx2Enabled();
     Timer pre;
     const SliceStack& S = impl_->stack(sw, opt.shading.enabled, !gpu, threads);
     const double preMs = pre.ms();
-
-    // Opacity is per unit length of the finest spacing.
-    const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
-    if (impl_->tfSamples.empty() || impl_->tfPoints != tf.points()) {
-        impl_->tfSamples = ClassificationLut::sample(tf);
-        impl_->tfPoints = tf.points();
-    }
-    const ClassificationLut lut(impl_->tfSamples, sw.sampleDistancePhysical() / dref, threads);
-    const int W = sw.interWidth, H = sw.interHeight;
-    const int I = S.I, J = S.J, K = S.K;
-    const SlicePlacements placements(sw, K);
-    const std::vector<AxisPlacement>&pi = placements.i, &pj = placements.j;
+    const ClassificationLut lut = impl_->classification(tf, sw, threads);
+    const SlicePlacements placements(sw, S.K);
     Image& inter = impl_->inter;
     if (gpu) {
-        const std::vector<SlicePlacement> sp = placements.forDevice(I, J);
-        out = gpu->render(S, sp, sw, lut, view, opt, inter, stats);
+        out = gpu->render(S, placements.forDevice(S.I, S.J), sw, lut, view, opt, inter, stats);
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
+            stats->sampleDistance = sw.sampleDistanceVoxels();
         }
         return;
     }
 
     const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    // The intermediate image's memory is kept between frames (its size changes with the view);
-    // each band clears its own rows.
-    inter.resize(W, H);
-    std::atomic<int64_t> samples{0};
-    // Without skipping every row pair is one run over all its blocks.
     Timer runsTimer;
     const VisibleBlockRuns* runs =
         opt.skipEmpty ? &impl_->visibleRuns(sw.principalAxis, S, lut, threads) : nullptr;
     const double runsMs = runsTimer.ms();
-    const uint16_t allBlocks[2] = {0, uint16_t(S.blocksPerRow)};
-    // The same as bits, for the AVX2 loop.
-    const int tapWords = runs ? runs->words : (S.blocksPerRow + 63) / 64;
-    std::vector<uint64_t> allTapBits(runs ? 0 : std::size_t(tapWords), 0);
+    ClassicFrame f(sw, S, lut, shader, placements, runs);
+    f.allBlocks[1] = uint16_t(S.blocksPerRow);
+    f.tapWords = runs ? runs->words : (S.blocksPerRow + 63) / 64;
+    f.allTapBits.assign(runs ? 0 : std::size_t(f.tapWords), 0);
     for (int b = 0; b < (runs ? 0 : S.blocksPerRow); ++b)
-        allTapBits[std::size_t(b / 64)] |= uint64_t(1) << (b % 64);
+        f.allTapBits[std::size_t(b / 64)] |= uint64_t(1) << (b % 64);
+    f.vector = avx2Enabled();  // CPU frames take the AVX2 loop where there is one
+    f.shade = opt.shading.enabled;
+    f.terminate = opt.ertThreshold < 1.0;
+    f.ert = float(opt.ertThreshold);
+    f.W = sw.interWidth;
+    f.H = sw.interHeight;
 
     Timer comp;
-    // Bands of rows, each walked slice by slice (front to back) so that a slice's rows are
-    // read in memory order; every pixel still sees the slices in the same order, so the image
-    // does not depend on the band size or the thread count.
-    constexpr int kBand = 8;
-    const int bands = (H + kBand - 1) / kBand;
-    // The AVX2 bands record where their rows are nonzero (the warp then need not scan them).
-    std::array<int, 2>* const interSpans = vector ? ImageSpanAccess::spans(inter).data() : nullptr;
+    // The intermediate image's memory is kept between frames (its size changes with the view);
+    // each band clears its own rows. The AVX2 bands record where their rows are nonzero (the
+    // warp then need not scan them).
+    inter.resize(f.W, f.H);
+    std::array<int, 2>* const interSpans = f.vector ? ImageSpanAccess::spans(inter).data() : nullptr;
+    std::atomic<int64_t> samples{0};
+    const int bands = (f.H + ClassicBands::kBand - 1) / ClassicBands::kBand;
     parallelFor(bands, threads, 1, [&](int64_t b0, int64_t b1) {
-        // Locals, not captured references, so the inner loop keeps them in registers.
-        const bool shade = opt.shading.enabled, terminate = opt.ertThreshold < 1.0;
-        const float ert = float(opt.ertThreshold);
-        const float* const lutTable = lut.table().data();
-        const int64_t nextSlice = sw.frontIsK0 ? S.sliceStride : -S.sliceStride;
-        // The AVX2 loop's frame-wide settings; each slice row sets its taps and weights.
-        ClassicRun vrun;
-        vrun.rowStride = S.rowStride;
-        vrun.table = lutTable;
-        vrun.lo = lut.visibleLo();
-        vrun.hi = lut.visibleHi();
-        vrun.terminate = terminate;
-        vrun.ert = ert;
-        vrun.shader = shade ? &shader : nullptr;
-        vrun.codeZero = S.codeZero;
-        vrun.codeScale = S.codeScale;
-        std::array<OpaqueLinks, kBand> bandLinks;
-        // The AVX2 loop's blocks of eight pixels not yet all opaque, a bit each, per band row.
-        OpenBlocks openBlocks(W, vector ? kBand : 0);
-        // The AVX2 loop composites into planar rows (planar_rows.hpp), copied into the
-        // intermediate image when the band is done; the portable loop into the image itself.
-        const planar::Band planarBand(W, vector ? kBand : 0);
-        int64_t localSamples = 0;
-        for (int64_t band = b0; band < b1; ++band) {
-            const int vBegin = int(band) * kBand, vEnd = std::min(H, vBegin + kBand);
-            const int rows = vEnd - vBegin;
-            if (vector)
-                planarBand.clear(rows);
-            else
-                std::memset(inter.at(0, vBegin), 0, std::size_t(rows) * std::size_t(W) * 16);
-            for (int v = vBegin; v < vEnd; ++v) bandLinks[std::size_t(v - vBegin)].reset(W);
-            openBlocks.reset();
-            for (int kk = 0; kk < K; ++kk) {
-                const int k = sw.frontIsK0 ? kk : K - 1 - kk;
-                const bool hasNext = kk + 1 < K;
-                const AxisPlacement& PJ = pj[std::size_t(k)];
-                int va = std::max(vBegin, PJ.first(J)), vb = std::min(vEnd - 1, PJ.last(J));
-                if (runs) {  // rows v tap row pair j0 = v + tap(0)
-                    const std::array<int, 2>& has = runs->rowsWithRuns[std::size_t(k)];
-                    va = std::max(va, has[0] - PJ.tap(0));
-                    vb = std::min(vb, has[1] - PJ.tap(0));
-                }
-                for (int v = va; v <= vb; ++v) {
-                    OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
-                    float* row = vector ? planarBand.row(v - vBegin) : inter.at(0, v);
-                    const int j0 = PJ.tap(v);
-                    const float wj = PJ.w;
-                    const AxisPlacement& PI = pi[std::size_t(k)];
-                    const float wi = PI.w;
-                    const int uEnd = PI.last(I);
-                    const int i0OfU0 = PI.tap(0);  // tap index i0 = u + i0OfU0
-                    const std::size_t rowStart = std::size_t(S.index(0, j0, k));
-                    const float* base = &S.values[rowStart];
-                    // Coded taps where the stack has them (the same rows, a byte per voxel).
-                    const uint8_t* codes = S.codes.empty() ? nullptr : &S.codes[rowStart];
-                    const std::size_t rowPair = std::size_t(k) * std::size_t(J) + std::size_t(j0);
-                    const uint16_t* run = runs ? runs->runs(rowPair) : allBlocks;
-                    const int nRuns = runs ? runs->count(rowPair) : 1;
-                    if (nRuns == 0) continue;
-                    if (vector) {
-                        vrun.row = base;
-                        vrun.codes = codes;
-                        vrun.off = i0OfU0;
-                        vrun.wi = wi;
-                        vrun.wj = wj;
-                        if (shade) vrun.gradients = &S.gradients[rowStart * 3];
-                        // The row's visible blocks by their bits, every run at once.
-                        ClassicRowPixels px;
-                        px.first = PI.first(I);
-                        px.end = uEnd;
-                        px.tapBits = runs ? runs->blockBits(rowPair) : allTapBits.data();
-                        px.tapWords = tapWords;
-                        px.openBlocks = openBlocks.row(v - vBegin);
-                        px.prefetch = hasNext;
-                        px.prefetchTop = v == va;
-                        px.nextSlice = nextSlice;
-                        localSamples += compositeClassicRowAvx2(vrun, px, links, row);
-                        continue;
-                    }
-                    int u = links.find(PI.first(I));
-                    for (int r = 0; r < nRuns && u <= uEnd; ++r) {
-                        // Pixels ua..runEnd tap the visible blocks [run[0], run[1]).
-                        const int ua = int(run[2 * r]) * SliceStack::kBlock - i0OfU0;
-                        const int runEnd =
-                            std::min(uEnd, int(run[2 * r + 1]) * SliceStack::kBlock - 1 - i0OfU0);
-                        if (runEnd < u) continue;
-                        if (u < ua) u = terminate ? links.find(ua) : ua;
-                        // The next slice's taps for these pixels (those left open are a
-                        // subset): its row pairs are walked after this band's other rows.
-                        if (hasNext && u <= runEnd) {
-                            if (codes)
-                                prefetchTapRows(codes, nextSlice + u + i0OfU0, runEnd - u + 2,
-                                                S.rowStride, v == va);
-                            else
-                                prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2,
-                                                S.rowStride, v == va);
-                        }
-                        while (u <= runEnd) {
-                            float s;
-                            if (codes) {
-                                const uint8_t* p = codes + (u + i0OfU0);
-                                const uint8_t* q = p + S.rowStride;
-                                const float top = float(p[0]) + wi * (float(p[1]) - float(p[0]));
-                                const float bot = float(q[0]) + wi * (float(q[1]) - float(q[0]));
-                                s = S.codeValue(top + wj * (bot - top));
-                            } else {
-                                const float* p = base + (u + i0OfU0);
-                                const float top = p[0] + wi * (p[1] - p[0]);
-                                const float* q = p + S.rowStride;
-                                const float bot = q[0] + wi * (q[1] - q[0]);
-                                s = top + wj * (bot - top);
-                            }
-                            ++localSamples;
-                            if (!lut.mayBeVisible(s)) {
-                                // certainly transparent: nothing to composite
-                            } else if (!shade) {
-                                const float alpha =
-                                    compositeUnshaded(lutTable, s, row + std::size_t(u) * 4);
-                                if (terminate && alpha >= ert) links.markOpaque(u);
-                            } else {
-                                float c[4];
-                                lut.lookup(s, c);
-                                if (c[3] > 0) {
-                                    const std::size_t g00 =
-                                        std::size_t(S.index(u + i0OfU0, j0, k)) * 3;
-                                    const std::size_t g01 = g00 + std::size_t(S.rowStride) * 3;
-                                    const float* G = S.gradients.data();
-                                    float g[3];
-                                    for (int a = 0; a < 3; ++a) {
-                                        const float t =
-                                            G[g00 + a] + wi * (G[g00 + 3 + a] - G[g00 + a]);
-                                        const float b2 =
-                                            G[g01 + a] + wi * (G[g01 + 3 + a] - G[g01 + a]);
-                                        g[a] = t + wj * (b2 - t);
-                                    }
-                                    shader.shade(g, c);
-                                    float* d = row + std::size_t(u) * 4;
-                                    const float tr = 1.0f - d[3];
-                                    for (int ch = 0; ch < 4; ++ch) d[ch] += tr * c[ch];
-                                    if (terminate && d[3] >= ert) links.markOpaque(u);
-                                }
-                            }
-                            u = terminate ? links.find(u + 1) : u + 1;
-                        }
-                    }
-                }
-            }
-            if (vector) planarBand.copyInto(inter, interSpans, vBegin, rows);
-        }
-        samples += localSamples;
+        ClassicBands worker(f);
+        int64_t local = 0;
+        for (int64_t band = b0; band < b1; ++band) local += worker.composite(band, inter, interSpans);
+        samples += local;
     });
-    if (vector) ImageSpanAccess::declareKnown(inter);
+    if (f.vector) ImageSpanAccess::declareKnown(inter);
     const double compMs = comp.ms();
 
     Timer warp;
     warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
-    if (stats) {
-        stats->preprocessMs = preMs + runsMs;
-        stats->compositeMs = compMs;
-        stats->warpMs = warp.ms();
-        stats->totalMs = total.ms();
-        stats->samples = samples.load();
-        stats->slices = K;
-        stats->interWidth = W;
-        stats->interHeight = H;
-    }
+    FrameFigures fig;
+    fig.preprocessMs = preMs + runsMs;
+    fig.compositeMs = compMs;
+    fig.warpMs = warp.ms();
+    fig.totalMs = total.ms();
+    fig.samples = samples.load();
+    fig.slices = S.K;
+    fig.interWidth = f.W;
+    fig.interHeight = f.H;
+    fig.sampleDistance = sw.sampleDistanceVoxels();
+    reportFrame(stats, fig);
 }
 
 Image ClassicRenderer::render(const TransferFunction& tf, const View& view,

@@ -19,6 +19,7 @@
 #include "classify/shading.hpp"
 #include "fsw/error.hpp"
 #include "fsw/preintegration.hpp"
+#include "render/common/frame_stats.hpp"
 #include "render/fourier/fourier_frame.hpp"
 #include "render/fourier/fourier_opencl.hpp"
 #include "render/fourier/fourier_slices.hpp"
@@ -107,9 +108,6 @@ struct FourierRenderer::Impl {
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
 
-    template <typename T>
-    void render(const TransferFunction& tf, const View& view, const RenderOptions& opt,
-                Image& image, RenderStats* stats, const RenderControl* control);
 };
 
 template <>
@@ -154,192 +152,307 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
     return bytes;
 }
 
+// One CPU frame of the Fourier (or spatial) pipeline, stage by stage: the volume's spectrum
+// (or oriented volume) for the principal axis, the slice sources, then batches of slices
+// synthesized one per thread and composited over intermediate-image rows, then the warp.
 template <typename T>
-void FourierRenderer::Impl::render(const TransferFunction& tf, const View& view,
-                                   const RenderOptions& opt, Image& image, RenderStats* stats,
-                                   const RenderControl* control) {
-    Timer total;
-    const int threads = resolveThreads(opt.threads);
-    const FourierOptions& fo = opt.fourier;
-    const Mat4 M = viewMatrix(view, dims, spacing);
-    sw = factorize(M, dims, spacing);
-    frame = planFourierFrame(sw, fo.border, fo.step, fo.zoom);
-    const FourierFrame& fr = frame;
-    hits.clear();
-    State<T>& st = state<T>();
-    const bool spatial = opt.method == Method::Spatial;
-    const bool rebuild = !spatial && (!st.volume || st.volume->border() != fo.border ||
-                                      st.volume->window() != fo.window);
-    {
-        const uint64_t need = estimate(fr, opt, !rebuild);
+class FourierFramePass {
+  public:
+    FourierFramePass(FourierRenderer::Impl& impl, const TransferFunction& tf, const View& view,
+                     const RenderOptions& opt, const RenderControl* control)
+        : r_(impl),
+          tf_(tf),
+          view_(view),
+          opt_(opt),
+          control_(control),
+          threads_(resolveThreads(opt.threads)),
+          st_(impl.state<T>()),
+          spatial_(opt.method == Method::Spatial),
+          shade_(opt.shading.enabled) {}
+
+    void run(Image& image, RenderStats* stats) {
+        Timer total;
+        planFrame();
+        checkCancel(control_);
+        r_.stages = FourierStageTimes();
+        prepareVolume();
+        checkCancel(control_);
+        const double dref = std::min({r_.spacing[0], r_.spacing[1], r_.spacing[2]});
+        const ClassificationLut lut(tf_, frame().sampleDistancePhysical / dref);
+        if constexpr (std::is_same_v<T, float>) {
+            if (opt_.backend == Backend::OpenCL) {
+                renderOnDevice(lut, image);
+                r_.stages.frameMs = total.ms();
+                reportFrame(stats, figures(0));
+                return;
+            }
+        }
+        makeSources();
+        checkCancel(control_);
+        prepareSlabTable();
+        const HeadlightShader shader(opt_.shading, normalMatrix(r_.sw.mPrime));
+        Batches batches(*this, lut, shader);
+        batches.run();
+        recordStages(batches);
+        Timer tw;
+        const FourierFrame& fr = frame();
+        warpImageInto(image, r_.inter, r_.sw, view_.width, view_.height, opt_.warp, threads_,
+                      {fr.zi, fr.zj});
+        r_.stages.warpMs = tw.ms();
+        r_.stages.frameMs = total.ms();
+        reportFrame(stats, figures(batches.samples()));
+    }
+
+  private:
+    const FourierFrame& frame() const { return r_.frame; }
+
+    // The factorization and the frame's geometry; refuses a frame that cannot fit in memory.
+    void planFrame() {
+        const FourierOptions& fo = opt_.fourier;
+        r_.sw = factorize(viewMatrix(view_, r_.dims, r_.spacing), r_.dims, r_.spacing);
+        r_.frame = planFourierFrame(r_.sw, fo.border, fo.step, fo.zoom);
+        r_.hits.clear();
+        rebuild_ = !spatial_ && (!st_.volume || st_.volume->border() != fo.border ||
+                                 st_.volume->window() != fo.window);
+        const FourierFrame& fr = frame();
+        const uint64_t need = r_.estimate(fr, opt_, !rebuild_);
         std::ostringstream what;
-        what << (spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x" << dims[1] << "x"
-             << dims[2] << ", step " << fo.step << ", zoom " << fr.zi << ", " << fr.Kr
-             << " slices of " << fr.Iz << "x" << fr.Jz << ")";
+        what << (spatial_ ? "spatial" : "fourier") << " render (" << r_.dims[0] << "x"
+             << r_.dims[1] << "x" << r_.dims[2] << ", step " << fo.step << ", zoom " << fr.zi
+             << ", " << fr.Kr << " slices of " << fr.Iz << "x" << fr.Jz << ")";
         checkMemory(need, what.str());
     }
-    checkCancel(control);
-    stages = FourierStageTimes();
-    if (rebuild) {
-        st = State<T>();
-        st.volume =
-            std::make_unique<FourierVolume<T>>(normalized, dims, fo.border, fo.window, threads);
-        stages.preprocessMs = st.volume->preprocessMs();
-    }
-    Timer tr;
-    // The spectrum re-indexed to the principal axis (the spatial method has none).
-    const spectral::Spectrum<T>* S = spatial ? nullptr : &st.volume->oriented(sw.perm, threads);
-    if (spatial && st.orientedPerm != sw.perm) {
-        st.oriented = orientVolume<T>(normalized, dims, sw.perm, threads);
-        st.orientedPerm = sw.perm;
-    }
-    stages.reindexMs = tr.ms();
-    checkCancel(control);
 
-    const bool shade = opt.shading.enabled;
-    const double dref = std::min({spacing[0], spacing[1], spacing[2]});
-    const ClassificationLut lut(tf, fr.sampleDistancePhysical / dref);
-    if constexpr (std::is_same_v<T, float>) {
-        if (opt.backend == Backend::OpenCL) {
-            FourierDeviceFrame df;
-            df.oriented = S;  // OpenCL is refused for the spatial method before this
-            df.frame = &fr;
-            df.lut = &lut;
-            df.shading = opt.shading;
-            df.normalMatrix = normalMatrix(sw.mPrime);
-            df.ertThreshold = opt.ertThreshold;
-            df.warp = opt.warp;
-            df.width = view.width;
-            df.height = view.height;
-            df.control = control;
-            const double pre = stages.preprocessMs, reindex = stages.reindexMs;
-            image = openCL(opt.device).render(df, inter, stages);
-            stages.preprocessMs = pre;
-            stages.reindexMs = reindex;
-            stages.frameMs = total.ms();
-            if (stats) {
-                *stats = RenderStats();
-                stats->totalMs = stages.frameMs;
-                stats->compositeMs = stages.compositeMs;
-                stats->warpMs = stages.warpMs;
-                stats->preprocessMs = stages.preprocessMs;
-                stats->slices = int(fr.slices.size());
-                stats->interWidth = fr.W;
-                stats->interHeight = fr.H;
-                stats->sampleDistance = fr.sampleDistanceVoxels;
-                stats->zoom[0] = fr.zi;
-                stats->zoom[1] = fr.zj;
-            }
-            return;
+    // The bordered volume's spectrum (cached for border and window), re-indexed to the
+    // principal axis; the spatial method's volume oriented to it instead.
+    void prepareVolume() {
+        const FourierOptions& fo = opt_.fourier;
+        if (rebuild_) {
+            st_ = State<T>();
+            st_.volume = std::make_unique<FourierVolume<T>>(r_.normalized, r_.dims, fo.border,
+                                                            fo.window, threads_);
+            r_.stages.preprocessMs = st_.volume->preprocessMs();
         }
+        Timer tr;
+        oriented_ = spatial_ ? nullptr : &st_.volume->oriented(r_.sw.perm, threads_);
+        if (spatial_ && st_.orientedPerm != r_.sw.perm) {
+            st_.oriented = orientVolume<T>(r_.normalized, r_.dims, r_.sw.perm, threads_);
+            st_.orientedPerm = r_.sw.perm;
+        }
+        r_.stages.reindexMs = tr.ms();
     }
-    const int B = batchSize(threads);
+
+    // The OpenCL twin of the slice batches and the warp (float only).
+    void renderOnDevice(const ClassificationLut& lut, Image& image) {
+        FourierDeviceFrame df;
+        df.oriented = oriented_;  // OpenCL is refused for the spatial method before this
+        df.frame = &frame();
+        df.lut = &lut;
+        df.shading = opt_.shading;
+        df.normalMatrix = normalMatrix(r_.sw.mPrime);
+        df.ertThreshold = opt_.ertThreshold;
+        df.warp = opt_.warp;
+        df.width = view_.width;
+        df.height = view_.height;
+        df.control = control_;
+        const double pre = r_.stages.preprocessMs, reindex = r_.stages.reindexMs;
+        if constexpr (std::is_same_v<T, float>)
+            image = r_.openCL(opt_.device).render(df, r_.inter, r_.stages);
+        r_.stages.preprocessMs = pre;
+        r_.stages.reindexMs = reindex;
+    }
+
     // One slice source per batch slot: spectral (K-resampled mixed volumes, pruned inverse)
     // or spatial (separable filtering of the oriented volume).
-    std::vector<std::unique_ptr<SliceSource<T>>> synth;
-    ZoomMap map;
-    if (spatial) {
-        st.density = spectral::Spectrum<T>();
-        st.dk = spectral::Spectrum<T>();
-        for (int s = 0; s < B; ++s)
-            synth.push_back(std::make_unique<SpatialSliceSynthesizer<T>>(
-                fr, fo.filter, st.oriented.data(), shade));
-    } else {
+    void makeSources() {
+        const FourierFrame& fr = frame();
+        const int B = batchSize(threads_);
+        if (spatial_) {
+            st_.density = spectral::Spectrum<T>();
+            st_.dk = spectral::Spectrum<T>();
+            for (int s = 0; s < B; ++s)
+                sources_.push_back(std::make_unique<SpatialSliceSynthesizer<T>>(
+                    fr, opt_.fourier.filter, st_.oriented.data(), shade_));
+            return;
+        }
         KResampleTimes kt;
-        kResample(*S, fr.Kr, false, st.density, threads, &kt);
-        if (shade)
-            kResample(*S, fr.Kr, true, st.dk, threads, &kt);
+        kResample(*oriented_, fr.Kr, false, st_.density, threads_, &kt);
+        if (shade_)
+            kResample(*oriented_, fr.Kr, true, st_.dk, threads_, &kt);
         else
-            st.dk = spectral::Spectrum<T>();
-        stages.kPadMs = kt.padMs;
-        stages.kDeriveMs = kt.deriveMs;
-        stages.kInverseMs = kt.inverseMs;
-        checkCancel(control);
-        map = ZoomMap::make(fr);
-        if (!st.inverse || st.inverse->Iz() != fr.Iz || st.inverse->Jz() != fr.Jz ||
-            st.inverse->cols() != map.cols)
-            st.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map.cols);
+            st_.dk = spectral::Spectrum<T>();
+        r_.stages.kPadMs = kt.padMs;
+        r_.stages.kDeriveMs = kt.deriveMs;
+        r_.stages.kInverseMs = kt.inverseMs;
+        map_ = ZoomMap::make(fr);
+        if (!st_.inverse || st_.inverse->Iz() != fr.Iz || st_.inverse->Jz() != fr.Jz ||
+            st_.inverse->cols() != map_.cols)
+            st_.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map_.cols);
         const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
         for (int s = 0; s < B; ++s)
-            synth.push_back(std::make_unique<SliceSynthesizer<T>>(
-                fr, map, *st.inverse, scale, st.density.ptr(), shade ? st.dk.ptr() : nullptr));
+            sources_.push_back(std::make_unique<SliceSynthesizer<T>>(
+                fr, map_, *st_.inverse, scale, st_.density.ptr(), shade_ ? st_.dk.ptr() : nullptr));
     }
-    const HeadlightShader shader(opt.shading, normalMatrix(sw.mPrime));
-    const bool terminate = opt.ertThreshold < 1.0;
-    const float ert = float(opt.ertThreshold);
 
-    const int W = fr.W, H = fr.H;
-    if (inter.width() != W || inter.height() != H)
-        inter = Image(W, H);
-    else
-        std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
-    const bool recordHits = hitThreshold > 0 && shade;
-    // Pre-integrated classification: slab (previous sample, this sample) of every ray; the
-    // previous slice's value waits in an intermediate-image-sized buffer (NaN: none yet).
-    const bool slabs = fo.classify == FourierOptions::Classify::Preintegrated;
-    if (slabs) {
-        const PreintegratedOptions& po = opt.preintegrated;
-        std::vector<float> key = lut.table();  // the TF at the slab length (and its size)
+    // Pre-integrated classification: the table of the slab length (rebuilt when the transfer
+    // function, its size or the integration changes).
+    void prepareSlabTable() {
+        if (opt_.fourier.classify != FourierOptions::Classify::Preintegrated) return;
+        const PreintegratedOptions& po = opt_.preintegrated;
+        const double dref = std::min({r_.spacing[0], r_.spacing[1], r_.spacing[2]});
+        const double length = frame().sampleDistancePhysical / dref;
+        std::vector<float> key = ClassificationLut(tf_, length).table();
         key.push_back(float(po.tableSize));
         key.push_back(float(int(po.integration)));
-        key.push_back(float(fr.sampleDistancePhysical / dref));
-        if (key != tableKey || table.size != po.tableSize) {
-            table = buildPreintegrationTable(tf, fr.sampleDistancePhysical / dref, po.tableSize,
-                                             po.integration, threads);
-            tableKey = std::move(key);
+        key.push_back(float(length));
+        if (key != r_.tableKey || r_.table.size != po.tableSize) {
+            r_.table = buildPreintegrationTable(tf_, length, po.tableSize, po.integration, threads_);
+            r_.tableKey = std::move(key);
         }
     }
-    const TableLookup tableLookup = opt.preintegrated.lookup;
-    std::vector<float>& previous = st.previous;
-    if (slabs) previous.assign(std::size_t(W) * std::size_t(H), std::nanf(""));
-    const float hitAlpha = float(hitThreshold);
-    hits.assign(recordHits ? std::size_t(W) * std::size_t(H) : 0, SurfaceHit());
-    const int channels = shade ? 4 : 1;
-    const int64_t stride = roundUp16(fr.Iz);
-    const int64_t channelSize = fr.Jz * stride;
-    spectral::AlignedVector<T>& store = st.store;
-    store.resize(std::size_t(B * channels * channelSize));  // rows are written before use
-    // Per slot and zoomed row t: the runs of samples the transfer function may show, as
-    // [first, last] pairs in runs[slot], entries rowRuns[2 (slot Jz + t)] up to (excluding)
-    // rowRuns[2 (slot Jz + t) + 1]; opaque pixels are skipped while compositing.
-    std::vector<std::vector<int32_t>> runs(static_cast<std::size_t>(B));
-    std::vector<int32_t> rowRuns(std::size_t(B * fr.Jz) * 2);
-    std::vector<std::vector<uint8_t>> masks(static_cast<std::size_t>(B),
-                                            std::vector<uint8_t>(std::size_t(fr.Iz) + 8));
-    std::vector<int32_t>& links = st.links;
-    links.resize(terminate ? std::size_t(H) * std::size_t(W + 1) : 0);
-    parallelFor(terminate ? H : 0, threads, 64, [&](int64_t v0, int64_t v1) {
-        for (int64_t v = v0; v < v1; ++v)
-            std::iota(links.begin() + v * (W + 1), links.begin() + (v + 1) * (W + 1), 0);
-    });
-    auto out = [&](int slot, int c) { return store.data() + (slot * channels + c) * channelSize; };
 
-    auto synthesize = [&](int slot, const FourierSlice& sl) {
-        SliceSource<T>& sy = *synth[std::size_t(slot)];
-        std::vector<int32_t>& rr = runs[std::size_t(slot)];
-        int32_t* rowRun = &rowRuns[std::size_t(slot * fr.Jz) * 2];
+    class Batches;
+    void recordStages(const Batches& b);
+
+    FrameFigures figures(int64_t samples) const {
+        const FourierFrame& fr = frame();
+        FrameFigures f;
+        f.totalMs = r_.stages.frameMs;
+        f.compositeMs = r_.stages.compositeMs;
+        f.warpMs = r_.stages.warpMs;
+        f.preprocessMs = r_.stages.preprocessMs;
+        f.samples = samples;
+        f.slices = int(fr.slices.size());
+        f.interWidth = fr.W;
+        f.interHeight = fr.H;
+        f.sampleDistance = fr.sampleDistanceVoxels;
+        f.zoom[0] = fr.zi;
+        f.zoom[1] = fr.zj;
+        return f;
+    }
+
+    FourierRenderer::Impl& r_;
+    const TransferFunction& tf_;
+    const View& view_;
+    const RenderOptions& opt_;
+    const RenderControl* control_;
+    const int threads_;
+    State<T>& st_;
+    const bool spatial_, shade_;
+    bool rebuild_ = false;
+    const spectral::Spectrum<T>* oriented_ = nullptr;
+    std::vector<std::unique_ptr<SliceSource<T>>> sources_;
+    ZoomMap map_;
+};
+
+// The slice batches of a CPU frame: per batch, every slot's slice synthesized (one slice per
+// thread: density, the runs the transfer function may show, gradients where shaded), then
+// the batch composited over intermediate-image rows (each thread owns whole rows, so the
+// image does not depend on the thread count). Rows that early ray termination made opaque
+// and rows the transfer function makes transparent skip the gradients or the whole row.
+template <typename T>
+class FourierFramePass<T>::Batches {
+  public:
+    Batches(FourierFramePass& pass, const ClassificationLut& lut, const HeadlightShader& shader)
+        : p_(pass),
+          fr_(pass.frame()),
+          lut_(lut),
+          shader_(shader),
+          B_(batchSize(pass.threads_)),
+          channels_(pass.shade_ ? 4 : 1),
+          stride_(roundUp16(fr_.Iz)),
+          channelSize_(fr_.Jz * stride_),
+          terminate_(pass.opt_.ertThreshold < 1.0),
+          slabs_(pass.opt_.fourier.classify == FourierOptions::Classify::Preintegrated),
+          recordHits_(pass.r_.hitThreshold > 0 && pass.shade_),
+          runs_(std::size_t(B_)),
+          rowRuns_(std::size_t(B_ * fr_.Jz) * 2),
+          masks_(std::size_t(B_), std::vector<uint8_t>(std::size_t(fr_.Iz) + 8)) {
+        const int W = fr_.W, H = fr_.H;
+        Image& inter = p_.r_.inter;
+        if (inter.width() != W || inter.height() != H)
+            inter = Image(W, H);
+        else
+            std::fill(inter.pixels().begin(), inter.pixels().end(), 0.0f);
+        // Pre-integrated classification: slab (previous sample, this sample) of every ray; the
+        // previous slice's value waits in an intermediate-image-sized buffer (NaN: none yet).
+        if (slabs_) p_.st_.previous.assign(std::size_t(W) * std::size_t(H), std::nanf(""));
+        p_.r_.hits.assign(recordHits_ ? std::size_t(W) * std::size_t(H) : 0, SurfaceHit());
+        // Rows are written before use.
+        p_.st_.store.resize(std::size_t(B_ * channels_ * channelSize_));
+        std::vector<int32_t>& links = p_.st_.links;
+        links.resize(terminate_ ? std::size_t(H) * std::size_t(W + 1) : 0);
+        parallelFor(terminate_ ? H : 0, p_.threads_, 64, [&](int64_t v0, int64_t v1) {
+            for (int64_t v = v0; v < v1; ++v)
+                std::iota(links.begin() + v * (W + 1), links.begin() + (v + 1) * (W + 1), 0);
+        });
+    }
+
+    void run() {
+        const int n = int(fr_.slices.size());
+        for (int b0 = 0; b0 < n; b0 += B_) {
+            checkCancel(p_.control_);
+            const int nb = std::min(B_, n - b0);
+            Timer ts;
+            parallelFor(nb, p_.threads_, 1, [&](int64_t s0, int64_t s1) {
+                for (int64_t s = s0; s < s1; ++s)
+                    synthesize(int(s), fr_.slices[std::size_t(b0 + s)]);
+            });
+            slicesMs_ += ts.ms();
+            Timer tc;
+            parallelFor(fr_.H, p_.threads_, 4, [&](int64_t v0, int64_t v1) {
+                int64_t local = 0;
+                for (int64_t v = v0; v < v1; ++v) local += compositeRow(int(v), b0, nb);
+                samples_ += local;
+            });
+            compositeMs_ += tc.ms();
+            reportProgress(p_.control_, 0.98 * double(b0 + nb) / double(n));
+        }
+        checkCancel(p_.control_);
+    }
+
+    int64_t samples() const { return samples_.load(); }
+    double slicesMs() const { return slicesMs_; }
+    double compositeMs() const { return compositeMs_; }
+    std::size_t storeSize() const { return p_.st_.store.size(); }
+
+  private:
+    T* out(int slot, int c) const {
+        return p_.st_.store.data() + (slot * channels_ + c) * channelSize_;
+    }
+
+    // Slot `slot`'s slice: the density of the rows that can still show something, their runs
+    // of samples the transfer function may show (runs_[slot], per row rowRuns_), gradients of
+    // the rows with a run.
+    void synthesize(int slot, const FourierSlice& sl) {
+        SliceSource<T>& sy = *p_.sources_[std::size_t(slot)];
+        std::vector<int32_t>& rr = runs_[std::size_t(slot)];
+        int32_t* rowRun = &rowRuns_[std::size_t(slot * fr_.Jz) * 2];
         rr.clear();
-        std::fill(rowRun, rowRun + 2 * fr.Jz, 0);
+        std::fill(rowRun, rowRun + 2 * fr_.Jz, 0);
+        const int W = fr_.W;
         const int a = sl.i.t0 + sl.i.n, b = sl.i.t1 + sl.i.n;
+        const std::vector<int32_t>& links = p_.st_.links;
         std::vector<int> rows;
         for (int t = sl.j.t0; t <= sl.j.t1 && a <= b; ++t) {
             const int v = t + sl.j.n;
-            if (terminate && peekOpen(&links[std::size_t(v) * std::size_t(W + 1)], a) > b) continue;
+            if (terminate_ && peekOpen(&links[std::size_t(v) * std::size_t(W + 1)], a) > b)
+                continue;
             rows.push_back(t);
         }
         if (rows.empty()) return;
         sy.begin(sl);
         T* d0 = out(slot, 0);
-        sy.density(rows, d0, stride);
+        sy.density(rows, d0, stride_);
         // Runs of samples the transfer function may show; rows without one need neither
         // gradients nor compositing.
         std::vector<int> visible;
-        uint8_t* mask = masks[std::size_t(slot)].data();
-        const T lo = T(lut.visibleLo()), hi = T(lut.visibleHi());
+        uint8_t* mask = masks_[std::size_t(slot)].data();
+        const T lo = T(lut_.visibleLo()), hi = T(lut_.visibleHi());
         for (int t : rows) {
-            const T* r = d0 + t * stride;
+            const T* r = d0 + t * stride_;
             const int i0 = sl.i.t0, i1 = sl.i.t1;
-            if (slabs)  // a slab may show where neither of its ends does: keep every sample
+            if (slabs_)  // a slab may show where neither of its ends does: keep every sample
                 std::fill(mask + i0, mask + i1 + 1, uint8_t(1));
             else
                 for (int i = i0; i <= i1; ++i) mask[i] = uint8_t((r[i] > lo) & (r[i] < hi));
@@ -359,128 +472,120 @@ void FourierRenderer::Impl::render(const TransferFunction& tf, const View& view,
             rowRun[2 * t] = int32_t(before);
             rowRun[2 * t + 1] = int32_t(rr.size());
         }
-        if (!shade || visible.empty()) return;
-        sy.gradients(visible, out(slot, 1), out(slot, 2), out(slot, 3), stride);
-    };
+        if (!p_.shade_ || visible.empty()) return;
+        sy.gradients(visible, out(slot, 1), out(slot, 2), out(slot, 3), stride_);
+    }
 
-    std::atomic<int64_t> samples{0};
-    double compositeMs = 0, slicesMs = 0;
-    const int n = int(fr.slices.size());
-    for (int b0 = 0; b0 < n; b0 += B) {
-        checkCancel(control);
-        const int nb = std::min(B, n - b0);
-        Timer ts;
-        parallelFor(nb, threads, 1, [&](int64_t s0, int64_t s1) {
-            for (int64_t s = s0; s < s1; ++s) synthesize(int(s), fr.slices[std::size_t(b0 + s)]);
-        });
-        slicesMs += ts.ms();
-        Timer tc;
-        parallelFor(H, threads, 4, [&](int64_t v0, int64_t v1) {
-            int64_t local = 0;
-            for (int64_t vv = v0; vv < v1; ++vv) {
-                const int v = int(vv);
-                float* row = inter.at(0, v);
-                int32_t* next = terminate ? &links[std::size_t(v) * std::size_t(W + 1)] : nullptr;
-                for (int s = 0; s < nb; ++s) {
-                    const FourierSlice& sl = fr.slices[std::size_t(b0 + s)];
-                    const int t = v - sl.j.n;
-                    if (t < sl.j.t0 || t > sl.j.t1) continue;
-                    const int32_t* rowRun = &rowRuns[std::size_t(s * fr.Jz + t) * 2];
-                    if (rowRun[0] == rowRun[1]) continue;
-                    const T* d0 = out(s, 0) + t * stride;
-                    const T* g0 = shade ? out(s, 1) + t * stride : nullptr;
-                    const T* g1 = shade ? out(s, 2) + t * stride : nullptr;
-                    const T* g2 = shade ? out(s, 3) + t * stride : nullptr;
-                    const int n = sl.i.n;
-                    const std::vector<int32_t>& rr = runs[std::size_t(s)];
-                    for (int32_t q = rowRun[0]; q < rowRun[1]; q += 2) {
-                        const int uEnd = rr[std::size_t(q) + 1] + n;
-                        for (int u = terminate ? findOpen(next, rr[std::size_t(q)] + n)
-                                               : rr[std::size_t(q)] + n;
-                             u <= uEnd; u = terminate ? findOpen(next, u + 1) : u + 1) {
-                            const int ti = u - n;
-                            const float sv = float(d0[ti]);
-                            ++local;
-                            float* px = row + std::size_t(u) * 4;
-                            float c[4];
-                            if (slabs) {
-                                float& before =
-                                    previous[std::size_t(v) * std::size_t(W) + std::size_t(u)];
-                                const float sf = before;
-                                before = sv;
-                                if (std::isnan(sf)) continue;  // the ray's first sample
-                                table.lookup(sf, sv, tableLookup, c);
-                            } else {
-                                lut.lookup(sv, c);
-                            }
-                            if (c[3] <= 0) continue;
-                            if (shade) {
-                                const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
-                                if constexpr (std::is_same_v<T, float>)
-                                    shader.shadeFloat(g, c);
-                                else
-                                    shader.shade(g, c);
-                            }
-                            const float tr = 1.0f - px[3];
-                            const bool below = px[3] < hitAlpha;
-                            for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
-                            if (recordHits && below && px[3] >= hitAlpha) {
-                                SurfaceHit& h =
-                                    hits[std::size_t(v) * std::size_t(W) + std::size_t(u)];
-                                h.k = float(sl.k);
-                                h.gradient[0] = float(g0[ti]);
-                                h.gradient[1] = float(g1[ti]);
-                                h.gradient[2] = float(g2[ti]);
-                            }
-                            if (terminate && px[3] >= ert) next[u] = u + 1;
-                        }
+    // Intermediate row v over the batch's slices b0 .. b0 + nb - 1, front to back; returns
+    // the samples classified.
+    int64_t compositeRow(int v, int b0, int nb) {
+        const int W = fr_.W;
+        const bool shade = p_.shade_, terminate = terminate_, slabs = slabs_;
+        const bool recordHits = recordHits_;
+        const float ert = float(p_.opt_.ertThreshold);
+        const float hitAlpha = float(p_.r_.hitThreshold);
+        const TableLookup tableLookup = p_.opt_.preintegrated.lookup;
+        const PreintegrationTable& table = p_.r_.table;
+        std::vector<float>& previous = p_.st_.previous;
+        std::vector<SurfaceHit>& hits = p_.r_.hits;
+        int64_t local = 0;
+        float* row = p_.r_.inter.at(0, v);
+        int32_t* next = terminate ? &p_.st_.links[std::size_t(v) * std::size_t(W + 1)] : nullptr;
+        for (int s = 0; s < nb; ++s) {
+            const FourierSlice& sl = fr_.slices[std::size_t(b0 + s)];
+            const int t = v - sl.j.n;
+            if (t < sl.j.t0 || t > sl.j.t1) continue;
+            const int32_t* rowRun = &rowRuns_[std::size_t(s * fr_.Jz + t) * 2];
+            if (rowRun[0] == rowRun[1]) continue;
+            const T* d0 = out(s, 0) + t * stride_;
+            const T* g0 = shade ? out(s, 1) + t * stride_ : nullptr;
+            const T* g1 = shade ? out(s, 2) + t * stride_ : nullptr;
+            const T* g2 = shade ? out(s, 3) + t * stride_ : nullptr;
+            const int n = sl.i.n;
+            const std::vector<int32_t>& rr = runs_[std::size_t(s)];
+            for (int32_t q = rowRun[0]; q < rowRun[1]; q += 2) {
+                const int uEnd = rr[std::size_t(q) + 1] + n;
+                for (int u = terminate ? findOpen(next, rr[std::size_t(q)] + n)
+                                       : rr[std::size_t(q)] + n;
+                     u <= uEnd; u = terminate ? findOpen(next, u + 1) : u + 1) {
+                    const int ti = u - n;
+                    const float sv = float(d0[ti]);
+                    ++local;
+                    float* px = row + std::size_t(u) * 4;
+                    float c[4];
+                    if (slabs) {
+                        float& before = previous[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+                        const float sf = before;
+                        before = sv;
+                        if (std::isnan(sf)) continue;  // the ray's first sample
+                        table.lookup(sf, sv, tableLookup, c);
+                    } else {
+                        lut_.lookup(sv, c);
                     }
+                    if (c[3] <= 0) continue;
+                    if (shade) {
+                        const float g[3] = {float(g0[ti]), float(g1[ti]), float(g2[ti])};
+                        if constexpr (std::is_same_v<T, float>)
+                            shader_.shadeFloat(g, c);
+                        else
+                            shader_.shade(g, c);
+                    }
+                    const float tr = 1.0f - px[3];
+                    const bool below = px[3] < hitAlpha;
+                    for (int ch = 0; ch < 4; ++ch) px[ch] += tr * c[ch];
+                    if (recordHits && below && px[3] >= hitAlpha) {
+                        SurfaceHit& h = hits[std::size_t(v) * std::size_t(W) + std::size_t(u)];
+                        h.k = float(sl.k);
+                        h.gradient[0] = float(g0[ti]);
+                        h.gradient[1] = float(g1[ti]);
+                        h.gradient[2] = float(g2[ti]);
+                    }
+                    if (terminate && px[3] >= ert) next[u] = u + 1;
                 }
             }
-            samples += local;
-        });
-        compositeMs += tc.ms();
-        reportProgress(control, 0.98 * double(b0 + nb) / double(n));
+        }
+        return local;
     }
-    checkCancel(control);
 
+    FourierFramePass& p_;
+    const FourierFrame& fr_;
+    const ClassificationLut& lut_;
+    const HeadlightShader& shader_;
+    const int B_, channels_;
+    const int64_t stride_, channelSize_;
+    const bool terminate_, slabs_, recordHits_;
+    // Per slot and zoomed row t: the runs of samples the transfer function may show, as
+    // [first, last] pairs in runs_[slot], entries rowRuns_[2 (slot Jz + t)] up to (excluding)
+    // rowRuns_[2 (slot Jz + t) + 1]; opaque pixels are skipped while compositing.
+    std::vector<std::vector<int32_t>> runs_;
+    std::vector<int32_t> rowRuns_;
+    std::vector<std::vector<uint8_t>> masks_;
+    std::atomic<int64_t> samples_{0};
+    double slicesMs_ = 0, compositeMs_ = 0;
+};
+
+template <typename T>
+void FourierFramePass<T>::recordStages(const Batches& b) {
+    FourierStageTimes& stages = r_.stages;
+    const FourierFrame& fr = frame();
     SliceStageTimes sum;
-    for (const auto& sy : synth) sum.add(sy->times);
+    for (const auto& sy : sources_) sum.add(sy->times);
     stages.slicePadMs = sum.padMs;
     stages.phaseShiftMs = sum.phaseMs;
     stages.deriveMs = sum.deriveMs;
     stages.inverseFftMs = sum.inverseMs;
     stages.columnPasses = sum.columnPasses;
-    stages.columnsPerPass = map.cols;
+    stages.columnsPerPass = map_.cols;
     stages.rowTransforms = sum.rows;
-    stages.slicesWallMs = slicesMs;
-    stages.compositeMs = compositeMs;
-    stages.slices = n;
+    stages.slicesWallMs = b.slicesMs();
+    stages.compositeMs = b.compositeMs();
+    stages.slices = int64_t(fr.slices.size());
     stages.sliceCount = fr.Kr;
     stages.Iz = fr.Iz;
     stages.Jz = fr.Jz;
-    stages.bytes = (st.volume ? st.volume->bytes() : st.oriented.size() * sizeof(T)) +
-                   (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
-                   store.size() * sizeof(T);
-
-    Timer tw;
-    warpImageInto(image, inter, sw, view.width, view.height, opt.warp, threads, {fr.zi, fr.zj});
-    stages.warpMs = tw.ms();
-    stages.frameMs = total.ms();
-    if (stats) {
-        *stats = RenderStats();
-        stats->totalMs = stages.frameMs;
-        stats->compositeMs = compositeMs;
-        stats->warpMs = stages.warpMs;
-        stats->preprocessMs = stages.preprocessMs;
-        stats->samples = samples.load();
-        stats->slices = n;
-        stats->interWidth = W;
-        stats->interHeight = H;
-        stats->sampleDistance = fr.sampleDistanceVoxels;
-        stats->zoom[0] = fr.zi;
-        stats->zoom[1] = fr.zj;
-    }
+    stages.bytes = (st_.volume ? st_.volume->bytes() : st_.oriented.size() * sizeof(T)) +
+                   (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>) +
+                   b.storeSize() * sizeof(T);
 }
 
 FourierRenderer::FourierRenderer(const VolumeView& volume) : impl_(std::make_unique<Impl>()) {
@@ -496,9 +601,9 @@ void FourierRenderer::render(const TransferFunction& tf, const View& view,
                              const RenderControl* control) {
     checkFourierBackend(options);
     if (options.fourier.doublePrecision)
-        impl_->render<double>(tf, view, options, out, stats, control);
+        FourierFramePass<double>(*impl_, tf, view, options, control).run(out, stats);
     else
-        impl_->render<float>(tf, view, options, out, stats, control);
+        FourierFramePass<float>(*impl_, tf, view, options, control).run(out, stats);
 }
 
 Image FourierRenderer::render(const TransferFunction& tf, const View& view,

@@ -84,8 +84,10 @@ class FourierRenderer {
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
 
-  private:
+    // The renderer's state; its frame stages (fourier_renderer.cpp) work on it.
     struct Impl;
+
+  private:
     std::unique_ptr<Impl> impl_;
 };
 
