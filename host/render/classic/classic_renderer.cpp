@@ -430,7 +430,6 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
-            stats->sampleDistance = sw.sampleDistanceVoxels();
         }
         return;
     }

@@ -8,6 +8,7 @@
 #include "classify/classification_lut.hpp"
 #include "classify/shading.hpp"
 #include "opencl/kernels.hpp"
+#include "render/common/frame_stats.hpp"
 
 namespace fsw {
 
@@ -105,16 +106,17 @@ Image SliceFrameOpenCL::compositeAndWarp(const Timer& comp, double preMs, const 
     ctx.run2d(warp_, "warp", std::size_t(view.width), std::size_t(view.height), lx_, ly_);
     Image out(view.width, view.height);
     ctx.read(out_, outBytes, out.pixels().data());
-    if (stats) {
-        stats->preprocessMs = preMs;
-        stats->compositeMs = compMs;
-        stats->warpMs = warp.ms();
-        stats->totalMs = preMs + compMs + stats->warpMs;
-        stats->samples = int64_t(samples);
-        stats->slices = S.K;
-        stats->interWidth = W;
-        stats->interHeight = H;
-    }
+    FrameFigures fig;
+    fig.preprocessMs = preMs;
+    fig.compositeMs = compMs;
+    fig.warpMs = warp.ms();
+    fig.totalMs = preMs + compMs + fig.warpMs;
+    fig.samples = int64_t(samples);
+    fig.slices = S.K;
+    fig.interWidth = W;
+    fig.interHeight = H;
+    fig.sampleDistance = sw.sampleDistanceVoxels();
+    reportFrame(stats, fig);
     return out;
 }
 

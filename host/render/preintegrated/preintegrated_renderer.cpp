@@ -18,6 +18,7 @@
 #include <numeric>
 
 #include "classify/shading.hpp"
+#include "render/common/frame_stats.hpp"
 #include "render/common/planar_rows.hpp"
 #include "render/preintegrated/preintegrated_avx2.hpp"
 #include "render/preintegrated/preintegrated_opencl.hpp"
@@ -470,7 +471,6 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
         if (stats) {
             stats->preprocessMs += preMs;
             stats->totalMs = total.ms();
-            stats->sampleDistance = sw.sampleDistanceVoxels();
         }
         return;
     }
@@ -515,17 +515,17 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
 
     Timer warp;
     warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
-    if (stats) {
-        stats->preprocessMs = preMs + runsMs;
-        stats->compositeMs = compMs;
-        stats->warpMs = warp.ms();
-        stats->totalMs = total.ms();
-        stats->samples = samples.load();
-        stats->slices = K;
-        stats->interWidth = W;
-        stats->interHeight = H;
-        stats->sampleDistance = sw.sampleDistanceVoxels();
-    }
+    FrameFigures fig;
+    fig.preprocessMs = preMs + runsMs;
+    fig.compositeMs = compMs;
+    fig.warpMs = warp.ms();
+    fig.totalMs = total.ms();
+    fig.samples = samples.load();
+    fig.slices = K;
+    fig.interWidth = W;
+    fig.interHeight = H;
+    fig.sampleDistance = sw.sampleDistanceVoxels();
+    reportFrame(stats, fig);
 }
 
 Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
