@@ -10,7 +10,7 @@ namespace fsw {
 // Asks for the cache lines of taps [p + offset, p + offset + count) (unless `topRow` is
 // false) and of the same taps one row below (rowStride taps; T: float or 8-bit codes). A loop over
 // consecutive image rows of one slice asks for the top row only for its first image row: every
-// later row's top tap row is the row below of the one before (2-5% faster than asking twice). Only
+// later row's top tap row is the row below of the one before (asking twice costs time). Only
 // a hint: nothing is read, and the address may lie outside any array (the last slice's "next"
 // slice), so it is formed as an integer.
 template <typename T>

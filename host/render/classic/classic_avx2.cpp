@@ -1,14 +1,10 @@
 // AVX2 compositing of a slice row in aligned blocks of eight pixels: the row's blocks visited by
-// the set bits of its visible and not yet opaque blocks (one loop per row, whatever its runs:
-// engine 11% faster than a call and a loop per run, whose exits the branch predictor missed;
-// brainsmall, long runs, 2-4% slower), eight samples interpolated, tested and indexed at once (taps
-// by unaligned loads, opaque pixels masked), all eight classified two per register, transposed to
-// planar channels and composited at once onto planar rows (planar_rows.hpp), the pixels reaching
-// the ERT threshold marked opaque by one store. Measured against the alternatives: compositing the
-// interleaved pixels two per register 11-19% slower on bonsai and brainsmall (the same on engine);
-// a test per pair, or a branch per opaque pixel, 4-16% slower (unpredictable on sparse blocks);
-// gathering the table into planar registers 1.7x slower (8 gathers of 8 per 8 samples); 8-bit taps
-// through a palette gather 1.4x slower than float taps.
+// the set bits of its visible and not yet opaque blocks (one loop per row, whatever its runs, so
+// that no per-run loop exit is left to the branch predictor), eight samples interpolated, tested
+// and indexed at once (taps by unaligned loads, opaque pixels masked), all eight classified two
+// per register, transposed to planar channels and composited at once onto planar rows
+// (planar_rows.hpp), the pixels reaching the ERT threshold marked opaque by one store. The
+// alternatives tried and what they cost: bench/README.md, "Design measurements".
 #include "render/classic/classic_avx2.hpp"
 
 #include <algorithm>
@@ -78,7 +74,7 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     alignas(32) int at[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(at), _mm256_slli_epi32(i, 2));
     // Through memory: eight loads of the indices instead of the eight extracts GCC would pick
-    // (1-2% faster).
+    // (measured faster).
     __asm__("" : "+m"(at));
     const __m256 w = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
     alignas(32) double lit[8], spec[8];
@@ -89,7 +85,7 @@ FSW_AVX2_INLINE unsigned classifyBlock(const ClassicRun& a, const RunConstants& 
     }
     // Two pixels per register: a 32-byte load at an entry holds it and the next one. Every
     // pair is classified, visible or not (the invisible lanes are masked when compositing):
-    // testing each pair measured 4% (engine) to 16% (bonsai) slower, its branch unpredictable.
+    // a test per pair is a branch the predictor misses.
     for (int pair = 0; pair < 4; ++pair) {
         const int l = 2 * pair;
         const __m256 e0 = _mm256_loadu_ps(a.table + at[l]);
@@ -144,8 +140,8 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
             if (!classifyBlock<kShade>(a, k, shade, first, valid, vis, c2)) continue;
             const __m256 reached =
                 avx2::compositeBlock(c2, vis, planarRow + std::size_t(first) * 4, k.ert);
-            // Branchless: a branch on whether any lane reached it was 13% slower on engine
-            // (5% faster on brainsmall, whose pixels rarely become opaque).
+            // Branchless: a branch on whether any lane reached it is unpredictable where pixels
+            // become opaque (engine).
             if (a.terminate)
                 closed |= avx2::allOpaque(avx2::markOpaqueLanes(links, first, reached, links0), x)
                           << bit;

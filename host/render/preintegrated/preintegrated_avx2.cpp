@@ -98,8 +98,8 @@ FSW_AVX2_INLINE __m256 compositeSlabBlock(const SlabRun& a, const SlabConstants&
         litSpec8(k.shade, g, lit, spec);
     }
     // Every lane's entries exist (its scalars are clamped), so every pair is looked up, open
-    // or not (the closed lanes are masked when compositing): testing each pair measured 1-4%
-    // slower, as in the classic loop.
+    // or not (the closed lanes are masked when compositing): a test per pair is a branch the
+    // predictor misses, as in the classic loop.
     __m256 c2[4];
     for (int pair = 0; pair < 4; ++pair) {
         const int l = 2 * pair;
