@@ -81,6 +81,7 @@ class PipelineRenderer final : public Renderer {
     }
 
     const Image& intermediate() const override { return pipeline_->intermediate(); }
+    uint64_t memoryBytes() const override { return pipeline_->memoryBytes(); }
 
     uint64_t estimateFrameBytes(const View& view) const override {
         checkView(view);

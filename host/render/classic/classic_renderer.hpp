@@ -18,6 +18,8 @@ class ClassicRenderer {
     // blocks and gradients are built on first use and cached.
     explicit ClassicRenderer(const VolumeView& volume);
     ~ClassicRenderer();
+    // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
+    uint64_t memoryBytes() const;
     ClassicRenderer(const ClassicRenderer&) = delete;
     ClassicRenderer& operator=(const ClassicRenderer&) = delete;
 

@@ -36,6 +36,13 @@ struct SliceStack {
     std::vector<float> blockMin, blockMax;
     std::vector<float> gradients;  // 3 floats (d/di, d/dj, d/dk) per padded voxel; may be empty
 
+    // The bytes the stack holds.
+    uint64_t bytes() const {
+        return (values.size() + blockMin.size() + blockMax.size() + gradients.size()) *
+                   sizeof(float) +
+               codes.size();
+    }
+
     // Position of voxel (i, j, k) in `values` (gradients: 3 x that).
     int64_t index(int i, int j, int k) const {
         return kHeadPad + i + rowStride * j + sliceStride * k;
@@ -76,6 +83,12 @@ struct VisibleBlockRuns {
     // Per slice k, the first and last j0 whose row pair has a run (first > last: none), so that
     // a renderer need not visit the empty row pairs above and below them one by one.
     std::vector<std::array<int, 2>> rowsWithRuns;
+
+    // The bytes the runs hold.
+    uint64_t bytes() const {
+        return offsets.size() * sizeof(uint32_t) + bounds.size() * sizeof(uint16_t) +
+               bits.size() * sizeof(uint64_t) + rowsWithRuns.size() * sizeof(rowsWithRuns[0]);
+    }
 
     // `transparent(lo, hi)`: whether a block with that min and max is skipped.
     static VisibleBlockRuns build(const SliceStack& s,

@@ -596,6 +596,12 @@ FourierRenderer::FourierRenderer(const VolumeView& volume) : impl_(std::make_uni
 
 FourierRenderer::~FourierRenderer() = default;
 
+uint64_t FourierRenderer::memoryBytes() const {
+    const Impl& m = *impl_;
+    return m.normalized.size() * sizeof(float) + m.stages.bytes +
+           m.inter.pixels().size() * sizeof(float);
+}
+
 void FourierRenderer::render(const TransferFunction& tf, const View& view,
                              const RenderOptions& options, Image& out, RenderStats* stats,
                              const RenderControl* control) {

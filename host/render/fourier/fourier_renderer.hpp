@@ -53,6 +53,8 @@ class FourierRenderer {
   public:
     explicit FourierRenderer(const VolumeView& volume);
     ~FourierRenderer();
+    // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
+    uint64_t memoryBytes() const;
     FourierRenderer(const FourierRenderer&) = delete;
     FourierRenderer& operator=(const FourierRenderer&) = delete;
 

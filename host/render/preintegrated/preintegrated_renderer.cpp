@@ -431,6 +431,18 @@ PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume)
 
 PreintegratedRenderer::~PreintegratedRenderer() = default;
 
+uint64_t PreintegratedRenderer::memoryBytes() const {
+    const Impl& m = *impl_;
+    uint64_t b = m.normalized.size() * sizeof(float) + m.inter.pixels().size() * sizeof(float) +
+                 (m.tables.base.rgba.size() + m.tables.corrected.rgba.size()) * sizeof(float) +
+                 m.tables.logT.size() * sizeof(double);
+    for (int a = 0; a < 3; ++a) {
+        if (m.stacks[std::size_t(a)]) b += m.stacks[std::size_t(a)]->bytes();
+        b += m.runs[std::size_t(a)].bytes();
+    }
+    return b;
+}
+
 const Image& PreintegratedRenderer::intermediate() const {
     return impl_->inter;
 }

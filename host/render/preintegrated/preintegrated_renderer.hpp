@@ -23,6 +23,8 @@ class PreintegratedRenderer {
     // its opacity-corrected copy when, in addition, the slab length changes).
     explicit PreintegratedRenderer(const VolumeView& volume);
     ~PreintegratedRenderer();
+    // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
+    uint64_t memoryBytes() const;
     PreintegratedRenderer(const PreintegratedRenderer&) = delete;
     PreintegratedRenderer& operator=(const PreintegratedRenderer&) = delete;
 
