@@ -56,9 +56,9 @@ BenchAction addViewMemoryBench(CLI::App& app) {
         for (int64_t z = 0; z < n; ++z)
             for (int64_t y = 0; y < n; ++y)
                 for (int64_t x = 0; x < n; ++x) {
-                    const double r = std::sqrt(double((x - n / 2) * (x - n / 2) +
-                                                      (y - n / 2) * (y - n / 2) +
-                                                      (z - n / 2) * (z - n / 2)));
+                    const double r =
+                        std::sqrt(double((x - n / 2) * (x - n / 2) + (y - n / 2) * (y - n / 2) +
+                                         (z - n / 2) * (z - n / 2)));
                     buffer[std::size_t((z * n + y) * n + x)] =
                         uint8_t(127.5 + 127.5 * std::cos(r * 12.0 / double(n)));
                 }

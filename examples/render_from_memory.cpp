@@ -1,10 +1,9 @@
 // Renders a volume that lives in the caller's memory, with every method, without copying it
 // into an fsw::Volume: fill a buffer, wrap it in a VolumeView, render, write PNGs.
 //   render_from_memory [OUTPUT_DIR]
-#include <fsw/fsw.hpp>
-
 #include <cmath>
 #include <cstdio>
+#include <fsw/fsw.hpp>
 #include <string>
 #include <vector>
 

@@ -1,9 +1,8 @@
 // A turntable: one renderer kept across 36 frames (its preprocessing done once), rendering
 // into one reused image; writes every ninth frame and prints the mean frame time.
 //   turntable [VOLUME_FILE] [OUTPUT_DIR]   (default: the built-in Marschner-Lobb volume)
-#include <fsw/fsw.hpp>
-
 #include <cstdio>
+#include <fsw/fsw.hpp>
 #include <string>
 
 int main(int argc, char** argv) {

@@ -42,7 +42,8 @@ std::vector<float> xSlowest(int pad, Strides& strides) {
     std::vector<float> v(std::size_t(rz * kN * kN), std::nanf(""));  // the gaps are never read
     for (int x = 0; x < kN; ++x)
         for (int y = 0; y < kN; ++y)
-            for (int z = 0; z < kN; ++z) v[std::size_t(x * strides[0] + y * rz + z)] = sample(x, y, z);
+            for (int z = 0; z < kN; ++z)
+                v[std::size_t(x * strides[0] + y * rz + z)] = sample(x, y, z);
     return v;
 }
 
@@ -113,8 +114,7 @@ TEST(VolumeView, IntegerTypesThroughStridesMatchAVolume) {
                 vol.setValueAt(vol.index(x, y, z), v);
                 buf[std::size_t((x * kN + y) * kN + z)] = v;
             }
-    const VolumeView view(buf.data(), ScalarType::UInt16, {kN, kN, kN},
-                          Strides{kN * kN, kN, 1});
+    const VolumeView view(buf.data(), ScalarType::UInt16, {kN, kN, kN}, Strides{kN * kN, kN, 1});
     const RenderOptions o = optionsFor(Method::Classic);
     EXPECT_TRUE(sameImage(makeRenderer(vol, o)->render(rampTF(), smallView()),
                           makeRenderer(view, o)->render(rampTF(), smallView())));
@@ -165,9 +165,9 @@ TEST(VolumeView, RangeIsComputedNaNRefusedWithThePositionAndBadArgumentsNamed) {
     EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kN, 0, kN}), InputError);
     EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kN, kN, kN}, Strides{1, -kN, 1}),
                  InputError);
-    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kN, kN, kN}, {1, 1, 1},
-                            ValueRange{2, 1}),
-                 InputError);
+    EXPECT_THROW(
+        VolumeView(data.data(), ScalarType::Float32, {kN, kN, kN}, {1, 1, 1}, ValueRange{2, 1}),
+        InputError);
 }
 
 TEST(VolumeView, AVolumeWithoutUpdateRangeStillRenders) {
@@ -291,8 +291,8 @@ TEST(RendererApi, ProgressRisesToOneAndCancelStopsTheNextBatch) {
     std::atomic<bool> raised{true};
     RenderControl stop;
     stop.cancel = &raised;
-    EXPECT_THROW(makeRenderer(view, optionsFor(Method::Classic))->render(rampTF(), smallView(),
-                                                                         nullptr, &stop),
+    EXPECT_THROW(makeRenderer(view, optionsFor(Method::Classic))
+                     ->render(rampTF(), smallView(), nullptr, &stop),
                  Cancelled);
 }
 

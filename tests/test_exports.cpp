@@ -95,8 +95,8 @@ TEST(Exports, OnlyThePublicApiOfNamespaceFsw) {
             s.find("fsw::avx2::") != std::string::npos)
             ADD_FAILURE() << "an internal namespace is exported: " << s;
         for (const std::string& n : namesOf(s)) {
-            EXPECT_TRUE(words.count(n)) << "'" << n << "' of " << s
-                                        << " is declared in no public header";
+            EXPECT_TRUE(words.count(n))
+                << "'" << n << "' of " << s << " is declared in no public header";
             ++checked;
         }
     }

@@ -6,11 +6,11 @@
 #include <string>
 
 #include "commands.hpp"
-#include "volume_options.hpp"
 #include "fsw/backend.hpp"
 #include "fsw/error.hpp"
 #include "fsw/render.hpp"
 #include "fsw/renderer.hpp"
+#include "volume_options.hpp"
 
 namespace fsw::cli {
 

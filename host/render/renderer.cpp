@@ -9,10 +9,10 @@
 
 #include "fsw/factorization.hpp"
 #include "render/classic/classic_renderer.hpp"
-#include "render/fourier/fourier_renderer.hpp"
 #include "render/common/options_check.hpp"
-#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "render/common/render_control.hpp"
+#include "render/fourier/fourier_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 
 namespace fsw {
 

@@ -1,5 +1,5 @@
-// Writers that keep an Image's record of where it is zero (ImageSpanAccess::knownSpans): access to its
-// pixels and its per-row spans without forgetting them.
+// Writers that keep an Image's record of where it is zero (ImageSpanAccess::knownSpans): access to
+// its pixels and its per-row spans without forgetting them.
 #pragma once
 #include <array>
 #include <vector>

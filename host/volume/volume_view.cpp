@@ -17,8 +17,8 @@ void checkStrides(const Strides& s) {
     for (int a = 0; a < 3; ++a)
         if (s[a] <= 0) {
             std::ostringstream m;
-            m << "volume view: stride " << "xyz"[a] << " is " << s[a]
-              << " (expected a positive number of elements)";
+            m << "volume view: stride "
+              << "xyz"[a] << " is " << s[a] << " (expected a positive number of elements)";
             throw InputError(m.str());
         }
 }
@@ -26,8 +26,7 @@ void checkStrides(const Strides& s) {
 void checkRange(const ValueRange& r) {
     if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo > r.hi) {
         std::ostringstream m;
-        m << "volume view: value range [" << r.lo << ", " << r.hi
-          << "] (expected finite lo <= hi)";
+        m << "volume view: value range [" << r.lo << ", " << r.hi << "] (expected finite lo <= hi)";
         throw InputError(m.str());
     }
 }
@@ -38,17 +37,16 @@ Strides denseStrides(const Dims& d) {
     return {1, d[0], d[0] * d[1]};
 }
 
-VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims,
-                       const Strides& strides, const Vec3d& spacing,
-                       std::optional<ValueRange> range)
+VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
+                       const Vec3d& spacing, std::optional<ValueRange> range)
     : data_(data), type_(type), dims_(dims), strides_(strides) {
     if (!data) throw InputError("volume view: the data pointer is null");
     // Sizes only: the memory is the caller's, nothing is allocated for it.
     for (int a = 0; a < 3; ++a)
         if (dims[a] <= 0) {
             std::ostringstream m;
-            m << "volume view: dimension " << "xyz"[a] << " is " << dims[a]
-              << " (expected a positive size)";
+            m << "volume view: dimension "
+              << "xyz"[a] << " is " << dims[a] << " (expected a positive size)";
             throw InputError(m.str());
         }
     if (double(dims[0]) * double(dims[1]) * double(dims[2]) > double(kMaxVoxels)) {
@@ -61,8 +59,8 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims,
     for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0) || !std::isfinite(spacing[a])) {
             std::ostringstream m;
-            m << "volume view: spacing " << "xyz"[a] << " is " << spacing[a]
-              << " (expected a positive finite number)";
+            m << "volume view: spacing "
+              << "xyz"[a] << " is " << spacing[a] << " (expected a positive finite number)";
             throw InputError(m.str());
         }
     spacing_ = spacing;
@@ -79,9 +77,9 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, cons
     : VolumeView(data, type, dims, denseStrides(dims), spacing, range) {}
 
 VolumeView::VolumeView(const Volume& v)
-    : VolumeView(v.bytes(), v.type(), v.dims(), denseStrides(v.dims()), v.spacing(),
-                 v.hasRange() ? std::optional<ValueRange>({v.rangeMin(), v.rangeMax()})
-                              : std::nullopt) {}
+    : VolumeView(
+          v.bytes(), v.type(), v.dims(), denseStrides(v.dims()), v.spacing(),
+          v.hasRange() ? std::optional<ValueRange>({v.rangeMin(), v.rangeMax()}) : std::nullopt) {}
 
 bool VolumeView::dense() const {
     return strides_ == denseStrides(dims_);

@@ -2,10 +2,11 @@
 // platforms (platform order of the ICD loader, then device order within each platform), the
 // numbering `fsw devices` prints.
 #pragma once
-#include "fsw/export.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

@@ -1,9 +1,10 @@
 // Error types thrown by fsw. InputError marks bad user input (files, options):
 // the command-line tool maps it to exit code 2.
 #pragma once
-#include "fsw/export.hpp"
 #include <stdexcept>
 #include <string>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

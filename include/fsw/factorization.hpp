@@ -2,9 +2,9 @@
 // permutation to standard object space (i, j, k), shear, translation, warp, compositing
 // order and intermediate image size.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 
+#include "fsw/export.hpp"
 #include "fsw/math.hpp"
 #include "fsw/volume.hpp"
 

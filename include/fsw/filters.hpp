@@ -1,7 +1,7 @@
 // Spatial-domain reconstruction filters of Möller, Mueller, Machiraju and Yagel ("Evaluation
 // and design of filters using a Taylor series expansion", IEEE TVCG 1997), the comparison set
-// of the thesis (ch. 6), each with its analytic first derivative (separable resampling with them, the thesis's
-// experiments: host/research/resample.hpp).
+// of the thesis (ch. 6), each with its analytic first derivative (separable resampling with them,
+// the thesis's experiments: host/research/resample.hpp).
 //
 // Names (Möller et al.; the thesis text reads "DO" for D0): D0 = interpolating (k(0) = 1,
 // k(n) = 0 for integers n != 0), DN = approximating (not interpolating); Cc = the
@@ -25,11 +25,12 @@
 // (with respect to the sample index). k(t) = 0 for |t| >= radius; the support is 2 radius
 // samples. At a knot where k' jumps (only DO C0 1EF) k' is the one-sided value from the right.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

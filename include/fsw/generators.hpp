@@ -3,11 +3,11 @@
 // index coordinates (x, y, z) (sample (i, j, k) sits at (i, j, k)); value() at integer
 // positions equals the generated volume's samples.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <memory>
 #include <vector>
 
+#include "fsw/export.hpp"
 #include "fsw/volume.hpp"
 
 namespace fsw {

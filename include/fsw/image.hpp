@@ -1,11 +1,12 @@
 // RGBA float images (premultiplied alpha) and writing them with OpenImageIO.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <atomic>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

@@ -1,7 +1,8 @@
 // Small fixed-size linear algebra: 4x4 matrices (row-major) for views and warps.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

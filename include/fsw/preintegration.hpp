@@ -9,9 +9,9 @@
 // Exact: numerical integration with self-attenuation, to a stated tolerance. Fast: integral
 // functions T(s) = int tau, K(s) = int tau c (no self-attenuation inside the segment).
 #pragma once
-#include "fsw/export.hpp"
 #include <vector>
 
+#include "fsw/export.hpp"
 #include "fsw/transfer_function.hpp"
 
 namespace fsw {
@@ -68,6 +68,6 @@ FSW_API void correctEntryForLength(const float in[4], double ratio, float out[4]
 // correction), since the table is not a function of the opacity alone. Throws InputError for
 // a newLength that is not positive and finite or a malformed table.
 FSW_API PreintegrationTable correctForLength(const PreintegrationTable& table, double newLength,
-                                     int threads = 0);
+                                             int threads = 0);
 
 }  // namespace fsw

@@ -20,6 +20,6 @@ struct FSW_API ReferenceOptions {
 // (the region the shear-warp renderers sample), evaluating value and gradient analytically.
 // The value is normalized with the field's known range (or [0, 1]).
 FSW_API Image renderReference(const Field& field, const TransferFunction& tf, const View& view,
-                      const ReferenceOptions& options);
+                              const ReferenceOptions& options);
 
 }  // namespace fsw

@@ -1,11 +1,11 @@
 // Rendering options shared by every pipeline, and the one-call entry point.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <cstdint>
 #include <string>
 
 #include "fsw/backend.hpp"
+#include "fsw/export.hpp"
 #include "fsw/filters.hpp"
 #include "fsw/image.hpp"
 #include "fsw/preintegration.hpp"

@@ -2,10 +2,11 @@
 // range [0, 1] of a volume. Opacity is given per unit length (one voxel of the finest
 // spacing), so renderers can correct it for their actual sample distance.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <string>
 #include <vector>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

@@ -1,8 +1,8 @@
 // A view: parallel projection of a volume onto an image of width x height pixels.
 #pragma once
-#include "fsw/export.hpp"
 #include <optional>
 
+#include "fsw/export.hpp"
 #include "fsw/math.hpp"
 #include "fsw/volume.hpp"
 

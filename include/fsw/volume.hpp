@@ -1,11 +1,12 @@
 // Volume: a 3D grid of scalars (x fastest in memory) with physical spacing.
 #pragma once
-#include "fsw/export.hpp"
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "fsw/export.hpp"
 
 namespace fsw {
 

@@ -2,9 +2,9 @@
 // MetaImage (.mhd/.mha), VolPack (.den). The reader is chosen by extension and the
 // content is checked (magic, header fields, data size).
 #pragma once
-#include "fsw/export.hpp"
 #include <string>
 
+#include "fsw/export.hpp"
 #include "fsw/volume.hpp"
 
 namespace fsw {

@@ -468,13 +468,15 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     // each band clears its own rows. The AVX2 bands record where their rows are nonzero (the
     // warp then need not scan them).
     inter.resize(f.W, f.H);
-    std::array<int, 2>* const interSpans = f.vector ? ImageSpanAccess::spans(inter).data() : nullptr;
+    std::array<int, 2>* const interSpans =
+        f.vector ? ImageSpanAccess::spans(inter).data() : nullptr;
     std::atomic<int64_t> samples{0};
     const int bands = (f.H + ClassicBands::kBand - 1) / ClassicBands::kBand;
     parallelFor(bands, threads, 1, [&](int64_t b0, int64_t b1) {
         ClassicBands worker(f);
         int64_t local = 0;
-        for (int64_t band = b0; band < b1; ++band) local += worker.composite(band, inter, interSpans);
+        for (int64_t band = b0; band < b1; ++band)
+            local += worker.composite(band, inter, interSpans);
         samples += local;
     });
     if (f.vector) ImageSpanAccess::declareKnown(inter);

@@ -41,7 +41,8 @@ void checkCommon(const RenderOptions& o) {
 }
 
 void checkFourier(const FourierOptions& f) {
-    if (!(f.step > 0 && f.step <= 64)) refuse("fourier.step", f.step, "a number of voxels in (0, 64]");
+    if (!(f.step > 0 && f.step <= 64))
+        refuse("fourier.step", f.step, "a number of voxels in (0, 64]");
     if (!(f.zoom == 0 || (f.zoom >= 1 && f.zoom <= 64)))
         refuse("fourier.zoom", f.zoom, "0 (automatic) or 1..64 pixels per voxel");
     if (f.border < 0 || f.border > 64) refuse("fourier.border", f.border, "0..64 voxels");
@@ -66,29 +67,36 @@ void checkGroups(const RenderOptions& o) {
     const FourierOptions f0;
     const PreintegratedOptions p0;
     const bool fourierLike = o.method == Method::Fourier || o.method == Method::Spatial;
-    const std::string m = std::string("Method::") + (o.method == Method::Fourier ? "Fourier"
-                                                     : o.method == Method::Spatial ? "Spatial"
-                                                     : o.method == Method::Classic ? "Classic"
-                                                                                   : "Preintegrated");
+    const std::string m =
+        std::string("Method::") + (o.method == Method::Fourier   ? "Fourier"
+                                   : o.method == Method::Spatial ? "Spatial"
+                                   : o.method == Method::Classic ? "Classic"
+                                                                 : "Preintegrated");
     if (!fourierLike && !sameFourier(o.fourier, f0))
-        throw InputError("RenderOptions::fourier applies to Method::Fourier and Method::Spatial, "
-                         "not " + m + " (leave it at its defaults)");
+        throw InputError(
+            "RenderOptions::fourier applies to Method::Fourier and Method::Spatial, "
+            "not " +
+            m + " (leave it at its defaults)");
     if (o.method != Method::Spatial && o.fourier.filter != f0.filter)
         throw InputError("RenderOptions::fourier.filter applies to Method::Spatial only, not " + m);
     const bool slabs = fourierLike && o.fourier.classify == FourierOptions::Classify::Preintegrated;
-    if (o.method == Method::Classic && (!sameTable(o.preintegrated, p0) ||
-                                        o.preintegrated.buffer != p0.buffer ||
-                                        o.preintegrated.opacityCorrection != p0.opacityCorrection))
-        throw InputError("RenderOptions::preintegrated applies to Method::Preintegrated (and the "
-                         "table settings to fourier.classify = Preintegrated), not " + m);
+    if (o.method == Method::Classic &&
+        (!sameTable(o.preintegrated, p0) || o.preintegrated.buffer != p0.buffer ||
+         o.preintegrated.opacityCorrection != p0.opacityCorrection))
+        throw InputError(
+            "RenderOptions::preintegrated applies to Method::Preintegrated (and the "
+            "table settings to fourier.classify = Preintegrated), not " +
+            m);
     if (fourierLike) {
         if (!slabs && !sameTable(o.preintegrated, p0))
             throw InputError("RenderOptions::preintegrated table settings apply to " + m +
                              " only with fourier.classify = Preintegrated");
         if (o.preintegrated.buffer != p0.buffer ||
             o.preintegrated.opacityCorrection != p0.opacityCorrection)
-            throw InputError("RenderOptions::preintegrated.buffer and opacityCorrection apply to "
-                             "Method::Preintegrated only, not " + m);
+            throw InputError(
+                "RenderOptions::preintegrated.buffer and opacityCorrection apply to "
+                "Method::Preintegrated only, not " +
+                m);
     }
 }
 
@@ -113,11 +121,13 @@ void checkFourierBackend(const RenderOptions& o) {
     if (o.method == Method::Spatial)
         throw InputError("Method::Spatial: not yet on OpenCL (use Backend::Cpu)");
     if (o.fourier.doublePrecision)
-        throw InputError("RenderOptions::fourier.doublePrecision: the Fourier method on OpenCL "
-                         "runs in float only (use Backend::Cpu for the double reference path)");
+        throw InputError(
+            "RenderOptions::fourier.doublePrecision: the Fourier method on OpenCL "
+            "runs in float only (use Backend::Cpu for the double reference path)");
     if (o.fourier.classify == FourierOptions::Classify::Preintegrated)
-        throw InputError("RenderOptions::fourier.classify = Preintegrated: not yet on OpenCL for "
-                         "the Fourier method (use Backend::Cpu)");
+        throw InputError(
+            "RenderOptions::fourier.classify = Preintegrated: not yet on OpenCL for "
+            "the Fourier method (use Backend::Cpu)");
 }
 
 void checkView(const View& v) {

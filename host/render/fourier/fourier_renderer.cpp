@@ -20,12 +20,12 @@
 #include "fsw/error.hpp"
 #include "fsw/preintegration.hpp"
 #include "render/common/frame_stats.hpp"
+#include "render/common/options_check.hpp"
+#include "render/common/render_control.hpp"
 #include "render/fourier/fourier_frame.hpp"
 #include "render/fourier/fourier_opencl.hpp"
 #include "render/fourier/fourier_slices.hpp"
 #include "render/fourier/fourier_volume.hpp"
-#include "render/common/options_check.hpp"
-#include "render/common/render_control.hpp"
 #include "render/fourier/spatial_slices.hpp"
 #include "render/warp/warp.hpp"
 #include "util/memory.hpp"
@@ -107,7 +107,6 @@ struct FourierRenderer::Impl {
     }
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
-
 };
 
 template <>
@@ -217,9 +216,9 @@ class FourierFramePass {
         const FourierFrame& fr = frame();
         const uint64_t need = r_.estimate(fr, opt_, !rebuild_);
         std::ostringstream what;
-        what << (spatial_ ? "spatial" : "fourier") << " render (" << r_.dims[0] << "x"
-             << r_.dims[1] << "x" << r_.dims[2] << ", step " << fo.step << ", zoom " << fr.zi
-             << ", " << fr.Kr << " slices of " << fr.Iz << "x" << fr.Jz << ")";
+        what << (spatial_ ? "spatial" : "fourier") << " render (" << r_.dims[0] << "x" << r_.dims[1]
+             << "x" << r_.dims[2] << ", step " << fo.step << ", zoom " << fr.zi << ", " << fr.Kr
+             << " slices of " << fr.Iz << "x" << fr.Jz << ")";
         checkMemory(need, what.str());
     }
 
@@ -287,7 +286,8 @@ class FourierFramePass {
         map_ = ZoomMap::make(fr);
         if (!st_.inverse || st_.inverse->Iz() != fr.Iz || st_.inverse->Jz() != fr.Jz ||
             st_.inverse->cols() != map_.cols)
-            st_.inverse = std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map_.cols);
+            st_.inverse =
+                std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map_.cols);
         const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
         for (int s = 0; s < B; ++s)
             sources_.push_back(std::make_unique<SliceSynthesizer<T>>(
@@ -306,7 +306,8 @@ class FourierFramePass {
         key.push_back(float(int(po.integration)));
         key.push_back(float(length));
         if (key != r_.tableKey || r_.table.size != po.tableSize) {
-            r_.table = buildPreintegrationTable(tf_, length, po.tableSize, po.integration, threads_);
+            r_.table =
+                buildPreintegrationTable(tf_, length, po.tableSize, po.integration, threads_);
             r_.tableKey = std::move(key);
         }
     }
