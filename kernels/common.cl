@@ -1,7 +1,9 @@
 // Shared by every fsw OpenCL program (prepended by programSource() in host/opencl/kernels.hpp):
-// the arithmetic rules, the real type, and the classification and shading that repeat the
-// CPU's (host/classify/classification_lut.hpp, host/classify/shading.hpp) operation for
-// operation.
+// the arithmetic rules, the real type, the classification and shading that repeat the CPU's
+// (host/classify/classification_lut.hpp, host/classify/shading.hpp) operation for operation,
+// the slice renderers' placement and bilinear taps (classic.cl, preintegrated.cl), and the
+// compositing every renderer's composite ends a sample with (classic.cl, preintegrated.cl,
+// fourier.cl).
 //
 // Build-time defines:
 //   FSW_REAL         double or float: shading arithmetic (double on fp64 devices, as on the CPU)
@@ -64,4 +66,59 @@ inline float4 shadeSample(__global const real* P, const float g[3], const float4
     r.y = fmin(r.y, r.w);
     r.z = fmin(r.z, r.w);
     return r;
+}
+
+// Placement of slice k on the intermediate image (SlicePlacement on the host,
+// host/render/common/slice_placement.hpp): pixel (u, v) is covered when firstU <= u <= lastU and
+// firstV <= v <= lastV; its upper-left tap is (u - offU, v - offV), with bilinear weights wi, wj
+// of the taps +1.
+typedef struct {
+    int firstU, lastU, firstV, lastV;
+    int offU, offV;
+    float wi, wj;
+} SlicePlace;
+
+inline int covers(const SlicePlace P, const int u, const int v) {
+    return v >= P.firstV && v <= P.lastV && u >= P.firstU && u <= P.lastU;
+}
+
+// Bilinear interpolation of the taps p[0], p[1] and the same one row (rowStride) below.
+inline float bilerp(__global const float* p, const int rowStride, const float wi, const float wj) {
+    const float top = p[0] + wi * (p[1] - p[0]);
+    __global const float* q = p + rowStride;
+    const float bot = q[0] + wi * (q[1] - q[0]);
+    return top + wj * (bot - top);
+}
+
+// bilerp of the three gradient components (3 floats per voxel) at G.
+inline void bilerpGradient(__global const float* G, const int rowStride, const float wi,
+                           const float wj, float g[3]) {
+    __global const float* G1 = G + (long)rowStride * 3;
+    for (int a = 0; a < 3; ++a) {
+        const float t = G[a] + wi * (G[3 + a] - G[a]);
+        const float b = G1[a] + wi * (G1[3 + a] - G1[a]);
+        g[a] = t + wj * (b - t);
+    }
+}
+
+// Early ray termination (as on the CPU): with `terminate`, a ray whose accumulated opacity has
+// reached `ert` takes no more samples.
+inline int rayTerminated(const float4 acc, const int terminate, const float ert) {
+    return terminate && acc.w >= ert;
+}
+
+// One sample composited front to back: the premultiplied colour c "over" the accumulated *acc,
+// acc += (1 - acc.alpha) c, the CPU's operations. Returns whether the ray terminates there.
+inline int compositeSample(float4* acc, const float4 c, const int terminate, const float ert) {
+    const float tr = 1.0f - acc->w;
+    *acc += tr * c;
+    return rayTerminated(*acc, terminate, ert);
+}
+
+// The end of a ray: its pixel p of the intermediate image, and its n samples added to the
+// frame's count (one atomic per work item that took any).
+inline void finishRay(__global float4* inter, const long p, const float4 acc,
+                      __global uint* samples, const uint n) {
+    inter[p] = acc;
+    if (n) atomic_add(samples, n);
 }

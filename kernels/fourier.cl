@@ -1,5 +1,5 @@
 // Fourier-domain shear-warp on OpenCL: the per-slice spectral synthesis and the compositing
-// (host/render/fourier/fourier_opencl.cpp runs them around clFFT; the warp is classic.cl's `warp`).
+// (host/render/fourier/fourier_opencl.cpp runs them around clFFT; the warp is kernels/warp.cl).
 // The arithmetic repeats the CPU's (host/render/fourier/fourier_slices.cpp, fourier_renderer.cpp)
 // operation for operation; the images differ from the CPU's by clFFT vs FFTW rounding only.
 //
@@ -16,12 +16,9 @@
 //             (t Jz + tj) Iz + ti), LUT lookup, optional headlight Blinn-Phong, premultiplied
 //             "over" into the accumulated image, early ray termination.
 //
-// Build-time defines (as classic.cl's, so both programs share them):
-//   FSW_REAL         double or float: shading arithmetic (double on fp64 devices, as on the CPU)
-//   FSW_FP64         1 when FSW_REAL is double
-//   FSW_LUT_ENTRIES  entries of the classification LUT (4096)
-
-// common.cl (prepended) holds the arithmetic rules, `real`, classify() and shadeSample().
+// Built after kernels/common.cl (programSource), with its build-time defines (FSW_REAL, FSW_FP64,
+// FSW_LUT_ENTRIES): the arithmetic rules, `real`, classify(), shadeSample() and the compositing
+// (rayTerminated, compositeSample) come from there.
 
 // One kept slice (FourierSlice on the host): slice `index` of the K-resampled volume; zoomed
 // sample (ti, tj) lands on intermediate pixel (ti + ni, tj + nj); valid ti0..ti1, tj0..tj1.
@@ -87,7 +84,7 @@ __kernel void composite(__global const float* slicesReal,  // slots x channels x
     if (u >= W || v >= H) return;
     const long p = (long)v * W + u;
     float4 acc = inter[p];
-    if (terminate && acc.w >= ert) return;
+    if (rayTerminated(acc, terminate, ert)) return;
     const long plane = (long)Iz * Jz;
     for (int s = 0; s < count; ++s) {
         const FourierSliceInfo S = slices[first + s];
@@ -101,9 +98,7 @@ __kernel void composite(__global const float* slicesReal,  // slots x channels x
                                 slicesReal[idx + 3 * plane]};
             c = shadeSample(shadeParams, g, c);
         }
-        const float tr = 1.0f - acc.w;
-        acc += tr * c;
-        if (terminate && acc.w >= ert) break;
+        if (compositeSample(&acc, c, terminate, ert)) break;
     }
     inter[p] = acc;
 }

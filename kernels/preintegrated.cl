@@ -12,31 +12,8 @@
 //   slabs whose table entries are all zero, so it is left out here.)
 //
 // Built after kernels/common.cl (programSource): the arithmetic rules (no FMA contraction),
-// the `real` type and shadeSample come from there.
-
-// Placement of slice k (SlicePlacement on the host, as in classic.cl).
-typedef struct {
-    int firstU, lastU, firstV, lastV;
-    int offU, offV;
-    float wi, wj;
-} SlicePlace;
-
-inline float bilerp(__global const float* p, const int rowStride, const float wi, const float wj) {
-    const float top = p[0] + wi * (p[1] - p[0]);
-    __global const float* q = p + rowStride;
-    const float bot = q[0] + wi * (q[1] - q[0]);
-    return top + wj * (bot - top);
-}
-
-inline void bilerpGradient(__global const float* G, const int rowStride, const float wi,
-                           const float wj, float g[3]) {
-    __global const float* G1 = G + (long)rowStride * 3;
-    for (int a = 0; a < 3; ++a) {
-        const float t = G[a] + wi * (G[3 + a] - G[a]);
-        const float b = G1[a] + wi * (G1[3 + a] - G1[a]);
-        g[a] = t + wj * (b - t);
-    }
-}
+// the `real` type, SlicePlace and covers(), the taps (bilerp, bilerpGradient), shadeSample and
+// the compositing (compositeSample, finishRay) come from there.
 
 // Clamped to [0, 1]; NaN reads as 0 (TableView::clamp01).
 inline float clamp01(const float s) {
@@ -62,10 +39,6 @@ inline float4 lookupBilinear(__global const float4* T, const int N, const float 
     const float4 t = e0[0] + wf * (e0[1] - e0[0]);
     const float4 b = e1[0] + wf * (e1[1] - e1[0]);
     return t + wb * (b - t);
-}
-
-inline int covers(const SlicePlace P, const int u, const int v) {
-    return v >= P.firstV && v <= P.lastV && u >= P.firstU && u <= P.lastU;
 }
 
 __kernel void composite(__global const float* values,      // padded slice stack
@@ -124,11 +97,8 @@ __kernel void composite(__global const float* values,      // padded slice stack
                 for (int a = 0; a < 3; ++a) g[a] = 0.5f * (gf[a] + gb[a]);
                 c = shadeSample(shadeParams, g, c);
             }
-            const float tr = 1.0f - acc.w;
-            acc += tr * c;
-            if (terminate && acc.w >= ert) break;
+            if (compositeSample(&acc, c, terminate, ert)) break;
         }
     }
-    inter[(long)v * W + u] = acc;
-    if (n) atomic_add(samples, n);
+    finishRay(inter, (long)v * W + u, acc, samples, n);
 }

@@ -39,7 +39,7 @@ inline AxisPlacement place(double offset) {
 // Where slice k lands on the intermediate image (the CPU renderer's placement, so both
 // backends snap offsets identically): pixel (u, v) is covered when firstU <= u <= lastU and
 // firstV <= v <= lastV, its upper-left tap is (u - offU, v - offV) and wi, wj are the bilinear
-// weights of the taps +1. Layout shared with SlicePlace in kernels/classic.cl.
+// weights of the taps +1. Layout shared with SlicePlace in kernels/common.cl.
 struct SlicePlacement {
     int32_t firstU = 0, lastU = -1, firstV = 0, lastV = -1;
     int32_t offU = 0, offV = 0;
