@@ -21,6 +21,7 @@ endif()
 option(FSW_BUILD_TESTS "Build the tests" ON)
 option(FSW_BUILD_BENCH "Build the benchmarks" ON)
 option(FSW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FSW_SANITIZE_THREAD "Build with ThreadSanitizer (the thread-rule tests)" OFF)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -29,6 +30,10 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 if(FSW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FSW_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # ---- dependencies (Debian 12 packages; see scripts/install-deps.sh) ----

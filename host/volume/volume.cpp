@@ -10,6 +10,7 @@
 
 #include "fsw/error.hpp"
 #include "util/memory.hpp"
+#include "volume/view_samples.hpp"
 
 namespace fsw {
 
@@ -104,27 +105,7 @@ void Volume::setSpacing(const Vec3d& s) {
 }
 
 double Volume::valueAt(int64_t i) const {
-    const uint8_t* p = data_.data();
-    switch (type_) {
-        case ScalarType::UInt8:
-            return p[i];
-        case ScalarType::UInt16: {
-            uint16_t v;
-            std::memcpy(&v, p + 2 * i, 2);
-            return v;
-        }
-        case ScalarType::Int16: {
-            int16_t v;
-            std::memcpy(&v, p + 2 * i, 2);
-            return v;
-        }
-        case ScalarType::Float32: {
-            float v;
-            std::memcpy(&v, p + 4 * i, 4);
-            return v;
-        }
-    }
-    return 0;
+    return sampleAt(type_, data_.data(), i);
 }
 
 void Volume::setValueAt(int64_t i, double v) {

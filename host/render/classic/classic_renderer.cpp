@@ -176,11 +176,7 @@ uint64_t ClassicRenderer::memoryBytes() const {
     const Impl& m = *impl_;
     uint64_t b = m.normalized.size() * sizeof(float) + m.codes.size() +
                  m.inter.pixels().size() * sizeof(float);
-    for (int a = 0; a < 3; ++a) {
-        if (m.stacks[std::size_t(a)]) b += m.stacks[std::size_t(a)]->bytes();
-        b += m.runs[std::size_t(a)].bytes();
-    }
-    return b;
+    return b + stacksBytes(m.stacks, m.runs);
 }
 
 const Image& ClassicRenderer::intermediate() const {

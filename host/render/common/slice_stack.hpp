@@ -5,6 +5,7 @@
 // (with respect to i, j, k) and 8-bit codes.
 #pragma once
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -102,5 +103,16 @@ struct VisibleBlockRuns {
         return bits.data() + rowPair * std::size_t(words);
     }
 };
+
+// The bytes of a renderer's stacks (by principal axis, built or not) and their block runs.
+inline uint64_t stacksBytes(const std::array<std::unique_ptr<SliceStack>, 3>& stacks,
+                            const std::array<VisibleBlockRuns, 3>& runs) {
+    uint64_t b = 0;
+    for (std::size_t a = 0; a < 3; ++a) {
+        if (stacks[a]) b += stacks[a]->bytes();
+        b += runs[a].bytes();
+    }
+    return b;
+}
 
 }  // namespace fsw

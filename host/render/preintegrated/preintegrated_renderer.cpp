@@ -436,11 +436,7 @@ uint64_t PreintegratedRenderer::memoryBytes() const {
     uint64_t b = m.normalized.size() * sizeof(float) + m.inter.pixels().size() * sizeof(float) +
                  (m.tables.base.rgba.size() + m.tables.corrected.rgba.size()) * sizeof(float) +
                  m.tables.logT.size() * sizeof(double);
-    for (int a = 0; a < 3; ++a) {
-        if (m.stacks[std::size_t(a)]) b += m.stacks[std::size_t(a)]->bytes();
-        b += m.runs[std::size_t(a)].bytes();
-    }
-    return b;
+    return b + stacksBytes(m.stacks, m.runs);
 }
 
 const Image& PreintegratedRenderer::intermediate() const {
