@@ -308,7 +308,7 @@ TEST_F(VolumeIORaw, FileSizeMustMatchTheLayoutExactly) {
 TEST_F(VolumeIORaw, NeedsALayoutAndSaneDims) {
     const std::string p = path("nolayout.raw");
     writeFile(p, std::string(64, '\0'));
-    expectInputError([&] { readVolume(p); }, {"nolayout.raw", "--dims", "--type"});
+    expectInputError([&] { readVolume(p); }, {"nolayout.raw", "RawLayout", "dims and type"});
     RawLayout layout;
     layout.dims = {4000000000, 4000000000, 4000000000};
     expectInputError([&] { readVolume(p, &layout); }, {"nolayout.raw", "exceed"});

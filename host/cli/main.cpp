@@ -37,6 +37,7 @@ std::string withFlag(const std::string& message) {
         {"method: unknown", "--method"},
         {"warp: unknown", "--warp"},
         {"backend: unknown", "--backend"},
+        {"RawLayout", "--dims/--type"},
     };
     for (const auto& [field, flag] : kFields)
         if (message.find(field) != std::string::npos) return std::string(flag) + ": " + message;

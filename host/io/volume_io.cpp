@@ -32,14 +32,14 @@ Volume readVolume(const std::string& path, const RawLayout* raw) {
     if (io::hasSuffix(path, ".raw")) {
         if (!raw)
             io::fail(path,
-                     "a .raw file has no header: its layout must be given (--dims and --type, "
-                     "optionally --endian, --header-bytes and --spacing)");
+                     "a .raw file has no header: its layout must be given (RawLayout: dims and "
+                     "type, optionally endian, header bytes and spacing)");
         return readRaw(path, *raw);
     }
     // Any other extension is read as raw when a layout is given.
     if (raw) return readRaw(path, *raw);
     io::fail(path, "unknown extension " + extensionForMessage(path) + " (expected " +
-                       kKnownExtensions + "; give --dims and --type to read it as raw)");
+                       kKnownExtensions + "; give a RawLayout (dims and type) to read it as raw)");
 }
 
 Volume readRaw(const std::string& path, const RawLayout& layout) {

@@ -319,7 +319,7 @@ Image FourierOpenCL::render(const FourierDeviceFrame& df, Image& interImage,
                              std::to_string(need >> 20) + " MiB of device memory, the device has " +
                              std::to_string(have >> 20) + " MiB (" + std::to_string(fr.Kr) +
                              " slices of " + std::to_string(fr.Iz) + "x" + std::to_string(fr.Jz) +
-                             "; try a larger --step or a smaller --zoom)");
+                             "; try a larger fourier step or a smaller zoom)");
     }
 
     // Spectrum, K resampling, tables, LUT, shading.
