@@ -89,7 +89,8 @@ target_include_directories(fsw_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_compile_options(fsw_objects PRIVATE ${FSW_WARNINGS})
 # The AVX2 loops and the portable loops compute the same values operation for operation
-# (tests/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse them.
+# (tests/render/common/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse
+# them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(fsw_objects PRIVATE -ffp-contract=off)
 endif()

@@ -1,6 +1,6 @@
 // Classic shear-warp on OpenCL: the same arithmetic as host/render/classic/classic_renderer.cpp and
 // host/render/warp/warp.cpp, operation for operation, so the images agree with the CPU backend to
-// float rounding (tests/test_classic_opencl.cpp).
+// float rounding (tests/render/classic/test_classic_opencl.cpp).
 //
 // composite: one work item per intermediate-image pixel walks the slices front to back:
 //   bilinear taps of the padded slice stack, lookup in the opacity-corrected premultiplied

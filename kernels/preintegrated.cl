@@ -1,7 +1,7 @@
 // Pre-integrated shear-warp on OpenCL: the same arithmetic as
-// host/render/preintegrated/preintegrated_renderer.cpp, operation for operation, so the images agree with
-// the CPU backend to float rounding (tests/test_preintegrated_opencl.cpp). The warp is
-// kernels/warp.cl.
+// host/render/preintegrated/preintegrated_renderer.cpp, operation for operation, so the images
+// agree with the CPU backend to float rounding
+// (tests/render/preintegrated/test_preintegrated_opencl.cpp). The warp is kernels/warp.cl.
 //
 // composite: one work item per intermediate-image pixel walks the slabs (slice k and the next
 //   slice in compositing order) front to back: bilinear taps of both slices of the padded

@@ -1,6 +1,6 @@
 // Pre-integration tables on OpenCL: the same arithmetic as host/classify/preintegration.cpp,
 // operation for operation and with the same names, so the tables agree with the CPU's to float
-// rounding on fp64 devices (tests/test_preintegration.cpp). One work item per table entry
+// rounding on fp64 devices (tests/classify/test_preintegration.cpp). One work item per table entry
 // (s_f, s_b) = (get_global_id(0), get_global_id(1)) / (size - 1), written at (sb * size + sf).
 //
 // preintegrateExact: the TF's linear pieces between s_f and s_b (host/classify/

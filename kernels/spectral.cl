@@ -1,6 +1,6 @@
 // Spectral operations on OpenCL: the twins of host/spectral/ (resize.hpp, factors.hpp), same
 // names, same per-bin rules, same float arithmetic (no FMA contraction), so results agree
-// with the CPU's float path to rounding (tests/test_spectral_opencl.cpp).
+// with the CPU's float path to rounding (tests/spectral/test_spectral_opencl.cpp).
 //
 // Data: float2 (complex interleaved), dense, axis 0 fastest. An operation along one axis sees
 // the stored array as lines: index = i + inner * (q + len * o), i < inner (the faster axes),

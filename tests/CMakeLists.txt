@@ -1,7 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The tests mirror the source folders (tests/volume for host/volume, tests/render/classic for
+# host/render/classic, ...) and build into one executable, so that the OpenCL platform and the
+# clFFT setup are made once for all of them. Their shared helpers are in tests/support
+# (#include "support/...").
+file(GLOB_RECURSE FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(fsw_tests ${FSW_TEST_SOURCES})
 target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
 target_include_directories(fsw_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR})
@@ -11,6 +15,7 @@ target_compile_definitions(fsw_tests PRIVATE
   FSW_PROJECT_VERSION="${PROJECT_VERSION}"
   FSW_LIBRARY_FILE="$<TARGET_FILE:fsw>"
   FSW_PUBLIC_INCLUDE_DIR="${PROJECT_SOURCE_DIR}/include/fsw"
+  FSW_KERNELS_DIR="${PROJECT_SOURCE_DIR}/kernels"
   FSW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   FSW_CLI_PATH="$<TARGET_FILE:fsw-cli>")
 if(FSW_SANITIZE)

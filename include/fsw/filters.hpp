@@ -18,7 +18,7 @@
 //
 // The coefficients are exact rationals (correctly rounded doubles); they are Teem's
 // nrrdKernelTMF[D+1][C+1][A] polynomials (D = -1 for DN, 0 for DO), whose generated source
-// rounds 1/3, 1/6, 1/12 and 2/3 to 8-10 digits (tests/test_filters.cpp compares with Teem).
+// rounds 1/3, 1/6, 1/12 and 2/3 to 8-10 digits (tests/filters/test_filters.cpp compares with Teem).
 //
 // Kernel convention: a signal with samples s[n] is reconstructed as
 // f(x) = sum_n s[n] k(x - n); the derivative kernel k' gives f'(x) = sum_n s[n] k'(x - n)

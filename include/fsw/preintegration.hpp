@@ -42,7 +42,7 @@ FSW_API PreintegrationTable buildPreintegrationTable(
 // - both integrate the TF's own linear pieces (cut at its control points, so a peak between
 //   s_f and s_b is never stepped over); the opacity is exact in both (closed form);
 // - Exact composites colour with self-attenuation; measured within 2e-6 of a 2M-step brute
-//   force (tests/test_preintegration.cpp);
+//   force (tests/classify/test_preintegration.cpp);
 // - Fast: colour = alpha * (K(s_b) - K(s_f)) / (T(s_b) - T(s_f)), the tau-weighted mean colour
 //   times alpha (Engel's d (K(s_b) - K(s_f)) / (s_b - s_f) to first order in the opacity, but
 //   within [0, alpha] for opaque segments); symmetric in s_f, s_b; good for low opacity only.
@@ -56,7 +56,7 @@ constexpr double kPreintegrationMaxAlpha = 1.0 - 1e-6;
 
 // Exact build: the a-priori colour error estimate per TF piece crossed by a segment that the
 // substep count is derived from (the measured error against brute-force integration is
-// reported in tests/test_preintegration.cpp; opacity is integrated in closed form).
+// reported in tests/classify/test_preintegration.cpp; opacity is integrated in closed form).
 constexpr double kPreintegrationColourTolerance = 1e-6;
 
 // Opacity and colour correction of one premultiplied entry for a segment `ratio` = d'/d times

@@ -4,9 +4,9 @@
 // renderer (fourier_renderer.cpp) does the one-off preprocessing (FFTW 3D FFT of the
 // bordered volume, any length) and the frame planning, and hands over this frame.
 // Float only. The image agrees with the CPU float path within the tolerance its test states
-// (tests/test_fourier_opencl.cpp). Kept on the device between frames: the oriented spectrum
-// (re-uploaded when its pointer, shape, permutation, border or a sample of its bins change)
-// and the mixed-domain volumes (recomputed when the spectrum or Kr changes).
+// (tests/render/fourier/test_fourier_opencl.cpp). Kept on the device between frames: the
+// oriented spectrum (re-uploaded when its pointer, shape, permutation, border or a sample of its
+// bins change) and the mixed-domain volumes (recomputed when the spectrum or Kr changes).
 #pragma once
 #include <memory>
 

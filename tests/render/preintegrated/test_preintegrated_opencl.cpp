@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <set>
 
-#include "backend_compare.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "render/preintegrated/preintegrated_renderer.hpp"
-#include "test_views.hpp"
+#include "support/backend_compare.hpp"
+#include "support/test_views.hpp"
 
 using namespace fsw;
 

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "coded_taps.hpp"
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "render/preintegrated/preintegrated_renderer.hpp"
-#include "noisy_block.hpp"
+#include "support/coded_taps.hpp"
+#include "support/noisy_block.hpp"
 
 using namespace fsw;
 

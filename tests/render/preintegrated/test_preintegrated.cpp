@@ -11,12 +11,12 @@
 #include <filesystem>
 #include <string>
 
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
+#include "render/classic/classic_renderer.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
 #include "render/preintegrated/preintegrated_table.hpp"
-#include "test_views.hpp"
+#include "support/test_views.hpp"
 
 using namespace fsw;
 

@@ -7,10 +7,10 @@
 #include <random>
 #include <string>
 
-#include "avx2_switch.hpp"
 #include "fsw/factorization.hpp"
 #include "fsw/view.hpp"
 #include "render/warp/warp.hpp"
+#include "support/avx2_switch.hpp"
 #include "util/image_spans.hpp"
 
 using namespace fsw;

@@ -106,7 +106,7 @@ TEST(OpenCLBackend, ParsesNamesAndEnvironment) {
 }
 
 TEST(OpenCLKernels, EmbeddedSourceEqualsTheFile) {
-    const fs::path file = fs::path(__FILE__).parent_path().parent_path() / "kernels" / "classic.cl";
+    const fs::path file = fs::path(FSW_KERNELS_DIR) / "classic.cl";
     ASSERT_TRUE(fs::exists(file)) << file;
     const std::string& src = opencl::kernelSource("classic");
     EXPECT_FALSE(src.empty());

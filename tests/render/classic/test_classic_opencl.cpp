@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <set>
 
-#include "backend_compare.hpp"
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
-#include "test_views.hpp"
+#include "render/classic/classic_renderer.hpp"
+#include "support/backend_compare.hpp"
+#include "support/test_views.hpp"
 
 using namespace fsw;
 

@@ -10,13 +10,13 @@
 #include <iterator>
 #include <vector>
 
-#include "avx2_switch.hpp"
-#include "coded_taps.hpp"
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "render/preintegrated/preintegrated_renderer.hpp"
-#include "noisy_block.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "render/common/planar_rows.hpp"
+#include "render/preintegrated/preintegrated_renderer.hpp"
+#include "support/avx2_switch.hpp"
+#include "support/coded_taps.hpp"
+#include "support/noisy_block.hpp"
 
 using namespace fsw;
 using test::Avx2Switch;

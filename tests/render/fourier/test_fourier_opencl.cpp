@@ -14,9 +14,9 @@
 #include <string>
 
 #include "fsw/error.hpp"
-#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
-#include "test_views.hpp"
+#include "render/fourier/fourier_renderer.hpp"
+#include "support/test_views.hpp"
 
 using namespace fsw;
 
