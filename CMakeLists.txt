@@ -144,6 +144,8 @@ if(FSW_BUILD_BENCH)
     target_link_libraries(fsw-bench PRIVATE ${VOLPACK_LIBRARY})
   endif()
   target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
+  # testing/renderer_traits.hpp: the CPU-against-OpenCL comparison the tests share.
+  target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fsw-bench PRIVATE fsw_research CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()
 

@@ -14,12 +14,12 @@
 #include "classify/preintegration_opencl.hpp"
 #include "commands.hpp"
 #include "fsw/backend.hpp"
+#include "fsw/preintegration.hpp"
 #include "render/classic/classic_renderer.hpp"
-#include "fsw/error.hpp"
 #include "render/fourier/fourier_renderer.hpp"
 #include "render/preintegrated/preintegrated_renderer.hpp"
-#include "fsw/preintegration.hpp"
 #include "standard_setup.hpp"
+#include "testing/renderer_traits.hpp"
 #include "util/parallel.hpp"
 #include "util/timer.hpp"
 
@@ -34,47 +34,44 @@ struct Row {
     nlohmann::json extra = nlohmann::json::object();
 };
 
-double maxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
-    if (a.size() != b.size()) throw Error("backends bench: CPU and OpenCL results differ in size");
-    double m = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, double(std::abs(a[i] - b[i])));
-    return m;
-}
-
 // Renders frame 0 (untimed in the median: caches, tables, kernel builds) and `frames` more on
-// both backends, interleaved; the views turn by 2 degrees a frame when `turn`.
-template <typename Renderer>
-Row compareRenderers(const std::string& pipeline, const BenchSetup& s, int frames, bool turn,
-                     int device) {
+// both backends, interleaved, each backend with its own renderer (the comparison the tests
+// make, testing/renderer_traits.hpp); the views turn by 2 degrees a frame when `turn`.
+// `perFrame(comparison, frame, row)` adds the renderer's own figures.
+template <typename Renderer, typename PerFrame>
+Row compareRenderers(const BenchSetup& s, int frames, bool turn, int device, PerFrame perFrame) {
+    using Traits = test::RendererTraits<Renderer>;
     Row row;
-    row.pipeline = pipeline;
+    row.pipeline = Traits::name;
     row.setup = s.description;
     Renderer cpu(s.volume), gpu(s.volume);
-    RenderOptions oc = s.options, og = s.options;
-    oc.backend = Backend::Cpu;
-    og.backend = Backend::OpenCL;
-    og.device = device;
+    RenderOptions o = s.options;
+    o.method = Traits::method;
+    o.device = device;
     for (int f = 0; f <= frames; ++f) {
         View v = s.view;
         if (turn) v.azimuth += 2.0 * f;
-        Timer tc;
-        const Image a = cpu.render(s.tf, v, oc);
-        const double cms = tc.ms();
-        Timer tg;
-        const Image b = gpu.render(s.tf, v, og);
-        const double gms = tg.ms();
+        const test::BackendComparison<Renderer> c =
+            test::renderOnBothBackends(cpu, gpu, s.tf, v, o);
         if (f == 0) {
-            row.cpuFirstMs = cms;
-            row.openclFirstMs = gms;
+            row.cpuFirstMs = c.cpu.ms;
+            row.openclFirstMs = c.opencl.ms;
         } else {
-            row.cpuMs.push_back(cms);
-            row.openclMs.push_back(gms);
+            row.cpuMs.push_back(c.cpu.ms);
+            row.openclMs.push_back(c.opencl.ms);
         }
-        row.maxDiff = std::max(row.maxDiff, compareImages(a, b).maxError);
+        row.maxDiff = std::max(row.maxDiff, c.image.maxError);
+        perFrame(c, f, row);
         std::fprintf(stderr, "backends bench: %s frame %d/%d: cpu %.1f ms, opencl %.1f ms\n",
-                     pipeline.c_str(), f, frames, cms, gms);
+                     Traits::name, f, frames, c.cpu.ms, c.opencl.ms);
     }
     return row;
+}
+
+template <typename Renderer>
+Row compareRenderers(const BenchSetup& s, int frames, bool turn, int device) {
+    return compareRenderers<Renderer>(s, frames, turn, device,
+                                      [](const test::BackendComparison<Renderer>&, int, Row&) {});
 }
 
 }  // namespace
@@ -105,57 +102,38 @@ BenchAction addBackendsBench(CLI::App& app) {
 
         BenchSetup cs = classicSetup(512);
         cs.options.threads = a->threads;
-        rows.push_back(compareRenderers<ClassicRenderer>("classic", cs, frames, true, device));
+        rows.push_back(compareRenderers<ClassicRenderer>(cs, frames, true, device));
         BenchSetup ps = cs;
-        ps.options.method = Method::Preintegrated;
         ps.description += ", PI-NN-OC-SB";
-        rows.push_back(
-            compareRenderers<PreintegratedRenderer>("preintegrated", ps, frames, true, device));
+        rows.push_back(compareRenderers<PreintegratedRenderer>(ps, frames, true, device));
 
         // Fourier: one fixed view (the standard setup), per-stage times of the OpenCL frames.
         BenchSetup fs = a->quick ? fourierStandardSetup(512, 0.2, 5) : fourierStandardSetup();
         fs.options.threads = a->threads;
         {
-            Row r;
-            r.pipeline = "fourier";
-            r.setup = fs.description;
-            FourierRenderer cpu(fs.volume), gpu(fs.volume);
-            RenderOptions oc = fs.options, og = fs.options;
-            og.backend = Backend::OpenCL;
-            og.device = device;
             std::vector<double> fftMs, synthMs, compMs;
-            for (int f = 0; f <= fourierFrames; ++f) {
-                Timer tc;
-                const Image ca = cpu.render(fs.tf, fs.view, oc);
-                const double cms = tc.ms();
-                Timer tg;
-                const Image gb = gpu.render(fs.tf, fs.view, og);
-                const double gms = tg.ms();
-                const FourierStageTimes& st = gpu.lastStages();
-                if (f == 0) {
-                    r.cpuFirstMs = cms;
-                    r.openclFirstMs = gms;
-                    r.extra["opencl_first_k_inverse_fft_ms"] = st.kInverseMs;
-                    r.extra["opencl_first_inverse_fft_ms"] = st.inverseFftMs;
-                } else {
-                    r.cpuMs.push_back(cms);
-                    r.openclMs.push_back(gms);
-                    fftMs.push_back(st.inverseFftMs + st.kInverseMs);
-                    synthMs.push_back(st.slicePadMs);
-                    compMs.push_back(st.compositeMs);
-                }
-                r.maxDiff = std::max(r.maxDiff, compareImages(ca, gb).maxError);
-                std::fprintf(stderr,
-                             "backends bench: fourier frame %d/%d: cpu %.1f ms, opencl %.1f ms\n",
-                             f, fourierFrames, cms, gms);
-            }
+            FourierStageTimes last;
+            Row r = compareRenderers<FourierRenderer>(
+                fs, fourierFrames, false, device,
+                [&](const test::BackendComparison<FourierRenderer>& c, int f, Row& row) {
+                    const FourierStageTimes& st = c.opencl.record;
+                    if (f == 0) {
+                        row.extra["opencl_first_k_inverse_fft_ms"] = st.kInverseMs;
+                        row.extra["opencl_first_inverse_fft_ms"] = st.inverseFftMs;
+                    } else {
+                        fftMs.push_back(st.inverseFftMs + st.kInverseMs);
+                        synthMs.push_back(st.slicePadMs);
+                        compMs.push_back(st.compositeMs);
+                    }
+                    last = st;
+                });
             const double fft = median(fftMs);
             r.extra["opencl_fft_ms"] = fft;
             r.extra["opencl_synthesize_ms"] = median(synthMs);
             r.extra["opencl_composite_ms"] = median(compMs);
             r.extra["opencl_frame_over_fft"] = fft > 0 ? median(r.openclMs) / fft : 0;
-            r.extra["slices"] = gpu.lastStages().slices;
-            r.extra["slice_size"] = {gpu.lastStages().Iz, gpu.lastStages().Jz};
+            r.extra["slices"] = last.slices;
+            r.extra["slice_size"] = {last.Iz, last.Jz};
             rows.push_back(r);
         }
 
@@ -184,7 +162,7 @@ BenchAction addBackendsBench(CLI::App& app) {
                     r.cpuMs.push_back(cms);
                     r.openclMs.push_back(gms);
                 }
-                r.maxDiff = std::max(r.maxDiff, maxAbsDiff(ct.rgba, gt.rgba));
+                r.maxDiff = std::max(r.maxDiff, test::tableDifference(ct, gt));
             }
             rows.push_back(r);
         }

@@ -4,11 +4,13 @@ include(GoogleTest)
 # The tests mirror the source folders (tests/volume for host/volume, tests/render/classic for
 # host/render/classic, ...) and build into one executable, so that the OpenCL platform and the
 # clFFT setup are made once for all of them. Their shared helpers are in tests/support
-# (#include "support/...").
+# (#include "support/..."), the CPU-against-OpenCL comparison they share with fsw-bench in
+# testing/ (#include "testing/renderer_traits.hpp").
 file(GLOB_RECURSE FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(fsw_tests ${FSW_TEST_SOURCES})
 target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
-target_include_directories(fsw_tests PRIVATE ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fsw_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(fsw_tests PRIVATE fsw_research GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_link_libraries(fsw_tests PRIVATE ${TEEM_LIBRARY})  # Teem: the filter tests' oracle
 target_compile_definitions(fsw_tests PRIVATE

@@ -24,6 +24,8 @@
 #include "fsw/backend.hpp"
 #include "fsw/error.hpp"
 #include "fsw/preintegration.hpp"
+#include "support/opencl_test.hpp"
+#include "testing/renderer_traits.hpp"
 #include "util/timer.hpp"
 
 using namespace fsw;
@@ -62,14 +64,6 @@ Rgba entry(const PreintegrationTable& t, int qf, int qb) {
 double maxDiff(const Rgba& a, const Rgba& b) {
     double m = 0;
     for (int c = 0; c < 4; ++c) m = std::max(m, std::fabs(a[c] - b[c]));
-    return m;
-}
-
-double maxTableDiff(const PreintegrationTable& a, const PreintegrationTable& b) {
-    if (a.rgba.size() != b.rgba.size()) return 1e30;
-    double m = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i)
-        m = std::max(m, double(std::fabs(a.rgba[i] - b.rgba[i])));
     return m;
 }
 
@@ -293,15 +287,15 @@ TEST(Preintegration, CorrectForLength) {
         const PreintegrationTable c = correctForLength(t1, d2);
         EXPECT_EQ(c.size, 32);
         EXPECT_EQ(c.length, d2);
-        EXPECT_LE(maxTableDiff(c, buildPreintegrationTable(flat, d2, 32)), 1e-6) << d2;
+        EXPECT_LE(test::tableDifference(c, buildPreintegrationTable(flat, d2, 32)), 1e-6) << d2;
     }
-    EXPECT_LE(maxTableDiff(correctForLength(t1, 1.0), t1), 0.0);
+    EXPECT_LE(test::tableDifference(correctForLength(t1, 1.0), t1), 0.0);
 
     // A varying TF: the correction is the paper's approximation; measured and bounded.
     const TransferFunction bone = TransferFunction::preset("ct-bone");
     const PreintegrationTable b1 = buildPreintegrationTable(bone, 1.0, 64);
     const double e =
-        maxTableDiff(correctForLength(b1, 1.3), buildPreintegrationTable(bone, 1.3, 64));
+        test::tableDifference(correctForLength(b1, 1.3), buildPreintegrationTable(bone, 1.3, 64));
     std::printf("ct-bone: correctForLength(1 -> 1.3) vs a table built for 1.3: max diff %.3g\n", e);
     EXPECT_LE(e, 0.05);
 
@@ -399,13 +393,7 @@ TEST(Preintegration, BuildTime256) {
 
 // (e) The OpenCL builder equals the CPU's to float rounding (fp64 devices; the float path to
 // kOpenCLFp32Tolerance).
-class OpenCLPreintegration : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        if (listOpenCLDevices().empty())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    }
-};
+class OpenCLPreintegration : public test::OpenCLBackendTest {};
 
 TEST_F(OpenCLPreintegration, MatchesCpu) {
     const int device = resolveOpenCLDevice(-1);
@@ -424,7 +412,7 @@ TEST_F(OpenCLPreintegration, MatchesCpu) {
             EXPECT_EQ(gpu.size, 256);
             EXPECT_EQ(gpu.length, 1.3);
             EXPECT_EQ(gpu.method, m);
-            const double e = maxTableDiff(cpu, gpu);
+            const double e = test::tableDifference(cpu, gpu);
             EXPECT_LE(e, kOpenCLTolerance) << name << " " << mn;
             std::printf("256x256 %s %s: CPU %.1f ms, OpenCL %.1f ms, max diff %.3g\n", name.c_str(),
                         mn, cpuMs, gpuMs, e);
@@ -440,7 +428,7 @@ TEST_F(OpenCLPreintegration, FloatPathMatchesCpu) {
         for (const auto m : {PreintegrationMethod::Exact, PreintegrationMethod::Fast}) {
             const PreintegrationTable cpu = buildPreintegrationTable(tf, 1.3, 128, m);
             const PreintegrationTable gpu = buildPreintegrationTableOpenCL(device, tf, 1.3, 128, m);
-            const double e = maxTableDiff(cpu, gpu);
+            const double e = test::tableDifference(cpu, gpu);
             EXPECT_LE(e, kOpenCLFp32Tolerance) << name;
             std::printf("float path, 128x128 %s %s: max diff %.3g\n", name.c_str(),
                         m == PreintegrationMethod::Exact ? "exact" : "fast", e);

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "fsw/error.hpp"
-#include "opencl/runtime.hpp"
+#include "research/spectral_problems.hpp"
 #include "spectral/clfft_plans.hpp"
 #include "spectral/factors.hpp"
-#include "research/spectral_problems.hpp"
 #include "spectral/resize.hpp"
 #include "spectral/spectral_opencl.hpp"
+#include "support/opencl_test.hpp"
 
 using namespace fsw;
 using namespace fsw::spectral;
@@ -27,10 +27,6 @@ namespace {
 
 constexpr double kKernelTolerance = 1e-6;
 constexpr double kFftTolerance = 2e-5;
-
-bool haveDevice() {
-    return !opencl::devices().empty();
-}
 
 double diff(const Spectrum<float>& a, const Spectrum<float>& b) {
     if (a.shape != b.shape || a.data.size() != b.data.size()) return 1e30;
@@ -54,13 +50,7 @@ std::vector<SpectrumShape> shapes() {
     return out;
 }
 
-class SpectralOpenCL : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        if (!haveDevice())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    }
-};
+class SpectralOpenCL : public test::OpenCLBackendTest {};
 
 class ClFFT : public SpectralOpenCL {};
 

@@ -1,78 +1,60 @@
-// CPU against OpenCL for the slice renderers (classic, pre-integrated): one renderer (shared
-// stacks and tables) renders a view on both backends; the intermediate and final images must
-// agree per channel within kBackendTolerance, and the frame geometry exactly.
+// CPU against OpenCL in the tests: one renderer (shared stacks, tables and spectra) renders a
+// view on both backends (renderOnBothBackends, testing/renderer_traits.hpp, which fsw-bench
+// backends times); the intermediate and final images must agree within the renderer's
+// tolerance and the frame geometry exactly.
 #pragma once
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <array>
-#include <cmath>
 #include <string>
 
-#include "fsw/backend.hpp"
-#include "fsw/image.hpp"
-#include "fsw/render.hpp"
-#include "fsw/transfer_function.hpp"
-#include "fsw/view.hpp"
+#include "support/opencl_test.hpp"
+#include "testing/renderer_traits.hpp"
 
 namespace fsw::test {
 
-// Per channel, the largest |a - b| (premultiplied RGBA in [0, 1]).
-constexpr double kBackendTolerance = 1e-4;
-
-// The largest |a - b| per channel (1e30 for images of different sizes).
-inline std::array<double, 4> maxAbsDiff4(const Image& a, const Image& b) {
-    std::array<double, 4> d{0, 0, 0, 0};
-    if (a.width() != b.width() || a.height() != b.height()) return {1e30, 1e30, 1e30, 1e30};
-    for (std::size_t i = 0; i < a.pixels().size(); ++i)
-        d[i % 4] = std::max(d[i % 4], double(std::abs(a.pixels()[i] - b.pixels()[i])));
-    return d;
-}
-
-inline double imageSum(const Image& img) {
-    double s = 0;
-    for (float v : img.pixels()) s += v;
-    return s;
-}
-
-// Skips a test where this process sees no OpenCL device.
-class OpenCLBackendTest : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        if (listOpenCLDevices().empty())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
+// `d` within `tolerance`; `what` names the case and the image.
+inline void expectWithin(const ImageDifference& d, const BackendTolerance& tolerance,
+                         const std::string& what) {
+    EXPECT_TRUE(d.sameSize) << what << ": the sizes differ";
+    EXPECT_LE(d.maxError, tolerance.maxError)
+        << what << " r g b a diff " << d.channelMax[0] << " " << d.channelMax[1] << " "
+        << d.channelMax[2] << " " << d.channelMax[3];
+    if (tolerance.rmse > 0) {
+        EXPECT_LE(d.rmse, tolerance.rmse) << what << " rmse";
     }
-};
+}
 
-// Renders `view` on both backends and checks the images; returns the larger max difference.
-// `axis`: where given, the frame's principal axis.
+// The checks of one comparison made with `o`: both images within the renderer's tolerance, a
+// non-empty image, the same slices (and for the slice renderers the same intermediate size
+// and, without empty-space skipping, the same samples).
 template <typename Renderer>
-double compareBackends(Renderer& r, const TransferFunction& tf, const View& view, RenderOptions o,
-                       const std::string& what, int* axis = nullptr) {
-    o.backend = Backend::Cpu;
-    RenderStats cs;
-    const Image cpu = r.render(tf, view, o, &cs);
-    const Image cpuInter = r.intermediate();
-    o.backend = Backend::OpenCL;
-    RenderStats gs;
-    const Image gpu = r.render(tf, view, o, &gs);
-    if (axis) *axis = r.lastFactorization().principalAxis;
-    const auto di = maxAbsDiff4(cpuInter, r.intermediate()), df = maxAbsDiff4(cpu, gpu);
-    const double mi = *std::max_element(di.begin(), di.end());
-    const double mf = *std::max_element(df.begin(), df.end());
-    EXPECT_LE(mi, kBackendTolerance) << what << " (intermediate) r g b a diff " << di[0] << " "
-                                     << di[1] << " " << di[2] << " " << di[3];
-    EXPECT_LE(mf, kBackendTolerance) << what << " (final) r g b a diff " << df[0] << " " << df[1]
-                                     << " " << df[2] << " " << df[3];
-    EXPECT_GT(imageSum(cpu), 1.0) << what << ": empty image proves nothing";
-    EXPECT_EQ(gs.interWidth, cs.interWidth);
-    EXPECT_EQ(gs.interHeight, cs.interHeight);
-    EXPECT_EQ(gs.slices, cs.slices);
-    // Without empty-space skipping the CPU classifies exactly the samples the device does.
-    if (!o.skipEmpty) {
-        EXPECT_EQ(gs.samples, cs.samples) << what;
+void expectBackendsAgree(const BackendComparison<Renderer>& c, const RenderOptions& o,
+                         const std::string& what) {
+    using Traits = RendererTraits<Renderer>;
+    EXPECT_EQ(c.opencl.intermediate.width(), c.cpu.intermediate.width()) << what;
+    EXPECT_EQ(c.opencl.intermediate.height(), c.cpu.intermediate.height()) << what;
+    expectWithin(c.intermediate, Traits::tolerance, what + " (intermediate)");
+    expectWithin(c.image, Traits::tolerance, what + " (final)");
+    EXPECT_GT(imageSum(c.cpu.image), 1.0) << what << ": an empty image proves nothing";
+    EXPECT_EQ(c.opencl.stats.slices, c.cpu.stats.slices) << what;
+    if constexpr (Traits::sliceStats) {
+        EXPECT_EQ(c.opencl.stats.interWidth, c.cpu.stats.interWidth) << what;
+        EXPECT_EQ(c.opencl.stats.interHeight, c.cpu.stats.interHeight) << what;
+        if (!o.skipEmpty) {
+            EXPECT_EQ(c.opencl.stats.samples, c.cpu.stats.samples) << what;
+        }
     }
-    return std::max(mi, mf);
+}
+
+// Renders `view` on both backends with `r` and checks the images; returns the larger max
+// difference. `axis`: where given, the frame's principal axis.
+template <typename Renderer>
+double compareBackends(Renderer& r, const TransferFunction& tf, const View& view,
+                       const RenderOptions& o, const std::string& what, int* axis = nullptr) {
+    const BackendComparison<Renderer> c = renderOnBothBackends(r, r, tf, view, o);
+    expectBackendsAgree(c, o, what);
+    if (axis) *axis = c.principalAxis;
+    return c.maxError();
 }
 
 }  // namespace fsw::test

@@ -18,7 +18,6 @@ using namespace fsw;
 namespace {
 
 using test::compareBackends;
-using test::kBackendTolerance;
 
 class OpenCLClassic : public test::OpenCLBackendTest {};
 
@@ -54,7 +53,7 @@ TEST_F(OpenCLClassic, MarschnerLobbMatchesCpuOnEveryAxisWithAndWithoutShading) {
     }
     EXPECT_EQ(axes, (std::set<int>{0, 1, 2})) << "the views must cover all principal axes";
     std::printf("[ OpenCL   ] Marschner-Lobb 41^3: max |CPU - OpenCL| = %.3g (tolerance %.0e)\n",
-                worst, kBackendTolerance);
+                worst, test::kSliceBackendTolerance.maxError);
 }
 
 TEST_F(OpenCLClassic, NonCubicAnisotropicVolumeAndTerminationSettingsMatchCpu) {

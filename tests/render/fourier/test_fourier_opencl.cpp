@@ -16,38 +16,30 @@
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "render/fourier/fourier_renderer.hpp"
+#include "support/backend_compare.hpp"
 #include "support/test_views.hpp"
 
 using namespace fsw;
 
 namespace {
 
-// |CPU - OpenCL| over premultiplied RGBA (compareImages), measured on PoCL 3.1 (CPU device)
-// over a dozen runs (the CPU's FFTW_MEASURE plans vary their rounding from run to run):
-// Gaussian blobs max 1.8e-7, rmse 1e-8; Marschner-Lobb iso-surfaces (steep transfer functions
-// amplify the FFT rounding) max 3.6e-5, rmse 1.8e-6. Bounds about 4x the worst measured.
-constexpr double kMaxTolerance = 1.5e-4;
-constexpr double kRmseTolerance = 6e-6;
-
 TransferFunction smoothTf() {
     return TransferFunction(
         {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
 }
+
+// |CPU - OpenCL| over premultiplied RGBA: the bounds and what was measured are in
+// testing/renderer_traits.hpp.
+constexpr test::BackendTolerance kTolerance = test::RendererTraits<FourierRenderer>::tolerance;
 
 using test::AzEl;
 // Principal axes z, x, y and z seen from behind (the other compositing order), each 25-27
 // degrees off its axis (the same Kr for all).
 const AzEl kViews[] = {{25, 10}, {65, 10}, {10, 65}, {205, -10}};
 
-double imageSum(const Image& img) {
-    double s = 0;
-    for (float v : img.pixels()) s += v;
-    return s;
-}
-
 struct Worst {
     double maxFinal = 0, rmseFinal = 0, maxInter = 0, rmseInter = 0;
-    void add(const ImageDiff& f, const ImageDiff& i) {
+    void add(const test::ImageDifference& f, const test::ImageDifference& i) {
         maxFinal = std::max(maxFinal, f.maxError);
         rmseFinal = std::max(rmseFinal, f.rmse);
         maxInter = std::max(maxInter, i.maxError);
@@ -55,13 +47,8 @@ struct Worst {
     }
 };
 
-class FourierOpenCL : public ::testing::Test {
+class FourierOpenCL : public test::OpenCLBackendTest {
   protected:
-    void SetUp() override {
-        if (listOpenCLDevices().empty())
-            GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    }
-
     static RenderOptions options(bool shade) {
         RenderOptions o;
         o.method = Method::Fourier;
@@ -73,33 +60,19 @@ class FourierOpenCL : public ::testing::Test {
     }
 
     // Renders `view` on both backends with one renderer (shared preprocessing) and checks the
-    // intermediate and the final images.
+    // intermediate and the final images, and the frame's stages.
     static void compare(FourierRenderer& r, const TransferFunction& tf, const View& view,
-                        RenderOptions o, const std::string& what, Worst& worst,
+                        const RenderOptions& o, const std::string& what, Worst& worst,
                         std::set<int>* axes = nullptr, bool sharedSizes = true) {
-        o.backend = Backend::Cpu;
-        RenderStats cs;
-        const Image cpu = r.render(tf, view, o, &cs);
-        const Image cpuInter = r.intermediate();
-        const FourierStageTimes cst = r.lastStages();
-        o.backend = Backend::OpenCL;
-        RenderStats gs;
-        const Image gpu = r.render(tf, view, o, &gs);
-        const Image& gpuInter = r.intermediate();
-        const FourierStageTimes gst = r.lastStages();
-        if (axes) axes->insert(r.lastFactorization().principalAxis);
-        ASSERT_EQ(gpuInter.width(), cpuInter.width()) << what;
-        ASSERT_EQ(gpuInter.height(), cpuInter.height()) << what;
-        const ImageDiff di = compareImages(cpuInter, gpuInter), df = compareImages(cpu, gpu);
+        const test::BackendComparison<FourierRenderer> c =
+            test::renderOnBothBackends(r, r, tf, view, o);
+        if (axes) axes->insert(c.principalAxis);
+        const test::ImageDifference &di = c.intermediate, &df = c.image;
         worst.add(df, di);
         std::printf("[ FD OpenCL ] %-44s final max %.2e rmse %.2e | inter max %.2e rmse %.2e\n",
                     what.c_str(), df.maxError, df.rmse, di.maxError, di.rmse);
-        EXPECT_LE(di.maxError, kMaxTolerance) << what << " (intermediate)";
-        EXPECT_LE(df.maxError, kMaxTolerance) << what << " (final)";
-        EXPECT_LE(di.rmse, kRmseTolerance) << what << " (intermediate)";
-        EXPECT_LE(df.rmse, kRmseTolerance) << what << " (final)";
-        EXPECT_GT(imageSum(cpu), 1.0) << what << ": an empty image proves nothing";
-        EXPECT_EQ(gs.slices, cs.slices) << what;
+        test::expectBackendsAgree(c, o, what);
+        const FourierStageTimes &cst = c.cpu.record, &gst = c.opencl.record;
         EXPECT_EQ(gst.Iz, cst.Iz);
         EXPECT_EQ(gst.Jz, cst.Jz);
         EXPECT_EQ(gst.sliceCount, cst.sliceCount);
@@ -116,16 +89,13 @@ class FourierOpenCL : public ::testing::Test {
         std::printf(
             "[ FD OpenCL ] %s: worst final max %.2e rmse %.2e, intermediate max %.2e rmse %.2e "
             "(bounds %.1e, %.1e)\n",
-            what, w.maxFinal, w.rmseFinal, w.maxInter, w.rmseInter, kMaxTolerance, kRmseTolerance);
+            what, w.maxFinal, w.rmseFinal, w.maxInter, w.rmseInter, kTolerance.maxError,
+            kTolerance.rmse);
     }
 };
 
 View squareView(const AzEl& ae) {
-    View v;
-    v.azimuth = ae.az;
-    v.elevation = ae.el;
-    v.width = v.height = 64;
-    return v;
+    return test::viewOf(ae, 64, 64);
 }
 
 }  // namespace

@@ -19,7 +19,6 @@ using namespace fsw;
 namespace {
 
 using test::compareBackends;
-using test::kBackendTolerance;
 
 class OpenCLPreintegrated : public test::OpenCLBackendTest {};
 
@@ -61,7 +60,7 @@ TEST_F(OpenCLPreintegrated, MatchesCpuOnEveryAxisForEveryLookupAndCorrection) {
                 }
     EXPECT_EQ(axes, (std::set<int>{0, 1, 2})) << "the views must cover all principal axes";
     std::printf("[ OpenCL   ] PI Marschner-Lobb 41^3: max |CPU - OpenCL| = %.3g (tolerance %.0e)\n",
-                worst, kBackendTolerance);
+                worst, test::kSliceBackendTolerance.maxError);
 }
 
 TEST_F(OpenCLPreintegrated, AnisotropicVolumeTerminationAndFloatPathMatchCpu) {
