@@ -3,12 +3,14 @@
 // backends (which times it): per renderer its traits (name, method, how closely its two
 // backends must agree, what else they must agree on, what it records of a frame), and the
 // routine that renders one frame on both backends and measures the difference of the
-// intermediate and the final images. No GoogleTest here: the benchmark includes it too.
+// intermediate and the final images; the image and table measures the tests check. No
+// GoogleTest here: the benchmark includes it too.
 #pragma once
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "fsw/backend.hpp"
 #include "fsw/image.hpp"
@@ -106,6 +108,11 @@ inline ImageDifference imageDifference(const Image& a, const Image& b) {
     d.maxError = *std::max_element(d.channelMax.begin(), d.channelMax.end());
     d.rmse = pa.empty() ? 0.0 : std::sqrt(sum / double(pa.size()));
     return d;
+}
+
+// The largest |a - b| of any channel of any pixel (1e30 for images of different sizes).
+inline double maxAbsDiff(const Image& a, const Image& b) {
+    return imageDifference(a, b).maxError;
 }
 
 inline double imageSum(const Image& img) {

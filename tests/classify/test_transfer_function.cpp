@@ -1,37 +1,21 @@
 // Transfer functions: evaluation, presets, the JSON format and its error messages; the
 // classification table built from them.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "classify/classification_lut.hpp"
 #include "fsw/error.hpp"
 #include "fsw/transfer_function.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace fsw;
-namespace fs = std::filesystem;
 
 namespace {
 
-class TransferFunctionFiles : public ::testing::Test {
+class TransferFunctionFiles : public test::TempDirTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("fsw_tf_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string write(const std::string& name, const std::string& text) {
-        const std::string p = (dir_ / name).string();
-        std::ofstream(p) << text;
-        return p;
-    }
-    fs::path dir_;
+    TransferFunctionFiles() : TempDirTest("fsw_tf_") {}
 };
 
 // Expects an InputError whose message contains every fragment.

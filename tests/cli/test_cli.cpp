@@ -1,49 +1,31 @@
 // The fsw command-line tool: exit codes, error messages, files written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "fsw/backend.hpp"
 #include "fsw/image.hpp"
+#include "support/cli.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code;
-    std::string output;  // stdout + stderr
-};
-
-// `env`: "NAME=value ..." assignments for the child only (may be empty).
-Result run(const std::string& args, const std::string& env = "") {
-    const std::string cmd =
-        (env.empty() ? "" : "env " + env + " ") + std::string(FSW_CLI_PATH) + " " + args + " 2>&1";
-    Result r{-1, ""};
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+using Result = fsw::test::CliResult;
+using fsw::test::runCli;
 
 fs::path tempDir() {
-    const fs::path d = fs::temp_directory_path() / ("fsw-cli-test-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
+    return fsw::test::tempDir("fsw-cli-test-");
 }
 
 }  // namespace
 
 TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
     const fs::path out = tempDir() / "ml.png";
-    const Result r = run("render -o " + out.string() + " --size 96x64 --shading");
+    const Result r = runCli("render -o " + out.string() + " --size 96x64 --shading");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find(out.string()), std::string::npos) << r.output;
     const fsw::Image img = fsw::readImage(out.string());
@@ -58,10 +40,10 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
 TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
     const fs::path out = tempDir() / "fd.exr";
     const std::string common = " --size 64x64 --background none -q -o " + out.string();
-    const Result r =
-        run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
-            "--iso 0.5 --shading" +
-            common);
+    const Result r = runCli(
+        "render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+        "--iso 0.5 --shading" +
+        common);
     ASSERT_EQ(r.code, 0) << r.output;
     const fsw::Image a = fsw::readImage(out.string());
     double alpha = 0;
@@ -69,14 +51,14 @@ TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
         for (int x = 0; x < 64; ++x) alpha += a.at(x, y)[3];
     EXPECT_GT(alpha, 64 * 64 * 0.1) << "the iso-surface covers a good part of the image";
     // Double precision is the same image to float rounding (EXR: half floats).
-    const Result d =
-        run("render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
-            "--iso 0.5 --shading --precision double" +
-            common);
+    const Result d = runCli(
+        "render --method fourier --step 0.5 --zoom 3 --window hann --border 2 "
+        "--iso 0.5 --shading --precision double" +
+        common);
     ASSERT_EQ(d.code, 0) << d.output;
     EXPECT_LE(fsw::compareImages(fsw::readImage(out.string()), a).maxError, 2e-3);
     for (const std::string bad : {"--iso 7", "--precision half", "--border -1", "--zoom 100"}) {
-        const Result b = run("render --method fourier " + bad + common);
+        const Result b = runCli("render --method fourier " + bad + common);
         EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
         EXPECT_NE(b.output.find(bad.substr(0, bad.find(' '))), std::string::npos) << b.output;
     }
@@ -85,20 +67,20 @@ TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
 TEST(Cli, SpatialMethodRendersWithTheChosenFilter) {
     const fs::path out = tempDir() / "spatial.exr";
     const std::string common = " --size 48x48 --background none -q --iso 0.5 --shading -o ";
-    const Result r = run("render --method spatial --filter catmull-rom --step 0.5 --zoom 2" +
-                         common + out.string());
+    const Result r = runCli("render --method spatial --filter catmull-rom --step 0.5 --zoom 2" +
+                            common + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     const fsw::Image a = fsw::readImage(out.string());
     const fs::path fd = tempDir() / "spatial-fd.exr";
-    ASSERT_EQ(run("render --method fourier --step 0.5 --zoom 2" + common + fd.string()).code, 0);
+    ASSERT_EQ(runCli("render --method fourier --step 0.5 --zoom 2" + common + fd.string()).code, 0);
     const fsw::ImageDiff c = fsw::compareImages(a, fsw::readImage(fd.string()));
     EXPECT_GT(c.rmse, 1e-4) << "a different reconstruction gives a different image";
     EXPECT_LT(c.rmse, 0.1) << "of the same surface";
 }
 
 TEST(Cli, HelpExitsZero) {
-    EXPECT_EQ(run("--help").code, 0);
-    const Result r = run("render --help");
+    EXPECT_EQ(runCli("--help").code, 0);
+    const Result r = runCli("render --help");
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.output.find("--azimuth"), std::string::npos);
 }
@@ -131,7 +113,7 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"info " + bad.string(), "bad.nrrd"},
     };
     for (const Case& c : cases) {
-        const Result r = run(c.args);
+        const Result r = runCli(c.args);
         EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
         EXPECT_NE(r.output.find(c.mustMention), std::string::npos) << c.args << "\n" << r.output;
     }
@@ -141,51 +123,51 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
 TEST(CliRealData, InfoPrintsDimsTypeRangeAndHistogram) {
     const std::string nucleon = std::string(FSW_SHARED_DATA_DIR) + "/nucleon-41x41x41-uint8.raw";
     if (!fs::exists(nucleon)) GTEST_SKIP() << "missing " << nucleon;
-    const Result r = run("info " + nucleon + " --dims 41 41 41 --type uint8");
+    const Result r = runCli("info " + nucleon + " --dims 41 41 41 --type uint8");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("41 x 41 x 41"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("uint8"), std::string::npos);
     EXPECT_NE(r.output.find("histogram"), std::string::npos);
     // A raw file with the wrong dims is refused with the size mismatch.
-    const Result bad = run("info " + nucleon + " --dims 40 41 41");
+    const Result bad = runCli("info " + nucleon + " --dims 40 41 41");
     EXPECT_EQ(bad.code, 2) << bad.output;
 }
 
 // OCL_ICD_VENDORS pointing nowhere makes the ocl-icd loader find no platform at all.
 TEST(OpenCLCli, WithoutAnyPlatformDevicesSaysSoAndRenderFailsCleanly) {
     const std::string noPlatform = "OCL_ICD_VENDORS=/nonexistent";
-    const Result d = run("devices", noPlatform);
+    const Result d = runCli("devices", noPlatform);
     EXPECT_EQ(d.code, 0) << d.output;
     EXPECT_NE(d.output.find("no OpenCL platform found"), std::string::npos) << d.output;
 
     const fs::path out = tempDir() / "never-opencl.png";
-    const Result r = run("render --backend opencl --size 16x16 -o " + out.string(), noPlatform);
+    const Result r = runCli("render --backend opencl --size 16x16 -o " + out.string(), noPlatform);
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("no OpenCL platform found"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("--backend cpu"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
     // Also when the backend comes from the environment.
     const Result e =
-        run("render --size 16x16 -o " + out.string(), noPlatform + " FSW_BACKEND=opencl");
+        runCli("render --size 16x16 -o " + out.string(), noPlatform + " FSW_BACKEND=opencl");
     EXPECT_EQ(e.code, 2) << e.output;
     // The CPU backend is unaffected.
-    const Result c = run("render --backend cpu -q --size 16x16 -o " + out.string(), noPlatform);
+    const Result c = runCli("render --backend cpu -q --size 16x16 -o " + out.string(), noPlatform);
     EXPECT_EQ(c.code, 0) << c.output;
 }
 
 TEST(OpenCLCli, BadBackendOrDeviceExitsTwo) {
     const fs::path out = tempDir() / "never.png";
-    const Result b = run("render --backend cuda -o " + out.string());
+    const Result b = runCli("render --backend cuda -o " + out.string());
     EXPECT_EQ(b.code, 2) << b.output;
     EXPECT_NE(b.output.find("cuda"), std::string::npos) << b.output;
-    const Result e = run("render -o " + out.string(), "FSW_BACKEND=cuda");
+    const Result e = runCli("render -o " + out.string(), "FSW_BACKEND=cuda");
     EXPECT_EQ(e.code, 2) << e.output;
     EXPECT_NE(e.output.find("FSW_BACKEND"), std::string::npos) << e.output;
     if (fsw::listOpenCLDevices().empty()) return;  // the rest needs a device
-    const Result d = run("render --backend opencl --device 97 -o " + out.string());
+    const Result d = runCli("render --backend opencl --device 97 -o " + out.string());
     EXPECT_EQ(d.code, 2) << d.output;
     EXPECT_NE(d.output.find("--device 97"), std::string::npos) << d.output;
-    const Result f = run("render --backend opencl -o " + out.string(), "FSW_DEVICE=98");
+    const Result f = runCli("render --backend opencl -o " + out.string(), "FSW_DEVICE=98");
     EXPECT_EQ(f.code, 2) << f.output;
     EXPECT_NE(f.output.find("FSW_DEVICE 98"), std::string::npos) << f.output;
     EXPECT_FALSE(fs::exists(out));
@@ -194,7 +176,7 @@ TEST(OpenCLCli, BadBackendOrDeviceExitsTwo) {
 TEST(OpenCLCli, ListsDevicesAndRendersOnOpenCL) {
     if (fsw::listOpenCLDevices().empty())
         GTEST_SKIP() << "no OpenCL platform/device in this process (the ICD loader found none)";
-    const Result d = run("devices");
+    const Result d = runCli("devices");
     ASSERT_EQ(d.code, 0) << d.output;
     EXPECT_NE(d.output.find("[0]"), std::string::npos) << d.output;
     EXPECT_NE(d.output.find(fsw::listOpenCLDevices()[0].name), std::string::npos) << d.output;
@@ -204,10 +186,10 @@ TEST(OpenCLCli, ListsDevicesAndRendersOnOpenCL) {
     const fs::path gpu = tempDir() / "ml-opencl.exr", cpu = tempDir() / "ml-cpu.exr";
     const std::string common = " --size 48x40 --shading --background none -o ";
     const Result g =
-        run("render --method classic --backend opencl --device 0" + common + gpu.string());
+        runCli("render --method classic --backend opencl --device 0" + common + gpu.string());
     ASSERT_EQ(g.code, 0) << g.output;
     EXPECT_NE(g.output.find("opencl device 0"), std::string::npos) << g.output;
-    const Result c = run("render --method classic --backend cpu" + common + cpu.string());
+    const Result c = runCli("render --method classic --backend cpu" + common + cpu.string());
     ASSERT_EQ(c.code, 0) << c.output;
     const fsw::ImageDiff diff =
         fsw::compareImages(fsw::readImage(gpu.string()), fsw::readImage(cpu.string()));

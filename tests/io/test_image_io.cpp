@@ -1,6 +1,5 @@
 // Image writing and reading through OpenImageIO, compositing and comparison metrics.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -8,29 +7,16 @@
 
 #include "fsw/error.hpp"
 #include "fsw/image.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace fsw;
 namespace fs = std::filesystem;
 
 namespace {
 
-class ImageIOFiles : public ::testing::Test {
+class ImageIOFiles : public test::TempDirTest {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("fsw_img_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
-    std::size_t fileCount() const {
-        std::size_t n = 0;
-        for (auto it = fs::directory_iterator(dir_); it != fs::directory_iterator(); ++it) ++n;
-        return n;
-    }
-    fs::path dir_;
+    ImageIOFiles() : TempDirTest("fsw_img_") {}
 };
 
 // A premultiplied gradient: colour ramps in x / y, alpha 1 in the top half and a ramp from

@@ -3,9 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nifti/nifti1.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +18,7 @@
 #include "fsw/volume.hpp"
 #include "fsw/volume_io.hpp"
 #include "io/io_util.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace fsw;
 using ::testing::HasSubstr;
@@ -28,23 +27,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // A fresh folder per test, removed afterwards.
-class VolumeIOTest : public ::testing::Test {
+class VolumeIOTest : public test::TempDirTest {
   protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / ("fsw_volume_io_" + std::to_string(::getpid()) + "_" +
-                                            std::to_string(counter++) + "_" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-    fs::path dir_;
+    VolumeIOTest() : TempDirTest("fsw_volume_io_") {}
 };
 
 void writeFile(const std::string& path, const std::string& bytes) {

@@ -4,8 +4,10 @@
 
 #include <cmath>
 
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/reference_raycaster.hpp"
+#include "render/classic/classic_renderer.hpp"
+#include "support/scenes.hpp"
+#include "support/test_views.hpp"
 
 using namespace fsw;
 
@@ -13,21 +15,14 @@ TEST(Reference, ConstantFieldOpacityIsAnalyticChordOpacity) {
     const int n = 21;
     const ConstantField f({n, n, n});
     const double a = 0.05, tau = -std::log(1 - a);
-    const TransferFunction tf({{0.0, 1, 1, 1, a}, {1.0, 1, 1, 1, a}});
+    const TransferFunction tf = test::constantTF(1, 1, 1, a);
     for (double az : {0.0, 25.0, 60.0}) {
-        View view;
-        view.azimuth = az;
-        view.elevation = 15;
-        view.width = view.height = 41;
+        const View view = test::viewOf({az, 15}, 41, 41);
         ReferenceOptions o;
         const Image img = renderReference(f, tf, view, o);
         // Chord of the centre ray through the box [0, n - 1]^3.
-        const Mat4 R = viewRotation(view);
-        const Vec3 d{R.m[2][0], R.m[2][1], R.m[2][2]};
-        double t = 1e300;
-        for (int c = 0; c < 3; ++c)
-            if (std::abs(d[c]) > 1e-12) t = std::min(t, 0.5 * (n - 1) / std::abs(d[c]));
-        EXPECT_NEAR(img.at(20, 20)[3], 1 - std::exp(-tau * 2 * t), 1e-5) << az;
+        const double L = test::centralChord(n - 1, {1, 1, 1}, test::viewDirection(view));
+        EXPECT_NEAR(img.at(20, 20)[3], 1 - std::exp(-tau * L), 1e-5) << az;
         EXPECT_EQ(img.at(0, 0)[3], 0.0f);
     }
 }
@@ -37,10 +32,7 @@ TEST(Reference, ClassicConvergesToReferenceOnASmoothBlob) {
     const Volume vol = g.sample();
     const TransferFunction tf(
         {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.2, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.15}});
-    View view;
-    view.azimuth = 30;
-    view.elevation = 20;
-    view.width = view.height = 64;
+    const View view = test::viewOf({30, 20}, 64, 64);
     ReferenceOptions ro;
     ro.shading.enabled = true;
     const Image ref = renderReference(g, tf, view, ro);
@@ -53,5 +45,5 @@ TEST(Reference, ClassicConvergesToReferenceOnASmoothBlob) {
     RecordProperty("rmse", std::to_string(d.rmse));
     RecordProperty("max_error", std::to_string(d.maxError));
     EXPECT_LT(d.rmse, 0.002) << "psnr " << d.psnr;  // measured 3.6e-4
-    EXPECT_LT(d.maxError, 0.03);  // measured 0.012
+    EXPECT_LT(d.maxError, 0.03);                    // measured 0.012
 }

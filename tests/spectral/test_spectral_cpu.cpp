@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
+#include "research/spectral_problems.hpp"
 #include "spectral/factors.hpp"
 #include "spectral/hermitian.hpp"
-#include "research/spectral_problems.hpp"
 #include "spectral/resize.hpp"
 #include "spectral/spectrum.hpp"
 
@@ -279,30 +279,28 @@ void printWorst(const char* what, const Worst& w) {
                 std::is_same_v<T, float> ? "float" : "double", w.err, w.imag);
 }
 
+// Runs check(T{}, worst) in double and in float and prints the worst of each.
+template <typename Check>
+void inBothPrecisions(const char* what, Check check) {
+    Worst d, f;
+    check(double{}, d);
+    check(float{}, f);
+    printWorst<double>(what, d);
+    printWorst<float>(what, f);
+}
+
 }  // namespace
 
 TEST(SpectralExactness, OneDimensional) {
-    Worst d, f;
-    exact1D<double>(d);
-    exact1D<float>(f);
-    printWorst<double>("1D", d);
-    printWorst<float>("1D", f);
+    inBothPrecisions("1D", [](auto t, Worst& w) { exact1D<decltype(t)>(w); });
 }
 
 TEST(SpectralExactness, TwoDimensional) {
-    Worst d, f;
-    exact2D<double>(d);
-    exact2D<float>(f);
-    printWorst<double>("2D", d);
-    printWorst<float>("2D", f);
+    inBothPrecisions("2D", [](auto t, Worst& w) { exact2D<decltype(t)>(w); });
 }
 
 TEST(SpectralExactness, ThreeDimensional) {
-    Worst d, f;
-    exact3D<double>(d);
-    exact3D<float>(f);
-    printWorst<double>("3D", d);
-    printWorst<float>("3D", f);
+    inBothPrecisions("3D", [](auto t, Worst& w) { exact3D<decltype(t)>(w); });
 }
 
 // The shift theorem on the K axis of the mixed-domain step: pad only along k, shift only j.

@@ -33,6 +33,16 @@ double diff(const Spectrum<float>& a, const Spectrum<float>& b) {
     return relativeMaxError(a.ptr(), b.ptr(), int64_t(a.data.size()));
 }
 
+// The device's result against the CPU's: the relative max error within kKernelTolerance.
+// Raises `worst` to it.
+::testing::AssertionResult kernelMatches(const Spectrum<float>& gpu, const Spectrum<float>& cpu,
+                                         double& worst) {
+    const double d = diff(gpu, cpu);
+    worst = std::max(worst, d);
+    if (d <= kKernelTolerance) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "relative max error " << d << " > " << kKernelTolerance;
+}
+
 const char* layoutName(Layout l) {
     return l == Layout::Half ? "half" : "full";
 }
@@ -64,9 +74,7 @@ TEST_F(SpectralOpenCL, ZeroPadMatchesCpu) {
             for (int64_t m : {n, n + 1, n + 2, 2 * n + 1}) {
                 const Spectrum<float> cpu = zeroPad(in, axis, m);
                 const Spectrum<float> gpu = ocl::zeroPad(0, in, axis, m);
-                const double d = diff(gpu, cpu);
-                worst = std::max(worst, d);
-                EXPECT_LE(d, kKernelTolerance) << label(s, axis) << " -> " << m;
+                EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << label(s, axis) << " -> " << m;
             }
         }
     std::printf("zero_pad: max relative error %.3g\n", worst);
@@ -84,9 +92,7 @@ TEST_F(SpectralOpenCL, CropMatchesCpu) {
             for (int64_t m : {n, n - 1, n - 2, int64_t(2), int64_t(1)}) {
                 const Spectrum<float> cpu = crop(in, axis, m);
                 const Spectrum<float> gpu = ocl::crop(0, in, axis, m);
-                const double d = diff(gpu, cpu);
-                worst = std::max(worst, d);
-                EXPECT_LE(d, kKernelTolerance) << label(s, axis) << " -> " << m;
+                EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << label(s, axis) << " -> " << m;
             }
         }
     std::printf("crop: max relative error %.3g\n", worst);
@@ -101,17 +107,13 @@ TEST_F(SpectralOpenCL, MultiplyAlongAxisMatchesCpu) {
             Spectrum<float> cpu = in, gpu = in;
             phaseShift(cpu, axis, 0.37);
             ocl::phaseShift(0, gpu, axis, 0.37);
-            double d = diff(gpu, cpu);
-            EXPECT_LE(d, kKernelTolerance) << "phaseShift " << label(s, axis);
-            worst = std::max(worst, d);
+            EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << "phaseShift " << label(s, axis);
 
             cpu = in;
             gpu = in;
             derivative(cpu, axis, s.n[axis] - 1);
             ocl::derivative(0, gpu, axis, s.n[axis] - 1);
-            d = diff(gpu, cpu);
-            EXPECT_LE(d, kKernelTolerance) << "derivative " << label(s, axis);
-            worst = std::max(worst, d);
+            EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << "derivative " << label(s, axis);
         }
     std::printf("multiply_along_axis: max relative error %.3g\n", worst);
 }
@@ -126,9 +128,8 @@ TEST_F(SpectralOpenCL, MultiplyRealAlongAxisMatchesCpu) {
                 Spectrum<float> cpu = in, gpu = in;
                 applyWindow(cpu, axis, w);
                 ocl::applyWindow(0, gpu, axis, w);
-                const double d = diff(gpu, cpu);
-                EXPECT_LE(d, kKernelTolerance) << "window " << int(w) << " " << label(s, axis);
-                worst = std::max(worst, d);
+                EXPECT_TRUE(kernelMatches(gpu, cpu, worst))
+                    << "window " << int(w) << " " << label(s, axis);
             }
     std::printf("multiply_real_along_axis: max relative error %.3g\n", worst);
 }
@@ -144,9 +145,7 @@ TEST_F(SpectralOpenCL, MultiplySlicesMatchesCpu) {
         Spectrum<float> cpu = in, gpu = in;
         multiplySlices(cpu.ptr(), cpu.shape, f2d.data());
         ocl::multiplySlices(0, gpu, f2d);
-        const double d = diff(gpu, cpu);
-        EXPECT_LE(d, kKernelTolerance) << label(s, 0);
-        worst = std::max(worst, d);
+        EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << label(s, 0);
     }
     std::printf("multiply_slices: max relative error %.3g\n", worst);
 }
@@ -162,10 +161,8 @@ TEST_F(SpectralOpenCL, HermitianFixupMatchesCpu) {
         Spectrum<float> gpu = cpu;
         enforceHermitian(cpu);
         ocl::enforceHermitian(0, gpu);
-        const double d = diff(gpu, cpu);
-        EXPECT_LE(d, kKernelTolerance) << label(s, 0);
+        EXPECT_TRUE(kernelMatches(gpu, cpu, worst)) << label(s, 0);
         EXPECT_LE(hermitianError(gpu), 1e-7) << label(s, 0);
-        worst = std::max(worst, d);
     }
     std::printf("hermitian_fixup: max relative error %.3g\n", worst);
 }

@@ -9,67 +9,22 @@
 #include "render/preintegrated/preintegrated_renderer.hpp"
 #include "support/coded_taps.hpp"
 #include "support/noisy_block.hpp"
+#include "support/scenes.hpp"
+#include "support/test_views.hpp"
+#include "testing/renderer_traits.hpp"
 
 using namespace fsw;
 
-namespace {
-
-Volume constantVolume(int n, const Vec3d& spacing) {
-    Volume v({n, n, n}, ScalarType::UInt8, spacing);
-    for (int64_t i = 0; i < v.voxelCount(); ++i) v.setValueAt(i, 255);
-    v.setRange(0, 255);
-    return v;
-}
-
-TransferFunction constantTF(double r, double g, double b, double a) {
-    return TransferFunction({{0.0, r, g, b, a}, {1.0, r, g, b, a}});
-}
-
-// Chord length of the ray through the centre of the cell box [-0.5, n - 0.5]^3 (voxel
-// indices, physical spacing sp) along the physical direction dir, in physical units.
-double centralChord(int n, const Vec3d& sp, const Vec3& dir) {
-    const Vec3 d = normalize(dir);
-    double t = 1e300;
-    for (int a = 0; a < 3; ++a)
-        if (std::abs(d[a]) > 1e-12) t = std::min(t, 0.5 * n * sp[a] / std::abs(d[a]));
-    return 2 * t;
-}
-
-}  // namespace
-
 TEST(Classic, HomogeneousBoxOpacityIsAnalyticForManyViews) {
-    const double a = 0.04;  // opacity per unit length
-    const double tau = -std::log(1 - a);
-    for (const Vec3d sp : {Vec3d{1, 1, 1}, Vec3d{1, 0.7, 1.6}}) {
-        const int n = 33;
-        const Volume vol = constantVolume(n, sp);
-        ClassicRenderer r(vol);
-        const double dref = std::min({sp[0], sp[1], sp[2]});
-        for (const auto& ae : {std::pair{0.0, 0.0},
-                               {30.0, 10.0},
-                               {-65.0, 20.0},
-                               {120.0, -35.0},
-                               {95.0, 50.0},
-                               {10.0, 80.0},
-                               {200.0, -70.0},
-                               {45.0, 35.26}}) {
-            View view;
-            view.azimuth = ae.first;
-            view.elevation = ae.second;
-            view.width = view.height = 65;
-            RenderOptions o;
-            o.ertThreshold = 1.0;
-            const Image img = r.render(constantTF(1, 1, 1, a), view, o);
-            // The physical viewing direction: the object-space direction of M's null space,
-            // with spacing folded back in.
-            const Mat4 R = viewRotation(view);
-            const Vec3 eyeZ{R.m[2][0], R.m[2][1], R.m[2][2]};  // eye z in world coordinates
-            const double L = centralChord(n, sp, eyeZ) / dref;
-            const double expected = 1 - std::exp(-tau * L);
-            EXPECT_NEAR(img.at(32, 32)[3], expected, 2e-4)
-                << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1];
-        }
-    }
+    const double tau = test::boxExtinction();
+    test::forEachBoxView<ClassicRenderer>([&](ClassicRenderer& r, const test::BoxView& box) {
+        RenderOptions o;
+        o.ertThreshold = 1.0;
+        const Image img = r.render(test::boxTF(), box.view, o);
+        // The samples fill the cell box [-0.5, n - 0.5]^3 along the central ray.
+        const double expected = 1 - std::exp(-tau * box.chord(test::kBoxSize));
+        EXPECT_NEAR(img.at(32, 32)[3], expected, 2e-4) << box.what();
+    });
 }
 
 TEST(Classic, ConstantColourSurvivesCompositingAndWarp) {
@@ -80,10 +35,7 @@ TEST(Classic, ConstantColourSurvivesCompositingAndWarp) {
                                {0.7, 0.2, 0.6, 0.9, 0.3},
                                {1.0, 0.2, 0.6, 0.9, 0.3}});
     for (WarpFilter wf : {WarpFilter::Bilinear, WarpFilter::CatmullRom}) {
-        View view;
-        view.azimuth = 25;
-        view.elevation = -40;
-        view.width = view.height = 96;
+        const View view = test::viewOf({25, -40}, 96, 96);
         RenderOptions o;
         o.warp = wf;
         const Image img = r.render(tf, view, o);
@@ -129,10 +81,7 @@ TEST(Classic, FrontSlabOccludesBackSlabOnEveryAxisAndSide) {
                     vol.setValueAt(vol.index(x, y, z), p[c.axis] < n / 2 ? 0.25 : 0.75);
                 }
         vol.setRange(0, 1);
-        View view;
-        view.azimuth = c.az;
-        view.elevation = c.el;
-        view.width = view.height = 63;
+        const View view = test::viewOf({c.az, c.el}, 63, 63);
         ClassicRenderer r(vol);
         const Image img = r.render(tf, view, RenderOptions{});
         const Mat4 M = viewMatrix(view, vol.dims(), vol.spacing());
@@ -156,10 +105,7 @@ TEST(Classic, ImageIsIdenticalAcrossThreadCountsAndSkipping) {
     const Volume vol = MarschnerLobbField::standard(41).sample();
     ClassicRenderer r(vol);
     const TransferFunction tf = TransferFunction::preset("ml-iso");
-    View view;
-    view.azimuth = 37;
-    view.elevation = 21;
-    view.width = view.height = 128;
+    const View view = test::viewOf({37, 21}, 128, 128);
     RenderOptions o;
     o.shading.enabled = true;
     o.threads = 1;
@@ -224,12 +170,9 @@ TEST(Classic, RampFromZeroSkipsZeroVoxelsWithTheSameImage) {
     // zero voxels transparent, and skipping them (visible block runs) must change nothing.
     const Volume vol = test::noisyBlock({37, 30, 23}, {9, 5, 6}, {27, 24, 17}, 7);
     ClassicRenderer r(vol);
-    const TransferFunction tf({{0.0, 1, 1, 1, 0.0}, {1.0, 1, 1, 1, 1.0}});
-    for (const auto& ae : {std::pair{0.0, 0.0}, {70.0, 10.0}, {20.0, 75.0}, {200.0, -30.0}}) {
-        View view;
-        view.azimuth = ae.first;
-        view.elevation = ae.second;
-        view.width = view.height = 80;
+    const TransferFunction tf = test::opacityRamp();
+    for (const test::AzEl& ae : {test::AzEl{0, 0}, {70, 10}, {20, 75}, {200, -30}}) {
+        const View view = test::viewOf(ae, 80, 80);
         RenderOptions o;
         o.threads = 1;
         o.skipEmpty = false;
@@ -239,9 +182,9 @@ TEST(Classic, RampFromZeroSkipsZeroVoxelsWithTheSameImage) {
         for (int t : {1, 2, 3}) {
             o.threads = t;
             EXPECT_EQ(r.render(tf, view, o, &skipped).pixels(), ref.pixels())
-                << "az " << ae.first << " el " << ae.second << ", " << t << " threads";
+                << "az " << ae.az << " el " << ae.el << ", " << t << " threads";
         }
-        EXPECT_LT(skipped.samples, all.samples / 2) << "az " << ae.first << " el " << ae.second;
+        EXPECT_LT(skipped.samples, all.samples / 2) << "az " << ae.az << " el " << ae.el;
         EXPECT_GT(skipped.samples, 0);
     }
 }
@@ -291,10 +234,7 @@ TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
         for (const double az : {0.0, 37.0, 100.0, 215.0})
             for (const bool shade : {false, true})
                 for (const double ert : {1.0, 0.95}) {
-                    View view;
-                    view.azimuth = az;
-                    view.elevation = 20;
-                    view.width = view.height = 80;
+                    const View view = test::viewOf({az, 20}, 80, 80);
                     RenderOptions o;
                     o.shading.enabled = shade;
                     o.ertThreshold = ert;
@@ -312,9 +252,7 @@ TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
                         codedNoSkip = r.render(tf, view, noSkip);
                     }
                     EXPECT_TRUE(coded.pixels() == codedNoSkip.pixels()) << az << " " << shade;
-                    double d = 0;
-                    for (std::size_t i = 0; i < coded.pixels().size(); ++i)
-                        d = std::max(d, double(std::abs(coded.pixels()[i] - floats.pixels()[i])));
+                    const double d = test::maxAbsDiff(coded, floats);
                     anyDifference |= d > 0;
                     (ert < 1 ? maxErt : maxExact) = std::max(ert < 1 ? maxErt : maxExact, d);
                 }

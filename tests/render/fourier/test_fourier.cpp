@@ -6,30 +6,23 @@
 #include <cmath>
 #include <random>
 
-#include "render/classic/classic_renderer.hpp"
 #include "fsw/error.hpp"
-#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
+#include "render/classic/classic_renderer.hpp"
 #include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/smooth.hpp"
+#include "support/scenes.hpp"
+#include "support/test_views.hpp"
 
 namespace fsw {
 namespace {
 
-TransferFunction smoothTf() {
-    return TransferFunction(
-        {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
-}
-
 View squareView(double az, double el, int size) {
-    View v;
-    v.azimuth = az;
-    v.elevation = el;
-    v.width = v.height = size;
-    return v;
+    return test::viewOf({az, el}, size, size);
 }
 
 RenderOptions fourierOptions(double step, double zoom, bool shade, bool dbl) {
@@ -157,7 +150,7 @@ TEST(FourierSlices, PrunedInverseEqualsFullC2R) {
 TEST(Fourier, BandLimitedBlobMatchesReference) {
     const GaussianField g({32, 32, 32}, 4.0);
     const Volume vol = g.sample();
-    const TransferFunction tf = smoothTf();
+    const TransferFunction tf = test::smoothTF();
     const View view = squareView(30, 20, 128);
     FourierRenderer fd(vol);
     ClassicRenderer classic(vol);
@@ -186,7 +179,7 @@ TEST(Fourier, BandLimitedPeriodicVolumeMatchesReferenceInside) {
     const Dims n{24, 24, 24};
     const BandLimitedField f = BandLimitedField::standard(n);
     const Volume vol = f.sample();
-    const TransferFunction tf = smoothTf();
+    const TransferFunction tf = test::smoothTF();
     const View view = squareView(30, 20, 128);
     ReferenceOptions ro;
     ro.step = 0.02;
@@ -372,7 +365,7 @@ TEST(Fourier, GradientAngularErrorAtTheSurface) {
         fd.recordSurfaceHits(0.5);
         RenderOptions o = fourierOptions(0.25, 4, true, true);
         o.fourier.border = 0;
-        fd.render(smoothTf(), squareView(30, 20, 64), o);
+        fd.render(test::smoothTF(), squareView(30, 20, 64), o);
         const AngularError e = fd.gradientError(f);
         EXPECT_GT(e.count, 1000);
         EXPECT_LT(e.mean, 1e-3) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;

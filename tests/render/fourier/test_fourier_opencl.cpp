@@ -17,16 +17,12 @@
 #include "fsw/generators.hpp"
 #include "render/fourier/fourier_renderer.hpp"
 #include "support/backend_compare.hpp"
+#include "support/scenes.hpp"
 #include "support/test_views.hpp"
 
 using namespace fsw;
 
 namespace {
-
-TransferFunction smoothTf() {
-    return TransferFunction(
-        {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
-}
 
 // |CPU - OpenCL| over premultiplied RGBA: the bounds and what was measured are in
 // testing/renderer_traits.hpp.
@@ -103,7 +99,7 @@ View squareView(const AzEl& ae) {
 TEST_F(FourierOpenCL, GaussianBlobMatchesCpuOnEveryAxisWithAndWithoutShading) {
     const Volume vol = GaussianField({21, 21, 21}, 3.0).sample();
     FourierRenderer r(vol);
-    const TransferFunction tf = smoothTf();
+    const TransferFunction tf = test::smoothTF();
     Worst worst;
     std::set<int> axes;
     // Shading off then on for each view: the device keeps the spectrum and the mixed volume
@@ -143,7 +139,7 @@ TEST_F(FourierOpenCL, MarschnerLobbIsoSurfacesMatchCpu) {
 TEST_F(FourierOpenCL, EvenLengthsAndCroppingAlongKMatchCpu) {
     const Volume vol = GaussianField({18, 48, 22}, 3.0).sample();
     FourierRenderer r(vol);
-    const TransferFunction tf = smoothTf();
+    const TransferFunction tf = test::smoothTF();
     Worst worst;
     View view = squareView({20, 10});
     for (bool shade : {false, true})
@@ -172,7 +168,7 @@ TEST_F(FourierOpenCL, FloatOnlyPathMatchesCpu) {
     FourierRenderer r(vol);  // its OpenCL state reads the variable when first used
     Worst worst;
     for (bool shade : {false, true})
-        compare(r, smoothTf(), squareView(kViews[1]), options(shade),
+        compare(r, test::smoothTF(), squareView(kViews[1]), options(shade),
                 shade ? "float path shading 1" : "float path shading 0", worst);
     unsetenv("FSW_OPENCL_FP32");
     report("float-only path", worst);
@@ -184,9 +180,9 @@ TEST_F(FourierOpenCL, RepeatedFrameIsIdenticalAndReusesTheDeviceVolumes) {
     RenderOptions o = options(true);
     o.backend = Backend::OpenCL;
     const View view = squareView(kViews[0]);
-    const Image a = r.render(smoothTf(), view, o);
+    const Image a = r.render(test::smoothTF(), view, o);
     const FourierStageTimes first = r.lastStages();
-    const Image b = r.render(smoothTf(), view, o);
+    const Image b = r.render(test::smoothTF(), view, o);
     const FourierStageTimes second = r.lastStages();
     EXPECT_EQ(a.pixels(), b.pixels());
     EXPECT_GT(first.kInverseMs, 0.0);
@@ -198,12 +194,12 @@ TEST_F(FourierOpenCL, RepeatedFrameIsIdenticalAndReusesTheDeviceVolumes) {
     RenderOptions hann = o;
     hann.fourier.window = SpectralWindow::Hann;
     Worst worst;
-    compare(r, smoothTf(), view, hann, "gaussian hann window shading 1", worst);
-    EXPECT_GT(compareImages(a, r.render(smoothTf(), view, hann)).maxError, 1e-4);
+    compare(r, test::smoothTF(), view, hann, "gaussian hann window shading 1", worst);
+    EXPECT_GT(compareImages(a, r.render(test::smoothTF(), view, hann)).maxError, 1e-4);
     // A new volume (a new renderer, its own device state) gives a different image.
     const Volume other = GaussianField({21, 21, 21}, 2.0).sample();
     FourierRenderer r2(other);
-    const Image c = r2.render(smoothTf(), view, o);
+    const Image c = r2.render(test::smoothTF(), view, o);
     EXPECT_GT(compareImages(a, c).maxError, 1e-3);
 }
 
@@ -213,5 +209,5 @@ TEST_F(FourierOpenCL, DoublePrecisionOnOpenCLIsAnInputError) {
     RenderOptions o = options(false);
     o.backend = Backend::OpenCL;
     o.fourier.doublePrecision = true;
-    EXPECT_THROW(r.render(smoothTf(), squareView(kViews[0]), o), InputError);
+    EXPECT_THROW(r.render(test::smoothTF(), squareView(kViews[0]), o), InputError);
 }

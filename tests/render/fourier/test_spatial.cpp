@@ -8,22 +8,21 @@
 #include <cmath>
 #include <cstdio>
 
-#include "research/gradient_error.hpp"
 #include "fsw/error.hpp"
-#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "render/fourier/spatial_slices.hpp"
+#include "research/gradient_error.hpp"
+#include "support/scenes.hpp"
+#include "support/test_views.hpp"
 
 namespace fsw {
 namespace {
 
 TEST(SpatialSlices, LinearFieldAndItsGradientAreReproducedInside) {
-    View v;
-    v.azimuth = 27;
-    v.elevation = 14;
-    v.width = v.height = 64;
+    const View v = test::viewOf({27, 14}, 64, 64);
     const Dims dims{14, 11, 12};
     const ShearWarp sw = factorize(viewMatrix(v, dims, {1, 1, 1}), dims, {1, 1, 1});
     const FourierFrame fr = planFourierFrame(sw, 1, 0.7, 2.3);
@@ -87,12 +86,8 @@ RenderOptions spatialOptions(Filter f) {
 TEST(Spatial, SmoothBlobMatchesReferenceAndOrderHelps) {
     const GaussianField g({24, 24, 24}, 4.0);
     const Volume vol = g.sample();
-    const TransferFunction tf(
-        {{0.0, 1.0, 0.6, 0.3, 0.0}, {0.3, 1.0, 0.6, 0.3, 0.0}, {1.0, 0.9, 0.9, 1.0, 0.2}});
-    View view;
-    view.azimuth = 30;
-    view.elevation = 20;
-    view.width = view.height = 48;
+    const TransferFunction tf = test::smoothTF();
+    const View view = test::viewOf({30, 20}, 48, 48);
     ReferenceOptions ro;
     ro.step = 0.05;
     const Image ref = renderReference(g, tf, view, ro);

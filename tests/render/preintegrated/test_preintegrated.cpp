@@ -3,80 +3,27 @@
 // box against the analytic opacity, and a thin iso-shell against the reference ray caster
 // next to the classic renderer.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "fsw/generators.hpp"
 #include "fsw/reference_raycaster.hpp"
 #include "render/classic/classic_renderer.hpp"
 #include "render/preintegrated/preintegrated_renderer.hpp"
 #include "render/preintegrated/preintegrated_table.hpp"
+#include "support/cli.hpp"
+#include "support/scenes.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_views.hpp"
+#include "testing/renderer_traits.hpp"
 
 using namespace fsw;
 
 namespace {
-
-Volume constantVolume(int n, const Vec3d& spacing) {
-    Volume v({n, n, n}, ScalarType::UInt8, spacing);
-    for (int64_t i = 0; i < v.voxelCount(); ++i) v.setValueAt(i, 255);
-    v.setRange(0, 255);
-    return v;
-}
-
-TransferFunction constantTF(double r, double g, double b, double a) {
-    return TransferFunction({{0.0, r, g, b, a}, {1.0, r, g, b, a}});
-}
-
-// A semi-transparent TF with colour variation and a transparent low range (so that
-// empty-space skipping has something to skip).
-TransferFunction rampTF() {
-    return TransferFunction({{0.0, 0.1, 0.2, 0.9, 0.0},
-                             {0.3, 0.1, 0.2, 0.9, 0.0},
-                             {0.5, 0.9, 0.6, 0.2, 0.15},
-                             {0.7, 1.0, 0.9, 0.8, 0.6},
-                             {1.0, 1.0, 1.0, 1.0, 0.8}});
-}
-
-// Chord length of the ray through the centre of the box [0, n - 1]^3 (the sample hull, in
-// voxel indices, physical spacing sp) along the physical direction dir, in physical units.
-double centralHullChord(int n, const Vec3d& sp, const Vec3& dir) {
-    const Vec3 d = normalize(dir);
-    double t = 1e300;
-    for (int a = 0; a < 3; ++a)
-        if (std::abs(d[a]) > 1e-12) t = std::min(t, 0.5 * (n - 1) * sp[a] / std::abs(d[a]));
-    return 2 * t;
-}
-
-double maxAbsDiff(const Image& a, const Image& b) {
-    if (a.width() != b.width() || a.height() != b.height()) return 1e30;
-    double d = 0;
-    for (std::size_t i = 0; i < a.pixels().size(); ++i)
-        d = std::max(d, double(std::abs(a.pixels()[i] - b.pixels()[i])));
-    return d;
-}
-
-double imageSum(const Image& img) {
-    double s = 0;
-    for (float v : img.pixels()) s += v;
-    return s;
-}
-
-// Runs the fsw tool; returns the exit code and appends stdout + stderr to `out`.
-int runCli(const std::string& args, std::string& out) {
-    const std::string cmd = std::string(FSW_CLI_PATH) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return -1;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    const int status = pclose(p);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 using test::AzEl;
 // Principal axes z, x, y, oblique views, both compositing orders.
@@ -85,7 +32,7 @@ const AzEl kViews[] = {{0, 0}, {90, 15}, {25, 80}, {200, -35}, {-40, 30}, {135, 
 }  // namespace
 
 TEST(Preintegrated, TableViewMatchesTheTablesOwnLookup) {
-    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.3, 64);
+    const PreintegrationTable t = buildPreintegrationTable(test::colourRampTF(), 1.3, 64);
     const TableView tv(t);
     for (int i = 0; i <= 40; ++i)
         for (int j = 0; j <= 40; ++j) {
@@ -101,7 +48,7 @@ TEST(Preintegrated, TableViewMatchesTheTablesOwnLookup) {
 }
 
 TEST(Preintegrated, RepeatedOpacityCorrectionEqualsCorrectForLength) {
-    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.0, 64);
+    const PreintegrationTable t = buildPreintegrationTable(test::colourRampTF(), 1.0, 64);
     const std::vector<double> logT = logTransmittance(t);
     PreintegrationTable out;
     for (const double d : {1.0, 1.2247, 1.7320508, 0.5}) {
@@ -114,7 +61,7 @@ TEST(Preintegrated, RepeatedOpacityCorrectionEqualsCorrectForLength) {
 }
 
 TEST(Preintegrated, ZeroRangesAreExact) {
-    const PreintegrationTable t = buildPreintegrationTable(rampTF(), 1.0, 64);
+    const PreintegrationTable t = buildPreintegrationTable(test::colourRampTF(), 1.0, 64);
     const ZeroRanges z(t);
     // The TF is transparent below 0.3: the range [0, 0.25] must be, anything reaching past
     // 0.3 must not.
@@ -122,8 +69,7 @@ TEST(Preintegrated, ZeroRangesAreExact) {
     EXPECT_FALSE(z.transparent(0.0f, 0.35f));
     EXPECT_FALSE(z.transparent(0.6f, 0.7f));
     // A linear opacity ramp from 0: only exact zeros are transparent.
-    const PreintegrationTable r =
-        buildPreintegrationTable(TransferFunction({{0, 1, 1, 1, 0}, {1, 1, 1, 1, 1}}), 1.0, 64);
+    const PreintegrationTable r = buildPreintegrationTable(test::opacityRamp(), 1.0, 64);
     const ZeroRanges zr(r);
     EXPECT_TRUE(zr.transparent(0.0f, 0.0f));
     EXPECT_FALSE(zr.transparent(0.0f, 1e-6f));
@@ -146,7 +92,7 @@ TEST(Preintegrated, ZeroRangesAreExact) {
 TEST(Preintegrated, SliceAndImageBuffersGiveIdenticalImages) {
     const Volume vol = MarschnerLobbField::standard(41).sample();
     PreintegratedRenderer r(vol);
-    const TransferFunction tf = rampTF();
+    const TransferFunction tf = test::colourRampTF();
     for (const bool shade : {false, true})
         for (const double ert : {1.0, 0.95})
             for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear})
@@ -161,10 +107,10 @@ TEST(Preintegrated, SliceAndImageBuffersGiveIdenticalImages) {
                     const Image sbInter = r.intermediate();
                     o.preintegrated.buffer = PreintegratedOptions::Buffer::Image;
                     const Image ib = r.render(tf, view, o);
-                    EXPECT_GT(imageSum(sb), 10.0);
+                    EXPECT_GT(test::imageSum(sb), 10.0);
                     EXPECT_TRUE(sb.pixels() == ib.pixels())
                         << "az " << ae.az << " el " << ae.el << " shade " << shade << " ert " << ert
-                        << ": max diff " << maxAbsDiff(sb, ib);
+                        << ": max diff " << test::maxAbsDiff(sb, ib);
                     EXPECT_TRUE(sbInter.pixels() == r.intermediate().pixels());
                 }
 }
@@ -172,7 +118,7 @@ TEST(Preintegrated, SliceAndImageBuffersGiveIdenticalImages) {
 TEST(Preintegrated, IdenticalAcrossThreadCountsAndSkipping) {
     const Volume vol = GaussianField({40, 36, 30}, 7.0).sample();
     PreintegratedRenderer r(vol);
-    const TransferFunction tf = rampTF();
+    const TransferFunction tf = test::colourRampTF();
     for (const AzEl& ae : kViews) {
         const View view = test::viewOf(ae, 72, 72);
         RenderOptions o;
@@ -185,7 +131,7 @@ TEST(Preintegrated, IdenticalAcrossThreadCountsAndSkipping) {
         o.skipEmpty = false;
         RenderStats sAll;
         const Image all = r.render(tf, view, o, &sAll);
-        EXPECT_GT(imageSum(one), 10.0);
+        EXPECT_GT(test::imageSum(one), 10.0);
         EXPECT_TRUE(one.pixels() == three.pixels()) << "az " << ae.az << " el " << ae.el;
         EXPECT_TRUE(one.pixels() == all.pixels()) << "az " << ae.az << " el " << ae.el;
         // Skipping must have skipped something (the TF is transparent below 0.3).
@@ -196,7 +142,7 @@ TEST(Preintegrated, IdenticalAcrossThreadCountsAndSkipping) {
 TEST(Preintegrated, NearestAndBilinearLookupsAreClose) {
     const Volume vol = MarschnerLobbField::standard(41).sample();
     PreintegratedRenderer r(vol);
-    const TransferFunction tf = rampTF();
+    const TransferFunction tf = test::colourRampTF();
     for (const AzEl& ae : kViews) {
         const View view = test::viewOf(ae, 96, 96);
         RenderOptions o;
@@ -213,52 +159,31 @@ TEST(Preintegrated, NearestAndBilinearLookupsAreClose) {
 }
 
 TEST(Preintegrated, HomogeneousBoxOpacityIsAnalyticForManyViews) {
-    const double a = 0.04;  // opacity per unit length
-    const double tau = -std::log(1 - a);
-    for (const Vec3d sp : {Vec3d{1, 1, 1}, Vec3d{1, 0.7, 1.6}}) {
-        const int n = 33;
-        const Volume vol = constantVolume(n, sp);
-        PreintegratedRenderer r(vol);
-        const double dref = std::min({sp[0], sp[1], sp[2]});
-        for (const auto& ae : {std::pair{0.0, 0.0},
-                               {30.0, 10.0},
-                               {-65.0, 20.0},
-                               {120.0, -35.0},
-                               {95.0, 50.0},
-                               {10.0, 80.0},
-                               {200.0, -70.0},
-                               {45.0, 35.26}}) {
-            View view;
-            view.azimuth = ae.first;
-            view.elevation = ae.second;
-            view.width = view.height = 65;
-            const Mat4 R = viewRotation(view);
-            const Vec3 eyeZ{R.m[2][0], R.m[2][1], R.m[2][2]};  // eye z in world coordinates
+    const double tau = test::boxExtinction();
+    test::forEachBoxView<PreintegratedRenderer>(
+        [&](PreintegratedRenderer& r, const test::BoxView& box) {
             // The slabs span the sample hull [0, n - 1]^3: n - 1 slabs along the centre ray.
-            const double L = centralHullChord(n, sp, eyeZ) / dref;
+            const double L = box.chord(test::kBoxSize - 1);
             for (const TableLookup lk : {TableLookup::Nearest, TableLookup::Bilinear}) {
                 RenderOptions o;
                 o.ertThreshold = 1.0;
-                // Some of these views leave only a few pixels' plateau where the rays cross
-                // all slices; Catmull-Rom would overshoot its edge by ~2e-4.
+                // Some of these views leave only a few pixels' plateau where the rays cross all
+                // slices; Catmull-Rom would overshoot its edge by ~2e-4.
                 o.warp = WarpFilter::Bilinear;
                 o.preintegrated.lookup = lk;
-                const Image img = r.render(constantTF(1, 1, 1, a), view, o);
-                EXPECT_NEAR(img.at(32, 32)[3], 1 - std::exp(-tau * L), 2e-4)
-                    << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1];
+                const Image img = r.render(test::boxTF(), box.view, o);
+                EXPECT_NEAR(img.at(32, 32)[3], 1 - std::exp(-tau * L), 2e-4) << box.what();
                 EXPECT_NEAR(r.lastTable().length,
-                            r.lastFactorization().sampleDistancePhysical() / dref, 1e-12);
+                            r.lastFactorization().sampleDistancePhysical() / box.unit, 1e-12);
                 // Without opacity correction every slab counts as unit length.
                 o.preintegrated.opacityCorrection = false;
-                const Image nc = r.render(constantTF(1, 1, 1, a), view, o);
-                const double slabs = L * dref / r.lastFactorization().sampleDistancePhysical();
+                const Image nc = r.render(test::boxTF(), box.view, o);
+                const double slabs = L * box.unit / r.lastFactorization().sampleDistancePhysical();
                 EXPECT_NEAR(nc.at(32, 32)[3], 1 - std::exp(-tau * slabs), 2e-4)
-                    << "azimuth " << ae.first << " elevation " << ae.second << " spacing " << sp[1]
-                    << " slabs " << slabs;
+                    << box.what() << " slabs " << slabs;
                 EXPECT_EQ(r.lastTable().length, 1.0);
             }
-        }
-    }
+        });
 }
 
 TEST(Preintegrated, OpacityCorrectionIsTheIdentityForUnitSlabs) {
@@ -268,21 +193,18 @@ TEST(Preintegrated, OpacityCorrectionIsTheIdentityForUnitSlabs) {
     for (const AzEl& ae : {AzEl{0, 0}, AzEl{90, 0}, AzEl{0, 90}, AzEl{180, 0}}) {
         const View view = test::viewOf(ae, 64, 64);
         RenderOptions o;
-        const Image oc = r.render(rampTF(), view, o);
+        const Image oc = r.render(test::colourRampTF(), view, o);
         o.preintegrated.opacityCorrection = false;
-        const Image nc = r.render(rampTF(), view, o);
-        EXPECT_LE(maxAbsDiff(oc, nc), 1e-6);
+        const Image nc = r.render(test::colourRampTF(), view, o);
+        EXPECT_LE(test::maxAbsDiff(oc, nc), 1e-6);
     }
 }
 
 TEST(Preintegrated, TableFollowsTheTransferFunction) {
     // One renderer switching transfer functions must render what fresh renderers render.
     const Volume vol = MarschnerLobbField::standard(41).sample();
-    const TransferFunction a = rampTF(), b = TransferFunction::preset("ml-iso");
-    View view;
-    view.azimuth = 30;
-    view.elevation = 20;
-    view.width = view.height = 64;
+    const TransferFunction a = test::colourRampTF(), b = TransferFunction::preset("ml-iso");
+    View view = test::viewOf({30, 20}, 64, 64);
     RenderOptions o;
     PreintegratedRenderer r(vol);
     const Image ra = r.render(a, view, o), rb = r.render(b, view, o);
@@ -314,9 +236,9 @@ TEST(Preintegrated, EarlyTerminationChangesTheImageByLessThanItsThreshold) {
         const Image ert = r.render(tf, view, o, &sErt);
         // A terminated ray misses at most 1 - 0.95 of opacity (and no more premultiplied
         // colour, the TF's colour being <= 1).
-        EXPECT_LE(maxAbsDiff(fullInter, r.intermediate()), 0.05 + 1e-6)
+        EXPECT_LE(test::maxAbsDiff(fullInter, r.intermediate()), 0.05 + 1e-6)
             << "az " << ae.az << " el " << ae.el;
-        EXPECT_LE(maxAbsDiff(full, ert), 0.05 + 1e-6) << "az " << ae.az << " el " << ae.el;
+        EXPECT_LE(test::maxAbsDiff(full, ert), 0.05 + 1e-6) << "az " << ae.az << " el " << ae.el;
         EXPECT_LT(sErt.samples, sFull.samples) << "az " << ae.az << " el " << ae.el;
     }
 }
@@ -377,10 +299,7 @@ TEST(Preintegrated, ShadingStaysWithinAlphaAndLightsTheShell) {
     const Volume vol = field.sample();
     PreintegratedRenderer r(vol);
     const TransferFunction tf = TransferFunction::preset("iso-peak");
-    View view;
-    view.azimuth = 20;
-    view.elevation = 10;
-    view.width = view.height = 96;
+    const View view = test::viewOf({20, 10}, 96, 96);
     RenderOptions o;
     o.shading.enabled = true;
     o.warp = WarpFilter::Bilinear;
@@ -406,41 +325,33 @@ TEST(Preintegrated, OneCallEntryPointAndMethodName) {
     RenderOptions o;
     o.method = Method::Preintegrated;
     RenderStats st;
-    const Image a = render(vol, rampTF(), view, o, &st);
+    const Image a = render(vol, test::colourRampTF(), view, o, &st);
     PreintegratedRenderer r(vol);
-    EXPECT_TRUE(a.pixels() == r.render(rampTF(), view, o).pixels());
+    EXPECT_TRUE(a.pixels() == r.render(test::colourRampTF(), view, o).pixels());
     EXPECT_EQ(st.slices, 41);
     EXPECT_GT(st.samples, 0);
 }
 
 TEST(Preintegrated, CommandLineOptions) {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("fsw-pi-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const fs::path dir = test::tempDir("fsw-pi-test-");
     const std::string common = " --size 64x48 --tf ml-iso -q -o ";
-    std::string log;
     const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string();
-    ASSERT_EQ(runCli("render --method preintegrated --lookup bilinear --buffer slice "
-                     "--opacity-correction on --table-size 128" +
-                         common + a,
-                     log),
-              0)
-        << log;
-    ASSERT_EQ(runCli("render --method preintegrated --lookup bilinear --buffer image "
-                     "--opacity-correction on --table-size 128" +
-                         common + b,
-                     log),
-              0)
-        << log;
+    for (const auto& [buffer, file] : {std::pair{"slice", a}, {"image", b}}) {
+        const test::CliResult r =
+            test::runCli(std::string("render --method preintegrated --lookup bilinear --buffer ") +
+                         buffer + " --opacity-correction on --table-size 128" + common + file);
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
     const Image ia = readImage(a), ib = readImage(b);
     EXPECT_EQ(ia.width(), 64);
-    EXPECT_GT(imageSum(ia), 1.0);
+    EXPECT_GT(test::imageSum(ia), 1.0);
     EXPECT_TRUE(ia.pixels() == ib.pixels());  // the two buffers: the same image
     for (const char* bad :
          {"--lookup cubic", "--buffer row", "--opacity-correction maybe", "--table-size 1"}) {
-        std::string out;
-        EXPECT_EQ(runCli(std::string("render --method preintegrated ") + bad + common + a, out), 2)
-            << bad << ": " << out;
+        const test::CliResult r =
+            test::runCli(std::string("render --method preintegrated ") + bad + common + a);
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
     }
     fs::remove_all(dir);
 }
@@ -498,10 +409,10 @@ TEST(Preintegrated, SkippingIsExactWithTransparentRangesAtBothEnds) {
                     const Image skipInter = r.intermediate();
                     o.skipEmpty = false;
                     const Image all = r.render(tf, view, o, &sAll);
-                    EXPECT_GT(imageSum(skip), 10.0);
+                    EXPECT_GT(test::imageSum(skip), 10.0);
                     EXPECT_TRUE(skip.pixels() == all.pixels())
                         << "az " << ae.az << " el " << ae.el << " shade " << shade << ": max diff "
-                        << maxAbsDiff(skip, all);
+                        << test::maxAbsDiff(skip, all);
                     EXPECT_TRUE(skipInter.pixels() == r.intermediate().pixels());
                     EXPECT_LT(sSkip.samples, sAll.samples / 2);
                 }
@@ -518,5 +429,5 @@ TEST(Preintegrated, SkippingIsExactWithTransparentRangesAtBothEnds) {
     View view;
     view.width = view.height = 64;
     RenderOptions o;
-    EXPECT_GT(imageSum(rb.render(tf, view, o)), 1.0);
+    EXPECT_GT(test::imageSum(rb.render(tf, view, o)), 1.0);
 }

@@ -11,6 +11,7 @@
 #include "fsw/view.hpp"
 #include "render/warp/warp.hpp"
 #include "support/avx2_switch.hpp"
+#include "testing/renderer_traits.hpp"
 #include "util/image_spans.hpp"
 
 using namespace fsw;
@@ -102,13 +103,6 @@ bool sameBits(const Image& a, const Image& b) {
                0;
 }
 
-double maxAbsDiff(const Image& a, const Image& b) {
-    double m = 0;
-    for (std::size_t i = 0; i < a.pixels().size(); ++i)
-        m = std::max(m, double(std::abs(a.pixels()[i] - b.pixels()[i])));
-    return m;
-}
-
 struct WarpCase {
     View view;
     Dims dims;
@@ -170,7 +164,7 @@ TEST(Warp, MatchesReferenceLoopBitForBit) {
                         std::to_string(threads) + (simd ? " avx2" : " portable");
                     ASSERT_EQ(out.width(), c.view.width) << what;
                     ASSERT_EQ(out.height(), c.view.height) << what;
-                    EXPECT_EQ(maxAbsDiff(out, ref), 0.0) << what;
+                    EXPECT_EQ(test::maxAbsDiff(out, ref), 0.0) << what;
                     EXPECT_TRUE(sameBits(out, ref)) << what;
                 }
             }
