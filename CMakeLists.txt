@@ -94,7 +94,8 @@ target_include_directories(fsw_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_compile_options(fsw_objects PRIVATE ${FSW_WARNINGS})
 # The AVX2 loops and the portable loops compute the same values operation for operation
-# (tests/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse them.
+# (tests/render/common/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse
+# them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(fsw_objects PRIVATE -ffp-contract=off)
 endif()
@@ -148,6 +149,8 @@ if(FSW_BUILD_BENCH)
     target_link_libraries(fsw-bench PRIVATE ${VOLPACK_LIBRARY})
   endif()
   target_compile_options(fsw-bench PRIVATE ${FSW_WARNINGS})
+  # testing/renderer_traits.hpp: the CPU-against-OpenCL comparison the tests share.
+  target_include_directories(fsw-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fsw-bench PRIVATE fsw_research CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()
 
