@@ -346,12 +346,23 @@ TEST(RendererApi, ASlowFourierFrameIsAbandonedWithinFiftyMilliseconds) {
     std::printf("cancel: stopped %.1f ms after the flag\n", ms);
 }
 
+// The thread rule: distinct renderers render at once. One thread each (RenderOptions::threads
+// = 1 renders on the calling thread), so that ThreadSanitizer (scripts/test.sh --tsan) sees
+// every synchronization: TBB's scheduler is not instrumented.
+namespace {
+RenderOptions singleThreaded(Method m) {
+    RenderOptions o = optionsFor(m);
+    o.threads = 1;
+    return o;
+}
+}  // namespace
+
 TEST(RendererApi, DistinctRenderersRenderConcurrentlyOnTheCpu) {
     const std::vector<float> c = cOrder();
     const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
     for (Method m : kMethods) {
-        std::unique_ptr<Renderer> a = makeRenderer(view, optionsFor(m));
-        std::unique_ptr<Renderer> b = makeRenderer(view, optionsFor(m));
+        std::unique_ptr<Renderer> a = makeRenderer(view, singleThreaded(m));
+        std::unique_ptr<Renderer> b = makeRenderer(view, singleThreaded(m));
         const Image expectA = a->render(rampTF(), smallView(10, 10));
         const Image expectB = b->render(rampTF(), smallView(100, -30));
         Image gotA, gotB;
@@ -373,7 +384,7 @@ TEST(RendererApiOpenCL, DistinctRenderersShareADeviceConcurrentlyAndCancel) {
     const std::vector<float> c = cOrder();
     const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
     for (Method m : {Method::Classic, Method::Preintegrated, Method::Fourier}) {
-        RenderOptions o = optionsFor(m);
+        RenderOptions o = singleThreaded(m);
         o.backend = Backend::OpenCL;
         std::unique_ptr<Renderer> a = makeRenderer(view, o);
         std::unique_ptr<Renderer> b = makeRenderer(view, o);

@@ -4,7 +4,7 @@
 // loops (Acc, storeZero), and the loops' declarations.
 //
 // The loops, each the same arithmetic per value (no FMA: -ffp-contract=off), so the images are
-// bit-identical whichever runs (tests/test_warp.cpp, tests/test_simd.cpp):
+// bit-identical whichever runs (tests/render/warp/test_warp.cpp, tests/render/common/test_simd.cpp):
 //   warpSpanScalar    warp.cpp       any pixels, one at a time, with the edge cases
 //   warpInteriorSse2  warp_sse2.cpp  interior pixels, two at a time (x86-64 baseline)
 //   warpInteriorAvx2  warp_avx2.cpp  interior pixels, four at a time, where avx2Enabled()
