@@ -2,12 +2,27 @@
 # Installs what fsw needs, builds everything and runs the whole test suite (CTest).
 #   bash scripts/test.sh              Release build in build/
 #   bash scripts/test.sh --sanitize   AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
+#   bash scripts/test.sh --tsan       ThreadSanitizer in build-tsan/: the thread-rule tests only
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
 build="$root/build"
 extra=()
 repeat=()
+if [ "${1:-}" = "--tsan" ]; then
+  # Distinct renderers on distinct threads (tests/api/test_api.cpp), each rendering on its own
+  # thread: the shared caches (FFTW and clFFT plans, OpenCL contexts and programs) are what
+  # ThreadSanitizer checks here. TBB's scheduler is not instrumented, so the multi-threaded
+  # frames are left to the other builds.
+  build="$root/build-tsan"
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE_THREAD=ON \
+    -DFSW_BUILD_BENCH=OFF >/dev/null
+  cmake --build "$build" -j"$(nproc)" --target fsw_tests
+  cd "$build"
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    ctest --output-on-failure -R "RendererApi.*Concurrently"
+  exit 0
+fi
 if [ "${1:-}" = "--sanitize" ]; then
   build="$root/build-asan"
   extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF)
