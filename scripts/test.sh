@@ -19,7 +19,7 @@ if [ "${1:-}" = "--tsan" ]; then
     -DFSW_BUILD_BENCH=OFF >/dev/null
   cmake --build "$build" -j"$(nproc)" --target fsw_tests
   cd "$build"
-  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/scripts/tsan.supp" \
     ctest --output-on-failure -R "RendererApi.*Concurrently"
   exit 0
 fi

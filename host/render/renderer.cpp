@@ -56,7 +56,7 @@ class PipelineRenderer final : public Renderer {
   public:
     PipelineRenderer(const VolumeView& volume, const RenderOptions& options)
         : Renderer(options), dims_(volume.dims()), spacing_(volume.spacing()) {
-        guarded([&] { pipeline_ = std::make_unique<Pipeline>(volume); });
+        guarded([&] { pipeline_ = std::make_unique<Pipeline>(volume, options.threads); });
     }
 
     void render(const TransferFunction& tf, const View& view, Image& out, RenderStats* stats,
@@ -74,7 +74,7 @@ class PipelineRenderer final : public Renderer {
 
     void invalidate(const VolumeView& volume) override {
         std::unique_ptr<Pipeline> fresh;
-        guarded([&] { fresh = std::make_unique<Pipeline>(volume); });
+        guarded([&] { fresh = std::make_unique<Pipeline>(volume, options().threads); });
         pipeline_ = std::move(fresh);  // the old one stays if the new one failed
         dims_ = volume.dims();
         spacing_ = volume.spacing();

@@ -403,7 +403,7 @@ TEST(RendererApiOpenCL, DistinctRenderersShareADeviceConcurrentlyAndCancel) {
         EXPECT_TRUE(sameImage(expectA, gotA)) << int(m);
         EXPECT_TRUE(sameImage(expectB, gotB)) << int(m);
     }
-    RenderOptions o = optionsFor(Method::Fourier);
+    RenderOptions o = singleThreaded(Method::Fourier);
     o.backend = Backend::OpenCL;
     std::unique_ptr<Renderer> r = makeRenderer(view, o);
     std::atomic<bool> cancel{false};

@@ -154,17 +154,18 @@ struct ClassicRenderer::Impl {
     }
 };
 
-ClassicRenderer::ClassicRenderer(const VolumeView& volume) : impl_(std::make_unique<Impl>()) {
+ClassicRenderer::ClassicRenderer(const VolumeView& volume, int threads)
+    : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume);
+    impl_->normalized = normalizedSamples(volume, threads);
     // No stack is larger than (X + 1) (Y + 1) (Z + 1) floats.
     const Dims& d = impl_->dims;
     const double most = 4.0 * double(d[0] + 1) * double(d[1] + 1) * double(d[2] + 1);
     const double lo = volume.range().lo, hi = volume.range().hi;
     if (volume.type() == ScalarType::UInt8 && hi > lo &&
         most >= double(SliceStack::codedTapsMinBytes())) {
-        impl_->codes = denseCodes(volume);
+        impl_->codes = denseCodes(volume, threads);
         impl_->codeZero = float(lo);
         impl_->codeScale = float(1.0 / (hi - lo));
     }

@@ -16,7 +16,8 @@ class ClassicRenderer {
   public:
     // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
     // blocks and gradients are built on first use and cached.
-    explicit ClassicRenderer(const VolumeView& volume);
+    // `threads`: for reading the volume (0 = all cores).
+    explicit ClassicRenderer(const VolumeView& volume, int threads = 0);
     ~ClassicRenderer();
     // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
     uint64_t memoryBytes() const;

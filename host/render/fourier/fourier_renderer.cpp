@@ -589,10 +589,11 @@ void FourierFramePass<T>::recordStages(const Batches& b) {
                    b.storeSize() * sizeof(T);
 }
 
-FourierRenderer::FourierRenderer(const VolumeView& volume) : impl_(std::make_unique<Impl>()) {
+FourierRenderer::FourierRenderer(const VolumeView& volume, int threads)
+    : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume);
+    impl_->normalized = normalizedSamples(volume, threads);
 }
 
 FourierRenderer::~FourierRenderer() = default;

@@ -51,7 +51,8 @@ struct AngularError {
 // comparison (Table 6.4); CPU only.
 class FourierRenderer {
   public:
-    explicit FourierRenderer(const VolumeView& volume);
+    // `threads`: for reading the volume (0 = all cores).
+    explicit FourierRenderer(const VolumeView& volume, int threads = 0);
     ~FourierRenderer();
     // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
     uint64_t memoryBytes() const;

@@ -422,11 +422,11 @@ struct PreintegratedRenderer::Impl {
     }
 };
 
-PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume)
+PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume, int threads)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume);
+    impl_->normalized = normalizedSamples(volume, threads);
 }
 
 PreintegratedRenderer::~PreintegratedRenderer() = default;

@@ -21,7 +21,8 @@ class PreintegratedRenderer {
     // blocks and gradients are built on first use and cached, as is the pre-integration
     // table (rebuilt when the transfer function, table size or integration method changes;
     // its opacity-corrected copy when, in addition, the slab length changes).
-    explicit PreintegratedRenderer(const VolumeView& volume);
+    // `threads`: for reading the volume (0 = all cores).
+    explicit PreintegratedRenderer(const VolumeView& volume, int threads = 0);
     ~PreintegratedRenderer();
     // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
     uint64_t memoryBytes() const;
