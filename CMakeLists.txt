@@ -20,6 +20,7 @@ endif()
 
 option(FSW_BUILD_TESTS "Build the tests" ON)
 option(FSW_BUILD_BENCH "Build the benchmarks" ON)
+option(FSW_BUILD_PYTHON "Build the Python module (python/; needs pybind11)" ON)
 option(FSW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FSW_SANITIZE_THREAD "Build with ThreadSanitizer (the thread-rule tests)" OFF)
 
@@ -155,6 +156,11 @@ endif()
 if(FSW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# ---- Python module ----
+if(FSW_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- install: headers, library, CMake package, pkg-config ----

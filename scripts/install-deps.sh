@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd clinfo
   libclfft-dev
-  python3-matplotlib
+  python3-matplotlib pybind11-dev python3-pytest python3-openimageio
 )
 
 missing=()

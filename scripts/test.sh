@@ -10,7 +10,8 @@ extra=()
 repeat=()
 if [ "${1:-}" = "--sanitize" ]; then
   build="$root/build-asan"
-  extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF)
+  extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF
+         -DFSW_BUILD_PYTHON=OFF)  # a Python interpreter does not load an ASan library
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
