@@ -7,6 +7,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "common.hpp"
 
@@ -254,6 +255,7 @@ class PyRenderer {
             result = py::reinterpret_borrow<py::array_t<float>>(out);
         }
         float* dst = result.mutable_data();
+        checkNotReentrant();
 
         // The progress callback runs on this thread with the GIL released: it takes the GIL,
         // checks for signals (Ctrl-C) and calls the caller's callback; a signal, an exception
@@ -289,6 +291,7 @@ class PyRenderer {
         {
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(mutex_);
+            Busy busy(rendering_);
             try {
                 renderer_->render(tf, view, frame_, &stats, &control);
                 const fsw::Image& f = frame_;  // const: keeps the image's record of spans
@@ -309,6 +312,7 @@ class PyRenderer {
     }
 
     void invalidate(const py::object& volume) {
+        checkNotReentrant();
         if (!volume.is_none()) volume_ = toVolume(volume);
         const fsw::VolumeView view = volume_->view;
         py::gil_scoped_release release;
@@ -317,6 +321,7 @@ class PyRenderer {
     }
 
     py::object stats() {
+        checkNotReentrant();
         fsw::RenderStats s;
         {
             py::gil_scoped_release release;
@@ -340,6 +345,7 @@ class PyRenderer {
 
     template <typename F>
     auto locked(F f) {
+        checkNotReentrant();
         py::gil_scoped_release release;
         std::lock_guard<std::mutex> lock(mutex_);
         return f(*renderer_);
@@ -361,12 +367,29 @@ class PyRenderer {
     }
 
   private:
+    // The thread inside render() (its progress callback runs there), for checkNotReentrant.
+    struct Busy {
+        explicit Busy(std::atomic<std::thread::id>& id) : id_(id) {
+            id_ = std::this_thread::get_id();
+        }
+        ~Busy() { id_ = std::thread::id(); }
+        std::atomic<std::thread::id>& id_;
+    };
+    // A progress callback calling its own renderer would wait for itself.
+    void checkNotReentrant() const {
+        if (rendering_.load() == std::this_thread::get_id())
+            throw fsw::Error(
+                "Renderer: called from its own progress callback (a renderer is "
+                "not re-entrant)");
+    }
+
     std::shared_ptr<PyVolume> volume_;  // keeps the array alive for invalidate()
     std::unique_ptr<fsw::Renderer> renderer_;
     fsw::Image frame_;  // kept across frames: the library reuses its memory
     fsw::RenderStats stats_;
     bool hasStats_ = false;
     std::string deviceName_;
+    std::atomic<std::thread::id> rendering_{};
     std::mutex mutex_;  // one renderer is not re-entrant: calls from two threads wait in turn
 };
 

@@ -194,3 +194,19 @@ def test_ctrl_c_stops_a_fourier_render(long_fourier, with_callback):
     if with_callback:
         assert seen and seen[-1] < 1.0
     assert r.render("iso-solid", size=64)[..., 3].max() > 0  # still usable
+
+
+def test_progress_callback_calling_its_renderer_is_refused(ml41):
+    r = fsw.Renderer(ml41, method="fourier", threads=1)
+    errors = []
+
+    def again(f):
+        for call in (lambda: r.render("iso-solid", size=16), lambda: r.stats,
+                     lambda: r.options, r.invalidate):
+            try:
+                call()
+            except fsw.Error as e:
+                errors.append(str(e))
+
+    r.render("iso-solid", size=64, progress=again)
+    assert len(errors) >= 4 and all("re-entrant" in e for e in errors)
