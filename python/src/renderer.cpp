@@ -456,8 +456,9 @@ azimuth, elevation, roll: rotation of the volume in degrees: azimuth about the v
     All zero: looking along -z, x to the right, y up.
 magnify: 1 fits the volume's bounding sphere to the smaller image side; (0, 1000].
 size: (width, height) in pixels, each 1..16384, or one number for a square.
-out: a writeable C-contiguous float32 array of shape (height, width, 4) to render into
-    (reused across frames, no allocation); it is returned.
+out: a writeable C-contiguous float32 array of shape (height, width, 4), reused across
+    frames (no allocation per frame) and returned. The frame is rendered into an image the
+    renderer keeps and copied into out (about 0.1 ms for 512^2).
 progress: called as progress(fraction) on this thread (with the GIL) at least once per slice
     batch of a Fourier or spatial frame and with 1.0 at the end; returning False cancels the
     render (fsw.Cancelled), an exception it raises cancels it and is re-raised.
