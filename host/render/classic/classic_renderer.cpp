@@ -435,10 +435,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     Image& inter = impl_->inter;
     if (gpu) {
         out = gpu->render(S, placements.forDevice(S.I, S.J), sw, lut, view, opt, inter, stats);
-        if (stats) {
-            stats->preprocessMs += preMs;
-            stats->totalMs = total.ms();
-        }
+        completeDeviceFrame(stats, preMs, total.ms());
         return;
     }
 
@@ -481,17 +478,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
 
     Timer warp;
     warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
-    FrameFigures fig;
-    fig.preprocessMs = preMs + runsMs;
-    fig.compositeMs = compMs;
-    fig.warpMs = warp.ms();
-    fig.totalMs = total.ms();
-    fig.samples = samples.load();
-    fig.slices = S.K;
-    fig.interWidth = f.W;
-    fig.interHeight = f.H;
-    fig.sampleDistance = sw.sampleDistanceVoxels();
-    reportFrame(stats, fig);
+    reportSliceFrame(stats, sw, S.K, preMs + runsMs, compMs, warp.ms(), total.ms(), samples.load());
 }
 
 Image ClassicRenderer::render(const TransferFunction& tf, const View& view,

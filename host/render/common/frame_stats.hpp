@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 
+#include "fsw/factorization.hpp"
 #include "fsw/render.hpp"
 
 namespace fsw {
@@ -30,6 +31,32 @@ inline void reportFrame(RenderStats* stats, const FrameFigures& f) {
     stats->sampleDistance = f.sampleDistance;
     stats->zoom[0] = f.zoom[0];
     stats->zoom[1] = f.zoom[1];
+}
+
+// A CPU frame of a slice renderer (classic, pre-integrated): one slice per voxel slice of the
+// principal axis on the intermediate image of the factorization.
+inline void reportSliceFrame(RenderStats* stats, const ShearWarp& sw, int slices,
+                             double preprocessMs, double compositeMs, double warpMs, double totalMs,
+                             int64_t samples) {
+    FrameFigures fig;
+    fig.preprocessMs = preprocessMs;
+    fig.compositeMs = compositeMs;
+    fig.warpMs = warpMs;
+    fig.totalMs = totalMs;
+    fig.samples = samples;
+    fig.slices = slices;
+    fig.interWidth = sw.interWidth;
+    fig.interHeight = sw.interHeight;
+    fig.sampleDistance = sw.sampleDistanceVoxels();
+    reportFrame(stats, fig);
+}
+
+// The device frame's figures (which the OpenCL twin filled) completed with the host's
+// preprocessing and the whole frame's time.
+inline void completeDeviceFrame(RenderStats* stats, double preprocessMs, double totalMs) {
+    if (!stats) return;
+    stats->preprocessMs += preprocessMs;
+    stats->totalMs = totalMs;
 }
 
 }  // namespace fsw

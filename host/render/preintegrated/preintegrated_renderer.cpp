@@ -476,10 +476,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     if (gpu) {
         const std::vector<SlicePlacement> sp = placements.forDevice(I, J);
         out = gpu->render(S, sp, sw, table, view, opt, inter, stats);
-        if (stats) {
-            stats->preprocessMs += preMs;
-            stats->totalMs = total.ms();
-        }
+        completeDeviceFrame(stats, preMs, total.ms());
         return;
     }
 
@@ -523,17 +520,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
 
     Timer warp;
     warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
-    FrameFigures fig;
-    fig.preprocessMs = preMs + runsMs;
-    fig.compositeMs = compMs;
-    fig.warpMs = warp.ms();
-    fig.totalMs = total.ms();
-    fig.samples = samples.load();
-    fig.slices = K;
-    fig.interWidth = W;
-    fig.interHeight = H;
-    fig.sampleDistance = sw.sampleDistanceVoxels();
-    reportFrame(stats, fig);
+    reportSliceFrame(stats, sw, K, preMs + runsMs, compMs, warp.ms(), total.ms(), samples.load());
 }
 
 Image PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
