@@ -1,4 +1,11 @@
 // The whole public API of fsw in one include.
+//
+// Threads, for the whole API: distinct renderers may render at the same time from different
+// threads; one renderer's calls must not overlap (fsw/renderer.hpp). Volume, VolumeView,
+// Image, TransferFunction, RenderOptions and View are values: their const member functions
+// may run on several threads at once, a mutating call must not overlap any other call on the
+// same object. listOpenCLDevices() and resolveOpenCLDevice() may be called from any thread.
+// Errors: everything fsw throws derives from fsw::Error (fsw/error.hpp).
 #pragma once
 #include "fsw/backend.hpp"
 #include "fsw/error.hpp"
