@@ -19,8 +19,7 @@ std::function<int()> addDevicesCommand(CLI::App& app) {
                 "fsw render runs on the CPU backend (--backend cpu).\n");
             return 0;
         }
-        std::printf("OpenCL devices (%zu; clFFT %s):\n", devs.size(),
-                    clfftVersion().c_str());
+        std::printf("OpenCL devices (%zu; clFFT %s):\n", devs.size(), clfftVersion().c_str());
         std::string platform;
         for (const DeviceInfo& d : devs) {
             if (d.platform != platform) {

@@ -39,8 +39,19 @@ std::string withFlag(const std::string& message) {
         {"backend: unknown", "--backend"},
         {"RawLayout", "--dims/--type"},
     };
-    for (const auto& [field, flag] : kFields)
-        if (message.find(field) != std::string::npos) return std::string(flag) + ": " + message;
+    // The field the message opens with: the earliest match (the longer one at a tie).
+    const char* best = nullptr;
+    std::size_t at = std::string::npos, length = 0;
+    for (const auto& [field, flag] : kFields) {
+        const std::size_t p = message.find(field);
+        const std::size_t n = std::char_traits<char>::length(field);
+        if (p != std::string::npos && (p < at || (p == at && n > length))) {
+            best = flag;
+            at = p;
+            length = n;
+        }
+    }
+    if (best) return std::string(best) + ": " + message;
     if (message.rfind("device ", 0) == 0) return "--" + message;
     if (message.find("use the CPU backend") != std::string::npos ||
         message.find("use Backend::Cpu") != std::string::npos)

@@ -71,6 +71,12 @@ bool parseBackground(const std::string& s, std::array<float, 3>& rgb) {
 class ProgressBar {
   public:
     ProgressBar(std::string what, bool enabled) : what_(std::move(what)), enabled_(enabled) {}
+    ProgressBar(const ProgressBar&) = delete;
+    ProgressBar& operator=(const ProgressBar&) = delete;
+    // A render that threw leaves the line open: the error goes on a line of its own.
+    ~ProgressBar() {
+        if (shown_ && !finished_) std::fprintf(stderr, "\n");
+    }
     void update(double fraction) {
         if (!enabled_) return;
         const double t = seconds();
@@ -87,6 +93,7 @@ class ProgressBar {
         last_ = 0;  // the last line always drawn
         update(1.0);
         std::fprintf(stderr, "\n");
+        finished_ = true;
     }
 
   private:
@@ -95,7 +102,7 @@ class ProgressBar {
     }
     std::string what_;
     bool enabled_;
-    bool shown_ = false;
+    bool shown_ = false, finished_ = false;
     double last_ = 0;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };

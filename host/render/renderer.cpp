@@ -38,16 +38,19 @@ void Renderer::setOptions(const RenderOptions& options) {
 namespace {
 
 // Runs fn, passing fsw errors through and turning anything else into one.
+// Runs fn (`what`: "rendering", "reading the volume"), passing fsw errors through; memory
+// that could not be had is bad input (a request that cannot fit), anything else an Error.
 template <typename Fn>
-void guarded(Fn&& fn) {
+void guarded(const char* what, Fn&& fn) {
     try {
         fn();
     } catch (const Error&) {
         throw;
     } catch (const std::bad_alloc&) {
-        throw Error("out of memory while rendering (try a smaller image, step or zoom)");
+        throw InputError(std::string("out of memory while ") + what +
+                         " (try a smaller volume, image, step or zoom)");
     } catch (const std::exception& e) {
-        throw Error(std::string("internal error while rendering: ") + e.what());
+        throw Error(std::string("internal error while ") + what + ": " + e.what());
     }
 }
 
@@ -56,14 +59,15 @@ class PipelineRenderer final : public Renderer {
   public:
     PipelineRenderer(const VolumeView& volume, const RenderOptions& options)
         : Renderer(options), dims_(volume.dims()), spacing_(volume.spacing()) {
-        guarded([&] { pipeline_ = std::make_unique<Pipeline>(volume, options.threads); });
+        guarded("reading the volume",
+                [&] { pipeline_ = std::make_unique<Pipeline>(volume, options.threads); });
     }
 
     void render(const TransferFunction& tf, const View& view, Image& out, RenderStats* stats,
                 const RenderControl* control) override {
         checkView(view);
         checkCancel(control);
-        guarded([&] {
+        guarded("rendering", [&] {
             if constexpr (std::is_same_v<Pipeline, FourierRenderer>)
                 pipeline_->render(tf, view, options(), out, stats, control);
             else
@@ -73,8 +77,11 @@ class PipelineRenderer final : public Renderer {
     }
 
     void invalidate(const VolumeView& volume) override {
+        if (volume.empty())
+            throw InputError("Renderer::invalidate: the volume view is empty (no data)");
         std::unique_ptr<Pipeline> fresh;
-        guarded([&] { fresh = std::make_unique<Pipeline>(volume, options().threads); });
+        guarded("reading the volume",
+                [&] { fresh = std::make_unique<Pipeline>(volume, options().threads); });
         pipeline_ = std::move(fresh);  // the old one stays if the new one failed
         dims_ = volume.dims();
         spacing_ = volume.spacing();

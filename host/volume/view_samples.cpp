@@ -1,6 +1,7 @@
 // The renderers' own copies of a view: normalized floats and 8-bit codes, dense.
 #include "volume/view_samples.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -34,7 +35,8 @@ std::vector<float> normalizedSamples(const VolumeView& v, int threads) {
                     o[x] = 0;
                     continue;
                 }
-                o[x] = span > 0 ? float((s - lo) * inv) : 0.0f;
+                // Clamped far outside [0, 1] only, where a float cannot hold it (a tiny span).
+                o[x] = span > 0 ? float(std::clamp((s - lo) * inv, -1e30, 1e30)) : 0.0f;
             }
         });
     });

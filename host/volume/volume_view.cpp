@@ -13,20 +13,55 @@ namespace fsw {
 
 namespace {
 
-void checkStrides(const Strides& s) {
+void checkDims(const Dims& dims) {
     for (int a = 0; a < 3; ++a)
+        if (dims[a] <= 0) {
+            std::ostringstream m;
+            m << "volume view: dimension "
+              << "xyz"[a] << " is " << dims[a] << " (expected a positive size)";
+            throw InputError(m.str());
+        }
+    if (double(dims[0]) * double(dims[1]) * double(dims[2]) > double(kMaxVoxels)) {
+        std::ostringstream m;
+        m << "volume view: dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
+          << " exceed the limit of " << kMaxVoxels << " voxels";
+        throw InputError(m.str());
+    }
+}
+
+// Positive, and the last voxel's byte offset, sum of (dims - 1) strides times the sample
+// size, below 2^62: no offset arithmetic can overflow.
+void checkStrides(const Strides& s, const Dims& dims, ScalarType type) {
+    double reach = 0;
+    for (int a = 0; a < 3; ++a) {
         if (s[a] <= 0) {
             std::ostringstream m;
             m << "volume view: stride "
               << "xyz"[a] << " is " << s[a] << " (expected a positive number of elements)";
             throw InputError(m.str());
         }
+        reach += double(dims[a] - 1) * double(s[a]);
+    }
+    if (reach * double(scalarSize(type)) >= 4.6e18) {
+        std::ostringstream m;
+        m << "volume view: strides " << s[0] << ", " << s[1] << ", " << s[2]
+          << " reach past 2^62 bytes (expected the strides of an array in memory)";
+        throw InputError(m.str());
+    }
+}
+
+// denseStrides once the dims are checked (their products cannot overflow then).
+Strides checkedDenseStrides(const Dims& dims) {
+    checkDims(dims);
+    return denseStrides(dims);
 }
 
 void checkRange(const ValueRange& r) {
-    if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo > r.hi) {
+    if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo > r.hi ||
+        !std::isfinite(r.hi - r.lo)) {
         std::ostringstream m;
-        m << "volume view: value range [" << r.lo << ", " << r.hi << "] (expected finite lo <= hi)";
+        m << "volume view: value range [" << r.lo << ", " << r.hi
+          << "] (expected finite lo <= hi with a finite span)";
         throw InputError(m.str());
     }
 }
@@ -42,20 +77,8 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, cons
     : data_(data), type_(type), dims_(dims), strides_(strides) {
     if (!data) throw InputError("volume view: the data pointer is null");
     // Sizes only: the memory is the caller's, nothing is allocated for it.
-    for (int a = 0; a < 3; ++a)
-        if (dims[a] <= 0) {
-            std::ostringstream m;
-            m << "volume view: dimension "
-              << "xyz"[a] << " is " << dims[a] << " (expected a positive size)";
-            throw InputError(m.str());
-        }
-    if (double(dims[0]) * double(dims[1]) * double(dims[2]) > double(kMaxVoxels)) {
-        std::ostringstream m;
-        m << "volume view: dims " << dims[0] << "x" << dims[1] << "x" << dims[2]
-          << " exceed the limit of " << kMaxVoxels << " voxels";
-        throw InputError(m.str());
-    }
-    checkStrides(strides);
+    checkDims(dims);
+    checkStrides(strides, dims, type);
     for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0) || !std::isfinite(spacing[a])) {
             std::ostringstream m;
@@ -72,13 +95,12 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, cons
     }
 }
 
-VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, const Vec3d& spacing,
-                       std::optional<ValueRange> range)
-    : VolumeView(data, type, dims, denseStrides(dims), spacing, range) {}
+VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims)
+    : VolumeView(data, type, dims, checkedDenseStrides(dims)) {}
 
 VolumeView::VolumeView(const Volume& v)
     : VolumeView(
-          v.bytes(), v.type(), v.dims(), denseStrides(v.dims()), v.spacing(),
+          v.bytes(), v.type(), v.dims(), checkedDenseStrides(v.dims()), v.spacing(),
           v.hasRange() ? std::optional<ValueRange>({v.rangeMin(), v.rangeMax()}) : std::nullopt) {}
 
 bool VolumeView::dense() const {

@@ -41,8 +41,7 @@ struct RenderControl {
     // output image then holds no frame (its contents are unspecified) and the renderer stays
     // usable. The Fourier and spatial methods check before and after their preprocessing and
     // once per slice batch (so a frame stops within tens of milliseconds, tests/api), the
-    // classic and pre-integrated methods (a frame takes milliseconds) before compositing and
-    // before the warp.
+    // classic and pre-integrated methods (a frame takes milliseconds) when the frame starts.
     const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -52,8 +51,9 @@ class FSW_API Renderer {
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Renders into `out`, resized to the view's size; its buffer is reused when it has room
-    // (no allocation per frame in an animation loop). Throws as said above.
+    // Renders into `out`, resized to the view's size; on the CPU its buffer is reused when it
+    // already has the view's size (no allocation per frame in an animation loop; the OpenCL
+    // backends read the frame back into a new image). Throws as said above.
     virtual void render(const TransferFunction& tf, const View& view, Image& out,
                         RenderStats* stats = nullptr, const RenderControl* control = nullptr) = 0;
     // The same into a new image.
@@ -65,8 +65,9 @@ class FSW_API Renderer {
     virtual void invalidate(const VolumeView& volume) = 0;
 
     const RenderOptions& options() const { return options_; }
-    // Replaces the options; validated as by makeRenderer (the method and backend must stay
-    // those the renderer was made for). Caches that still apply are kept.
+    // Replaces the options; validated as by makeRenderer. The method must stay the one the
+    // renderer was made for; the backend and device may change. Caches that still apply are
+    // kept.
     void setOptions(const RenderOptions& options);
     Method method() const { return options_.method; }
     Backend backend() const { return options_.backend; }
@@ -89,9 +90,9 @@ class FSW_API Renderer {
 
 // Checks options against the method and backend they are for. Throws InputError naming the
 // field, its value and what is accepted, e.g. "RenderOptions::fourier.step is -1 (expected a
-// number in (0, 16])", or an option group that the method does not use ("fourier options
-// apply to Method::Fourier and Method::Spatial, not Method::Classic"; a group equal to its
-// defaults is never refused).
+// number of voxels in (0, 64])", or an option group that the method does not use
+// ("RenderOptions::fourier applies to Method::Fourier and Method::Spatial, not
+// Method::Classic"; a group equal to its defaults is never refused).
 FSW_API void validateOptions(const RenderOptions& options);
 
 // A renderer of options.method on options.backend for the volume (read once, see VolumeView).

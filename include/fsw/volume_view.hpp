@@ -34,15 +34,16 @@ class FSW_API VolumeView {
   public:
     VolumeView() = default;
     // `data` points at voxel (0, 0, 0). Throws InputError for a null pointer, dims that are not
-    // positive or overflow (kMaxVoxels), strides that are not positive, a spacing that is not
-    // positive and finite, or a given range that is not finite with lo <= hi. When `range` is
-    // not given it is computed from the data (min, max), and float data holding NaN or Inf is
-    // refused naming the first bad voxel (x, y, z).
+    // positive or overflow (kMaxVoxels), strides that are not positive or reach past 2^62
+    // bytes, a spacing that is not positive and finite, or a given range that is not finite
+    // with lo <= hi. When `range` is not given it is computed from the data (min, max), and
+    // float data holding NaN or Inf is refused naming the first bad voxel (x, y, z). The fourth
+    // argument is always the strides: a dense view with a spacing or range passes
+    // denseStrides(dims).
     VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
                const Vec3d& spacing = {1, 1, 1}, std::optional<ValueRange> range = std::nullopt);
-    // Dense, x fastest (denseStrides).
-    VolumeView(const void* data, ScalarType type, const Dims& dims,
-               const Vec3d& spacing = {1, 1, 1}, std::optional<ValueRange> range = std::nullopt);
+    // Dense, x fastest (denseStrides), unit spacing, the range computed.
+    VolumeView(const void* data, ScalarType type, const Dims& dims);
     // A view of a Volume's memory with its spacing and its range when one was set (by
     // setRange(), updateRange(), a reader or a generator) and not made stale by writing to its
     // samples since; otherwise the range is computed from the data.

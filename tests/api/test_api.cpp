@@ -16,7 +16,11 @@ using namespace fsw;
 
 namespace {
 
-constexpr int kN = 20;  // the test volume: kN^3, band-limited and smooth
+// The test volume: band-limited and smooth, of three different sizes (an axis mixed up in a
+// stride walk changes the image).
+constexpr int kX = 20, kY = 17, kZ = 23;
+constexpr int kN = 20;  // the period of the samples
+const Dims kDims{kX, kY, kZ};
 
 // Voxel (x, y, z) of the test volume, a few low frequencies in [0, 200].
 float sample(int x, int y, int z) {
@@ -27,22 +31,22 @@ float sample(int x, int y, int z) {
 
 // The same volume dense, x fastest (a C-order array a[z][y][x]).
 std::vector<float> cOrder() {
-    std::vector<float> v(std::size_t(kN) * kN * kN);
-    for (int z = 0; z < kN; ++z)
-        for (int y = 0; y < kN; ++y)
-            for (int x = 0; x < kN; ++x) v[std::size_t((z * kN + y) * kN + x)] = sample(x, y, z);
+    std::vector<float> v(std::size_t(kX) * kY * kZ);
+    for (int z = 0; z < kZ; ++z)
+        for (int y = 0; y < kY; ++y)
+            for (int x = 0; x < kX; ++x) v[std::size_t((z * kY + y) * kX + x)] = sample(x, y, z);
     return v;
 }
 
 // x slowest, z fastest, with a gap of `pad` elements after every z run: a Fortran-order
 // a(z, y, x) cut out of a larger array.
 std::vector<float> xSlowest(int pad, Strides& strides) {
-    const int64_t rz = kN + pad;
-    strides = {rz * kN, rz, 1};
-    std::vector<float> v(std::size_t(rz * kN * kN), std::nanf(""));  // the gaps are never read
-    for (int x = 0; x < kN; ++x)
-        for (int y = 0; y < kN; ++y)
-            for (int z = 0; z < kN; ++z)
+    const int64_t rz = kZ + pad;
+    strides = {rz * kY, rz, 1};
+    std::vector<float> v(std::size_t(rz * kY * kX), std::nanf(""));  // the gaps are never read
+    for (int x = 0; x < kX; ++x)
+        for (int y = 0; y < kY; ++y)
+            for (int z = 0; z < kZ; ++z)
                 v[std::size_t(x * strides[0] + y * rz + z)] = sample(x, y, z);
     return v;
 }
@@ -85,8 +89,8 @@ TEST(VolumeView, StridedAndFortranOrderRenderBitForBitAsTheCOrderCopy) {
     const std::vector<float> c = cOrder();
     Strides s;
     const std::vector<float> f = xSlowest(3, s);
-    const VolumeView dense(c.data(), ScalarType::Float32, {kN, kN, kN});
-    const VolumeView strided(f.data(), ScalarType::Float32, {kN, kN, kN}, s);
+    const VolumeView dense(c.data(), ScalarType::Float32, kDims);
+    const VolumeView strided(f.data(), ScalarType::Float32, kDims, s);
     EXPECT_TRUE(dense.dense());
     EXPECT_FALSE(strided.dense());
     EXPECT_EQ(strided.range().lo, dense.range().lo);
@@ -105,16 +109,16 @@ TEST(VolumeView, StridedAndFortranOrderRenderBitForBitAsTheCOrderCopy) {
 
 TEST(VolumeView, IntegerTypesThroughStridesMatchAVolume) {
     // uint16 in x-slowest order against a Volume holding the same samples.
-    Volume vol({kN, kN, kN}, ScalarType::UInt16);
-    std::vector<uint16_t> buf(std::size_t(kN) * kN * kN);
-    for (int z = 0; z < kN; ++z)
-        for (int y = 0; y < kN; ++y)
-            for (int x = 0; x < kN; ++x) {
+    Volume vol(kDims, ScalarType::UInt16);
+    std::vector<uint16_t> buf(std::size_t(kX) * kY * kZ);
+    for (int z = 0; z < kZ; ++z)
+        for (int y = 0; y < kY; ++y)
+            for (int x = 0; x < kX; ++x) {
                 const uint16_t v = uint16_t(std::lround(sample(x, y, z) * 100));
                 vol.setValueAt(vol.index(x, y, z), v);
-                buf[std::size_t((x * kN + y) * kN + z)] = v;
+                buf[std::size_t((x * kY + y) * kZ + z)] = v;
             }
-    const VolumeView view(buf.data(), ScalarType::UInt16, {kN, kN, kN}, Strides{kN * kN, kN, 1});
+    const VolumeView view(buf.data(), ScalarType::UInt16, kDims, Strides{kY * kZ, kZ, 1});
     const RenderOptions o = optionsFor(Method::Classic);
     EXPECT_TRUE(sameImage(makeRenderer(vol, o)->render(rampTF(), smallView()),
                           makeRenderer(view, o)->render(rampTF(), smallView())));
@@ -122,7 +126,7 @@ TEST(VolumeView, IntegerTypesThroughStridesMatchAVolume) {
 
 TEST(VolumeView, DoesNotCopyAndInvalidateReadsTheDataAgain) {
     std::vector<float> data = cOrder();
-    const VolumeView view(data.data(), ScalarType::Float32, {kN, kN, kN}, {1, 1, 1},
+    const VolumeView view(data.data(), ScalarType::Float32, kDims, denseStrides(kDims), {1, 1, 1},
                           ValueRange{0, 200});
     for (Method m : kMethods) {
         const RenderOptions o = optionsFor(m);
@@ -135,44 +139,69 @@ TEST(VolumeView, DoesNotCopyAndInvalidateReadsTheDataAgain) {
         EXPECT_FALSE(sameImage(first, changed)) << "method " << int(m);
         // A renderer made before keeps its own representation until told...
         EXPECT_TRUE(sameImage(first, before->render(rampTF(), smallView()))) << int(m);
+        // ...also for a view along another principal axis, whose slices it had not built yet
+        // (read from its own copy, not from the caller's memory)...
+        const VolumeView old(keep.data(), ScalarType::Float32, kDims, denseStrides(kDims),
+                             {1, 1, 1}, ValueRange{0, 200});
+        EXPECT_TRUE(sameImage(makeRenderer(old, o)->render(rampTF(), smallView(90, 10)),
+                              before->render(rampTF(), smallView(90, 10))))
+            << int(m);
         // ...and after invalidate() renders the new data, as a fresh renderer does.
         before->invalidate(view);
         EXPECT_TRUE(sameImage(changed, before->render(rampTF(), smallView()))) << int(m);
+        EXPECT_THROW(before->invalidate(VolumeView()), InputError);
         data = keep;
     }
 }
 
 TEST(VolumeView, RangeIsComputedNaNRefusedWithThePositionAndBadArgumentsNamed) {
     std::vector<float> data = cOrder();
-    const VolumeView view(data.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(data.data(), ScalarType::Float32, kDims);
     float lo = data[0], hi = data[0];
     for (float v : data) lo = std::min(lo, v), hi = std::max(hi, v);
     EXPECT_EQ(view.range().lo, lo);
     EXPECT_EQ(view.range().hi, hi);
-    data[std::size_t((7 * kN + 5) * kN + 3)] = std::nanf("");
+    // Two bad voxels in different slices (so in different threads' chunks): the first in z
+    // order is named.
+    data[std::size_t((15 * kY + 2) * kX + 1)] = std::nanf("");
+    data[std::size_t((7 * kY + 5) * kX + 3)] = std::nanf("");
     try {
-        VolumeView bad(data.data(), ScalarType::Float32, {kN, kN, kN});
+        VolumeView bad(data.data(), ScalarType::Float32, kDims);
         FAIL() << "NaN accepted";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("NaN at voxel (3, 5, 7)"), std::string::npos)
             << e.what();
     }
     // A given range skips the scan, but the renderer still refuses the NaN.
-    const VolumeView given(data.data(), ScalarType::Float32, {kN, kN, kN}, {1, 1, 1},
+    const VolumeView given(data.data(), ScalarType::Float32, kDims, denseStrides(kDims), {1, 1, 1},
                            ValueRange{0, 200});
-    EXPECT_THROW(makeRenderer(given, optionsFor(Method::Classic)), InputError);
+    try {
+        makeRenderer(given, optionsFor(Method::Classic));
+        FAIL() << "NaN accepted with a given range";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("NaN at voxel (3, 5, 7)"), std::string::npos)
+            << e.what();
+    }
     EXPECT_THROW(VolumeView(nullptr, ScalarType::UInt8, {4, 4, 4}), InputError);
-    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kN, 0, kN}), InputError);
-    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kN, kN, kN}, Strides{1, -kN, 1}),
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {kX, 0, kZ}), InputError);
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, kDims, Strides{1, -kX, 1}),
                  InputError);
-    EXPECT_THROW(
-        VolumeView(data.data(), ScalarType::Float32, {kN, kN, kN}, {1, 1, 1}, ValueRange{2, 1}),
-        InputError);
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, kDims, denseStrides(kDims), {1, 1, 1},
+                            ValueRange{2, 1}),
+                 InputError);
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, kDims, denseStrides(kDims), {1, 1, 1},
+                            ValueRange{-1e308, 1e308}),
+                 InputError);  // a span that overflows
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, {int64_t(1) << 32, 1 << 20, 1}),
+                 InputError);  // dims whose dense strides would overflow
+    EXPECT_THROW(VolumeView(data.data(), ScalarType::Float32, kDims,
+                            Strides{1, int64_t(1) << 40, int64_t(1) << 60}),
+                 InputError);  // strides that reach past any memory
 }
 
 TEST(VolumeView, AVolumeWithoutUpdateRangeStillRenders) {
     // Filled through bytes() with no updateRange(): the view computes the range.
-    Volume vol({kN, kN, kN}, ScalarType::Float32);
+    Volume vol(kDims, ScalarType::Float32);
     const std::vector<float> c = cOrder();
     std::memcpy(vol.bytes(), c.data(), c.size() * sizeof(float));
     EXPECT_FALSE(vol.hasRange());
@@ -193,7 +222,7 @@ TEST(VolumeView, AVolumeWithoutUpdateRangeStillRenders) {
 TEST(RendererApi, DefaultMethodIsFourierAndEveryMethodReusesTheImage) {
     EXPECT_EQ(RenderOptions().method, Method::Fourier);
     const std::vector<float> c = cOrder();
-    const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(c.data(), ScalarType::Float32, kDims);
     EXPECT_EQ(makeRenderer(view)->method(), Method::Fourier);
     for (Method m : kMethods) {
         std::unique_ptr<Renderer> r = makeRenderer(view, optionsFor(m));
@@ -214,7 +243,7 @@ TEST(RendererApi, DefaultMethodIsFourierAndEveryMethodReusesTheImage) {
 
 TEST(RendererApi, OptionsAreCheckedInTheLibrarysTerms) {
     const std::vector<float> c = cOrder();
-    const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(c.data(), ScalarType::Float32, kDims);
     auto message = [&](const RenderOptions& o) -> std::string {
         try {
             makeRenderer(view, o);
@@ -260,7 +289,7 @@ TEST(RendererApi, OptionsAreCheckedInTheLibrarysTerms) {
 
 TEST(RendererApi, ProgressRisesToOneAndCancelStopsTheNextBatch) {
     const std::vector<float> c = cOrder();
-    const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(c.data(), ScalarType::Float32, kDims);
     for (Method m : {Method::Fourier, Method::Spatial}) {
         std::unique_ptr<Renderer> r = makeRenderer(view, optionsFor(m));
         std::vector<double> seen;
@@ -359,7 +388,7 @@ RenderOptions singleThreaded(Method m) {
 
 TEST(RendererApi, DistinctRenderersRenderConcurrentlyOnTheCpu) {
     const std::vector<float> c = cOrder();
-    const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(c.data(), ScalarType::Float32, kDims);
     for (Method m : kMethods) {
         std::unique_ptr<Renderer> a = makeRenderer(view, singleThreaded(m));
         std::unique_ptr<Renderer> b = makeRenderer(view, singleThreaded(m));
@@ -382,7 +411,7 @@ TEST(RendererApi, DistinctRenderersRenderConcurrentlyOnTheCpu) {
 TEST(RendererApiOpenCL, DistinctRenderersShareADeviceConcurrentlyAndCancel) {
     if (listOpenCLDevices().empty()) GTEST_SKIP() << "no OpenCL device in this process";
     const std::vector<float> c = cOrder();
-    const VolumeView view(c.data(), ScalarType::Float32, {kN, kN, kN});
+    const VolumeView view(c.data(), ScalarType::Float32, kDims);
     for (Method m : {Method::Classic, Method::Preintegrated, Method::Fourier}) {
         RenderOptions o = singleThreaded(m);
         o.backend = Backend::OpenCL;

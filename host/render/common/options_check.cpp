@@ -77,6 +77,10 @@ void checkGroups(const RenderOptions& o) {
             "RenderOptions::fourier applies to Method::Fourier and Method::Spatial, "
             "not " +
             m + " (leave it at its defaults)");
+    if (o.method == Method::Spatial && o.fourier.window != f0.window)
+        throw InputError(
+            "RenderOptions::fourier.window applies to Method::Fourier only (the "
+            "spatial filters have no spectrum to window)");
     if (o.method != Method::Spatial && o.fourier.filter != f0.filter)
         throw InputError("RenderOptions::fourier.filter applies to Method::Spatial only, not " + m);
     const bool slabs = fourierLike && o.fourier.classify == FourierOptions::Classify::Preintegrated;
