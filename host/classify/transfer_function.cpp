@@ -255,8 +255,49 @@ TransferFunction TransferFunction::preset(const std::string& name) {
 TransferFunction TransferFunction::fromJsonText(const std::string& text, const std::string& what,
                                                 double volumeMin, double volumeMax) {
     json doc;
+    // Where the parser is, for messages about errors found while parsing (a number overflow
+    // names its field: "points[0].x").
+    struct Frame {
+        bool array;
+        std::string key;
+        std::size_t index;
+    };
+    std::vector<Frame> stack;
+    auto where = [&] {
+        std::string w;
+        for (const Frame& f : stack) {
+            if (f.array)
+                w += "[" + std::to_string(f.index) + "]";
+            else if (!f.key.empty())
+                w += (w.empty() ? "" : ".") + f.key;
+        }
+        return w.empty() ? std::string("(top level)") : w;
+    };
+    const json::parser_callback_t track = [&](int, json::parse_event_t ev, json& parsed) {
+        switch (ev) {
+            case json::parse_event_t::object_start:
+                stack.push_back({false, "", 0});
+                break;
+            case json::parse_event_t::array_start:
+                stack.push_back({true, "", 0});
+                break;
+            case json::parse_event_t::key:
+                if (!stack.empty() && parsed.is_string())
+                    stack.back().key = parsed.get<std::string>();
+                break;
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                if (!stack.empty()) stack.pop_back();
+                if (!stack.empty() && stack.back().array) ++stack.back().index;
+                break;
+            case json::parse_event_t::value:
+                if (!stack.empty() && stack.back().array) ++stack.back().index;
+                break;
+        }
+        return true;
+    };
     try {
-        doc = json::parse(text);
+        doc = json::parse(text, track);
     } catch (const json::parse_error& e) {
         // e.what() carries "[json.exception.parse_error.101] parse error at line L, column C: ..."
         std::string msg = e.what();
@@ -264,6 +305,13 @@ TransferFunction TransferFunction::fromJsonText(const std::string& text, const s
         if (pos != std::string::npos) msg = msg.substr(pos + 2);
         throw InputError(what + ": malformed JSON: " + msg + " (byte " + std::to_string(e.byte) +
                          ")");
+    } catch (const json::exception& e) {
+        // e.g. out_of_range.406 "number overflow parsing '1e400'"
+        std::string msg = e.what();
+        const auto pos = msg.find("] ");
+        if (pos != std::string::npos) msg = msg.substr(pos + 2);
+        throw InputError(what + ": " + where() + ": invalid JSON: " + msg +
+                         " (expected finite numbers within the range of a double)");
     }
     if (!doc.is_object())
         throw InputError(what + ": top level is a " + typeName(doc) +
@@ -364,6 +412,16 @@ TransferFunction TransferFunction::fromJsonFile(const std::string& path, double 
         throw InputError(path + ": transfer function file not found");
     if (std::filesystem::is_directory(path, ec))
         throw InputError(path + ": is a directory (expected a transfer function JSON file)");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(path + ": is not a regular file (expected a transfer function JSON file)");
+    constexpr std::uintmax_t kMaxBytes = std::uintmax_t(16) << 20;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec)
+        throw InputError(path + ": cannot read the transfer function file's size (" + ec.message() +
+                         ")");
+    if (size > kMaxBytes)
+        throw InputError(path + ": transfer function file is " + std::to_string(size) +
+                         " bytes (expected at most 16 MiB)");
     std::ifstream f(path, std::ios::binary);
     if (!f) {
         const int err = errno;

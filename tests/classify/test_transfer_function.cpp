@@ -2,6 +2,7 @@
 // classification table built from them.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "classify/classification_lut.hpp"
@@ -273,4 +274,32 @@ TEST(ClassificationLut, OpacityCorrectionMatchesPowDefinition) {
                 }
             }
         }
+}
+
+// Issue 19 row 8: a number beyond double's range was an uncaught nlohmann out_of_range.
+TEST_F(TransferFunctionFiles, Issue19NumberOverflowNamesTheFileAndField) {
+    const std::string p = write("big.json", R"({"points": [{"x": 0, "rgb": [1, 1, 1], "alpha": 1},)"
+                                            R"( {"x": 1, "rgb": [1, 1e400, 1], "alpha": 1}]})");
+    expectInputError([&] { TransferFunction::fromJsonFile(p); },
+                     {p + ": ", "points[1].rgb[1]", "1e400", "expected finite numbers"});
+    expectInputError(
+        [&] { TransferFunction::fromJsonText(R"({"points": [{"x": 1e400}]})", "t.json"); },
+        {"t.json: ", "points[0].x", "1e400"});
+}
+
+// Issue 19 row 4: --tf /dev/zero read without end; non-regular and over-16-MiB files are
+// refused before reading.
+TEST_F(TransferFunctionFiles, Issue19DevZeroAndHugeFilesAreRefused) {
+    expectInputError([&] { TransferFunction::fromJsonFile("/dev/zero"); },
+                     {"/dev/zero: ", "not a regular file"});
+    expectInputError([&] { TransferFunction::fromSpec("/dev/zero"); },
+                     {"/dev/zero: ", "not a regular file"});
+    const std::string p = path("huge.json");
+    {
+        std::ofstream f(p, std::ios::binary);
+        f << "{\"points\": [";
+        f << std::string((std::size_t(16) << 20) + 10, ' ');
+        f << "]}";
+    }
+    expectInputError([&] { TransferFunction::fromJsonFile(p); }, {p + ": ", "at most 16 MiB"});
 }
