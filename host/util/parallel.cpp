@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -13,9 +14,9 @@
 namespace fsw {
 
 int resolveThreads(int requested) {
-    if (requested > 0) return requested;
+    if (requested > 0) return std::min(requested, kMaxParallelThreads);
     const unsigned n = std::thread::hardware_concurrency();
-    return n == 0 ? 1 : int(n);
+    return n == 0 ? 1 : std::min(int(n), kMaxParallelThreads);
 }
 
 namespace {

@@ -5,7 +5,12 @@
 
 namespace fsw {
 
-// Number of threads for `requested` (0 = all hardware threads).
+// Most threads a loop runs on: the cap validateOptions puts on RenderOptions::threads.
+constexpr int kMaxParallelThreads = 256;
+
+// Number of threads for `requested` (0 = all hardware threads), at most
+// kMaxParallelThreads: a larger request runs on 256 threads rather than making an arena of
+// that many slots.
 int resolveThreads(int requested);
 
 // Calls fn(begin, end) on disjoint chunks covering [0, n), on up to `threads` threads.
