@@ -1,6 +1,8 @@
 // Volume loading for the command-line tool.
 #include "volume_options.hpp"
 
+#include <sstream>
+
 #include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/volume_io.hpp"
@@ -40,7 +42,18 @@ Volume VolumeOptions::load() const {
     } else {
         v = readVolume(path);
     }
-    if (!spacing.empty()) v.setSpacing({spacing[0], spacing[1], spacing[2]});
+    if (!spacing.empty()) {
+        for (int a = 0; a < 3; ++a) {
+            if (!(spacing[a] >= 1e-6 && spacing[a] <= 1e6)) {
+                std::ostringstream m;
+                m << "--spacing: "
+                  << "xyz"[a] << " is " << spacing[a]
+                  << " (expected a voxel spacing in [1e-6, 1e6])";
+                throw InputError(m.str());
+            }
+        }
+        v.setSpacing({spacing[0], spacing[1], spacing[2]});
+    }
     return v;
 }
 

@@ -2,6 +2,7 @@
 #include "fsw/factorization.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "fsw/error.hpp"
 
@@ -16,7 +17,14 @@ ShearWarp factorize(const Mat4& mView, const Dims& dims, const Vec3d& spacing) {
     ShearWarp f;
     const Vec3 v = viewDirection(mView);
     const double av[3] = {std::abs(v[0]), std::abs(v[1]), std::abs(v[2])};
-    if (av[0] + av[1] + av[2] < 1e-300) throw Error("factorize: degenerate view matrix");
+    if (!(av[0] + av[1] + av[2] >= 1e-300) || !std::isfinite(av[0] + av[1] + av[2])) {
+        std::ostringstream m;
+        m << "factorize: degenerate view matrix: its view direction is (" << v[0] << ", " << v[1]
+          << ", " << v[2]
+          << ") (expected a finite, non-zero direction: check the view's zoom, angles or "
+             "matrix and the volume spacing)";
+        throw InputError(m.str());
+    }
     int c = 2;
     if (av[0] > av[1] && av[0] > av[2])
         c = 0;

@@ -177,3 +177,41 @@ TEST(View, ViewAlongTurnsTheDirectionTowardTheViewer) {
     }
     EXPECT_THROW(viewAlong({0, 0, 0}, 8, 8), InputError);
 }
+
+// Issue 19 rows 6 and 7: non-finite angles and degenerate views are InputErrors naming what
+// made them so.
+TEST(Factorization, Issue19NonFiniteAnglesAndDegenerateViewsAreInputErrors) {
+    const Dims dims{16, 16, 16};
+    const double bad[] = {std::nan(""), INFINITY, -INFINITY};
+    for (const double x : bad) {
+        for (int which = 0; which < 3; ++which) {
+            View v;
+            v.width = v.height = 32;
+            (which == 0 ? v.azimuth : which == 1 ? v.elevation : v.roll) = x;
+            const char* name = which == 0   ? "View::azimuth"
+                               : which == 1 ? "View::elevation"
+                                            : "View::roll";
+            try {
+                viewMatrix(v, dims, {1, 1, 1});
+                ADD_FAILURE() << name << " = " << x << " accepted";
+            } catch (const InputError& e) {
+                EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+                EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << e.what();
+            }
+        }
+    }
+    View v;
+    v.width = v.height = 32;
+    EXPECT_THROW(viewMatrix(v, dims, {1e300, 1e300, 1e300}), InputError);
+    v.zoom = 1e-300;
+    EXPECT_THROW(viewMatrix(v, dims, {1, 1, 1}), InputError);
+    Mat4 zero = Mat4::identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) zero.m[r][c] = 0;
+    try {
+        factorize(zero, dims, {1, 1, 1});
+        ADD_FAILURE() << "degenerate matrix accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("view direction"), std::string::npos) << e.what();
+    }
+}
