@@ -1,9 +1,13 @@
 // fsw render: render a volume (or the built-in dataset) to an image file.
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 #include "commands.hpp"
 #include "fsw/backend.hpp"
@@ -42,6 +46,29 @@ struct RenderArgs {
     std::string backend;  // empty: FSW_BACKEND, else cpu
     int device = -1;      // -1: FSW_DEVICE, else 0
 };
+
+// -o: a path that cannot be written (missing folder, read-only or virtual file system, name
+// too long) is bad input, refused before the volume is loaded. writeImage writes
+// "<path>.tmp<ext>" first and renames it, so that is the name probed (and removed).
+void checkOutputPath(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+        throw InputError(
+            "-o " + path + ": cannot write the image: folder " + parent.string() +
+            (std::filesystem::exists(parent, ec) ? " is not a folder" : " does not exist") +
+            " (expected a path in an existing, writable folder)");
+    const std::string tmp = path + ".tmp" + std::filesystem::path(path).extension().string();
+    errno = 0;
+    std::FILE* probe = std::fopen(tmp.c_str(), "wb");
+    if (!probe) {
+        const int err = errno;
+        throw InputError("-o " + path + ": cannot write the image: cannot create " + tmp + " (" +
+                         std::strerror(err) + "; expected a path in a writable folder)");
+    }
+    std::fclose(probe);
+    std::filesystem::remove(tmp, ec);
+}
 
 std::pair<int, int> parseSize(const std::string& s) {
     int w = 0, h = 0;
@@ -238,6 +265,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                              " (expected a number in (0, 1000])");
         std::array<float, 3> bg{0, 0, 0};
         const bool opaque = parseBackground(a->background, bg);
+        checkOutputPath(a->output);
         const Volume vol = a->volume.load();
         std::string tfSpec =
             !a->tf.empty() ? a->tf : (a->volume.builtIn() ? "iso-solid" : "grey-ramp");

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "fsw/backend.hpp"
 #include "fsw/image.hpp"
@@ -194,4 +195,43 @@ TEST(OpenCLCli, ListsDevicesAndRendersOnOpenCL) {
     const fsw::ImageDiff diff =
         fsw::compareImages(fsw::readImage(gpu.string()), fsw::readImage(cpu.string()));
     EXPECT_LE(diff.maxError, 1e-3) << "EXR is half float";
+}
+
+// Issue 19: hostile options and files exit 2 with a message naming the flag or file, the
+// field and what is accepted.
+TEST(Cli, Issue19HostileInputExitsTwoNamingTheOption) {
+    const fs::path dir = tempDir();
+    const fs::path out = dir / "never.png";
+    const fs::path tf = dir / "big.json";
+    { std::ofstream(tf) << R"({"points": [{"x": 1e400, "rgb": [1, 1, 1], "alpha": 1}]})"; }
+    struct Case {
+        std::string args;
+        std::vector<std::string> mustMention;
+    };
+    const std::string o = " -o " + out.string();
+    std::vector<Case> cases = {
+        {"render --tf /dev/zero" + o, {"/dev/zero", "not a regular file"}},        // row 4
+        {"render --threads 100000" + o, {"--threads", "100000", "256"}},           // row 5
+        {"render --spacing 1e300 1e300 1e300" + o, {"--spacing", "1e6"}},          // row 7
+        {"render --spacing 1e-300 1 1" + o, {"--spacing", "[1e-6, 1e6]"}},         // row 7
+        {"render --magnify 1e-300" + o, {"--magnify"}},                            // row 7
+        {"render --tf " + tf.string() + o, {"big.json", "points[0].x", "1e400"}},  // row 8
+        {"render -o /nonexistent/dir/x.png", {"/nonexistent/dir/x.png", "does not exist"}},
+        {"render -o /proc/x.png", {"/proc/x.png", "cannot write"}},  // row 9
+        {"render -o " + (dir / (std::string(300, 'n') + ".png")).string(),
+         {"cannot write", "File name too long"}},
+    };
+    for (const char* method : {"classic", "preintegrated", "fourier"})  // row 6
+        for (const char* flag : {"--azimuth", "--elevation", "--roll"})
+            for (const char* value : {"nan", "inf", "-inf"})
+                cases.push_back(
+                    {std::string("render --method ") + method + " " + flag + " " + value + o,
+                     {flag, "finite"}});
+    for (const Case& c : cases) {
+        const Result r = runCli(c.args);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+        for (const std::string& m : c.mustMention)
+            EXPECT_NE(r.output.find(m), std::string::npos) << c.args << "\n" << r.output;
+    }
+    EXPECT_FALSE(fs::exists(out)) << "a failed render left an output file";
 }
