@@ -1,10 +1,10 @@
 // Private helpers of the volume readers and writers.
 #include "io/io_util.hpp"
 
-#include <cctype>
 #include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +58,12 @@ uint64_t fileSize(const std::string& path, const std::string& what) {
     const uintmax_t n = fs::file_size(path, ec);
     if (ec) fail(what, "cannot read the file size (" + ec.message() + ")");
     return uint64_t(n);
+}
+
+std::string reasonOf(const std::exception& e, const std::string& path) {
+    const std::string m = e.what();
+    const std::string prefix = path + ": ";
+    return m.compare(0, prefix.size(), prefix) == 0 ? m.substr(prefix.size()) : m;
 }
 
 namespace {
@@ -198,6 +204,19 @@ void inflateExact(const uint8_t* src, std::size_t n, uint8_t* dst, std::size_t e
     }
 }
 
+void checkInflatable(const std::string& path, uint64_t compressedBytes, uint64_t expected,
+                     const std::string& what) {
+    // 1032:1 is deflate's largest ratio; the slack covers the wrappers' headers.
+    const uint64_t most = compressedBytes * 1032 + 4096;
+    if (compressedBytes < (uint64_t(1) << 50) / 1032 && expected > most) {
+        std::ostringstream s;
+        s << what << ": truncated data, " << compressedBytes
+          << " bytes of compressed data cannot hold the expected " << expected
+          << " bytes of samples (deflate expands at most 1032:1)";
+        fail(path, s.str());
+    }
+}
+
 static std::vector<uint8_t> deflateWith(const void* src, std::size_t n, int windowBits) {
     z_stream zs;
     std::memset(&zs, 0, sizeof zs);
@@ -231,7 +250,9 @@ std::vector<uint8_t> readMaybeGzipPrefix(const std::string& path, std::size_t ma
     return out;
 }
 
-std::size_t readMaybeGzip(const std::string& path, uint64_t offset, void* dst, std::size_t n) {
+std::size_t readMaybeGzip(const std::string& path, uint64_t offset, void* dst, std::size_t n,
+                          bool* more) {
+    if (more) *more = false;
     gzFile g = gzopen(path.c_str(), "rb");
     if (!g) fail(path, std::string("cannot open the file (") + std::strerror(errno) + ")");
     struct Closer {
@@ -267,8 +288,14 @@ std::size_t readMaybeGzip(const std::string& path, uint64_t offset, void* dst, s
             gzerror(g, &err);
             // Z_BUF_ERROR: the gzip stream ended in the middle (truncated file).
             if (err != Z_OK && err != Z_BUF_ERROR) gzFailure("cannot read the data");
-            break;
+            return total;
         }
+    }
+    if (more) {  // one byte past the n asked for
+        uint8_t extra = 0;
+        const int got = gzread(g, &extra, 1);
+        if (got < 0) gzFailure("cannot read the data");
+        *more = got > 0;
     }
     return total;
 }

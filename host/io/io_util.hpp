@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ std::string resolveRelative(const std::string& headerPath, const std::string& na
 uint64_t fileSize(const std::string& path);
 uint64_t fileSize(const std::string& path, const std::string& what);
 
+// The reason part of an InputError thrown by fail(path, reason) ("file not found").
+std::string reasonOf(const std::exception& e, const std::string& path);
+
 // Reads exactly n bytes at `offset` into dst; throws InputError "truncated" on a short read.
 void readExact(const std::string& path, uint64_t offset, void* dst, std::size_t n);
 // Reads up to maxBytes from `offset` (fewer at the end of the file).
@@ -53,6 +57,11 @@ void finishVolume(Volume& v, const std::string& path);
 // `what` names the stream in the message ("compressed data").
 void inflateExact(const uint8_t* src, std::size_t n, uint8_t* dst, std::size_t expected,
                   const std::string& path, const std::string& what);
+// Refuses, before anything is allocated, compressed data of `compressedBytes` that cannot
+// inflate to `expected` bytes: deflate expands at most 1032:1, so a tiny file declaring a
+// huge volume is refused at once (InputError "<path>: <what>: ...").
+void checkInflatable(const std::string& path, uint64_t compressedBytes, uint64_t expected,
+                     const std::string& what);
 // zlib-wrapped (deflate with zlib header) and gzip-wrapped compression (writers, tests).
 std::vector<uint8_t> zlibCompress(const void* src, std::size_t n);
 std::vector<uint8_t> gzipCompress(const void* src, std::size_t n);
@@ -62,8 +71,9 @@ std::vector<uint8_t> gzipCompress(const void* src, std::size_t n);
 std::vector<uint8_t> readMaybeGzipPrefix(const std::string& path, std::size_t maxBytes);
 // Reads up to n bytes at uncompressed `offset` of a file that may be gzip-compressed;
 // returns the count read (short at the end of the data). Throws InputError when the
-// stream is corrupt.
-std::size_t readMaybeGzip(const std::string& path, uint64_t offset, void* dst, std::size_t n);
+// stream is corrupt. With `more`, it is set to whether data follows the n bytes read.
+std::size_t readMaybeGzip(const std::string& path, uint64_t offset, void* dst, std::size_t n,
+                          bool* more = nullptr);
 
 // Writes bytes to a file (truncating it); throws InputError naming the path on failure.
 void writeFileBytes(const std::string& path, const void* data, std::size_t n);

@@ -77,6 +77,12 @@ Header parseHeader(const std::string& path, uint64_t fsize) {
         }
         const std::string key = trim(line.substr(0, eq));
         const std::string value = trim(line.substr(eq + 1));
+        if (h.fields.count(lower(key))) {
+            std::ostringstream s;
+            s << "duplicate key '" << key << "' on line " << lineNo << " (first written as '"
+              << h.names[lower(key)] << "'; expected each key once)";
+            io::fail(path, s.str());
+        }
         h.fields[lower(key)] = value;
         h.names[lower(key)] = key;
         if (lower(key) == "elementdatafile") {
@@ -234,8 +240,12 @@ Volume readMetaImage(const std::string& path) {
     uint64_t dsize = 0;
     try {
         dsize = io::fileSize(dataPath);
-    } catch (const InputError&) {
-        io::fail(path, "data file '" + dataName + "' (ElementDataFile) not found at " + dataPath);
+    } catch (const InputError& e) {
+        const std::string why = io::reasonOf(e, dataPath);
+        if (why == "file not found")
+            io::fail(path,
+                     "data file '" + dataName + "' (ElementDataFile) not found at " + dataPath);
+        io::fail(path, "data file '" + dataName + "' (ElementDataFile) at " + dataPath + " " + why);
     }
     // Data errors name the header and, when detached, the data file.
     const std::string where = dataPath == path ? "" : "data file " + dataPath + ": ";
@@ -271,11 +281,8 @@ Volume readMetaImage(const std::string& path) {
         }
     }
 
-    Volume v(dims, type, spacing);
-    if (!compressed) {
-        io::readExact(dataPath, offset, v.bytes(), v.byteSize());
-    } else {
-        uint64_t n = dsize - offset;
+    uint64_t n = dsize - offset;  // compressed bytes
+    if (compressed) {
         if (compressedSize > 0) {
             if (uint64_t(compressedSize) > n) {
                 std::ostringstream s;
@@ -285,6 +292,14 @@ Volume readMetaImage(const std::string& path) {
             }
             n = uint64_t(compressedSize);
         }
+        // Before the volume is allocated: a tiny stream cannot declare a huge volume.
+        io::checkInflatable(path, n, dataBytes, where + "compressed data");
+    }
+
+    Volume v(dims, type, spacing);
+    if (!compressed) {
+        io::readExact(dataPath, offset, v.bytes(), v.byteSize());
+    } else {
         std::vector<uint8_t> packed(n);
         io::readExact(dataPath, offset, packed.data(), packed.size());
         io::inflateExact(packed.data(), packed.size(), v.bytes(), v.byteSize(), path,

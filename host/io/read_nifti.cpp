@@ -147,10 +147,13 @@ Volume readNifti(const std::string& path) {
     checkVolumeSize(dims, scalarSize(stored), path);
     const uint64_t dataBytes =
         uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * scalarSize(stored);
-    if (!(h.voxOffset >= 348) || !std::isfinite(h.voxOffset) ||
+    // The samples start at or after byte 352 (the header plus the 4-byte extension flag) and
+    // no later than 2^48 bytes into the data, so that offset + size cannot overflow.
+    constexpr double kMaxVoxOffset = 281474976710656.0;  // 2^48
+    if (!(h.voxOffset >= 352) || !(h.voxOffset <= kMaxVoxOffset) ||
         h.voxOffset != std::floor(h.voxOffset)) {
         std::ostringstream s;
-        s << "vox_offset is " << h.voxOffset << " (expected a whole number >= 352)";
+        s << "vox_offset is " << h.voxOffset << " (expected a whole number in [352, 2^48])";
         io::fail(path, s.str());
     }
     const uint64_t offset = uint64_t(h.voxOffset);
@@ -161,6 +164,16 @@ Volume readNifti(const std::string& path) {
           << " samples), actual file size " << fsize << " bytes";
         io::fail(path, s.str());
     }
+    if (!gz && fsize > offset + dataBytes) {
+        std::ostringstream s;
+        s << "data longer than the header says: expected " << offset + dataBytes
+          << " bytes (vox_offset " << offset << " + " << io::dimsString(dims) << " "
+          << scalarName(stored) << " samples), actual file size " << fsize << " bytes";
+        io::fail(path, s.str());
+    }
+
+    // Before the volume is allocated: a tiny gzip file cannot declare a huge volume.
+    if (gz) io::checkInflatable(path, fsize, offset + dataBytes, "gzip data");
 
     // nifticlib interprets the header (byte swapping, dims, pixdim, scaling) from the bytes
     // read above; nifti_image_read() would refuse mixed-case extensions such as ".Nii".
@@ -188,12 +201,21 @@ Volume readNifti(const std::string& path) {
     // short read (with only a warning on stderr) and silently replaces NaN/Inf floats by 0,
     // which would hide truncated files and bypass the NaN policy.
     auto readSamples = [&](uint8_t* dst) {
-        const std::size_t got = io::readMaybeGzip(path, offset, dst, std::size_t(dataBytes));
+        bool more = false;
+        const std::size_t got =
+            io::readMaybeGzip(path, offset, dst, std::size_t(dataBytes), gz ? &more : nullptr);
         if (got != std::size_t(dataBytes)) {
             std::ostringstream s;
             s << "truncated data: expected " << dataBytes << " bytes of " << io::dimsString(dims)
               << " " << scalarName(stored) << " samples at vox_offset " << offset << ", got " << got
               << (gz ? " (gzip stream ended early)" : "");
+            io::fail(path, s.str());
+        }
+        if (more) {  // data past what the header says: the dims are wrong
+            std::ostringstream s;
+            s << "data longer than the header says: expected " << dataBytes << " bytes of "
+              << io::dimsString(dims) << " " << scalarName(stored) << " samples at vox_offset "
+              << offset << ", the gzip stream holds more (dims disagree with the data size)";
             io::fail(path, s.str());
         }
         if (h.swap) io::swapBytes(dst, n, scalarSize(stored));

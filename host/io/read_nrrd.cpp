@@ -13,6 +13,7 @@
 // surprises); int, uint, (u)llong and block are refused with the list of supported types.
 #include <teem/nrrd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
@@ -33,6 +34,8 @@ using io::lower;
 using io::trim;
 
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
+// Longest ascii sample token accepted (Teem scans tokens into a fixed-size buffer).
+constexpr std::size_t kMaxAsciiToken = 256;
 const char* kSupportedTypes =
     "uchar/uint8, ushort/uint16, short/int16 or float (signed char and double are converted)";
 
@@ -211,11 +214,15 @@ NrrdHeader preParse(const std::string& path) {
                 h.singleDataPath = data;
                 try {
                     io::fileSize(data);
-                } catch (const InputError&) {
-                    io::fail(path, "detached data file '" + toks[0] +
-                                       "' (field 'data file') "
-                                       "not found at " +
-                                       data);
+                } catch (const InputError& e) {
+                    const std::string why = io::reasonOf(e, data);
+                    if (why == "file not found")
+                        io::fail(path, "detached data file '" + toks[0] +
+                                           "' (field 'data file') "
+                                           "not found at " +
+                                           data);
+                    io::fail(path, "detached data file '" + toks[0] + "' (field 'data file') at " +
+                                       data + " " + why);
                 }
             }
         }
@@ -258,6 +265,41 @@ struct NrrdGuard {
 
 Volume readNrrd(const std::string& path) {
     const NrrdHeader h = preParse(path);
+    const bool ascii = h.encoding == nrrdEncodingTypeAscii;
+    if ((ascii || h.encoding == nrrdEncodingTypeGzip) && !h.singleDataPath.empty()) {
+        const std::string& dataPath = h.singleDataPath;
+        const uint64_t offset = dataPath == path ? h.headerEnd : 0;
+        const uint64_t fsize = io::fileSize(dataPath);
+        const uint64_t avail = fsize > offset ? fsize - offset : 0;
+        const std::string what =
+            dataPath == path ? std::string("data") : "data file " + dataPath + ": data";
+        if (!ascii) {
+            const uint64_t expected = uint64_t(h.sizes[0]) * uint64_t(h.sizes[1]) *
+                                      uint64_t(h.sizes[2]) * nrrdTypeSize[h.type];
+            io::checkInflatable(path, avail, expected, "gzip " + what);
+        } else {
+            // Teem scans each ascii token into a fixed buffer: refuse long tokens first.
+            const std::vector<uint8_t> text = io::readUpTo(dataPath, offset, std::size_t(avail));
+            std::size_t run = 0, at = 0;
+            for (std::size_t i = 0; i < text.size(); ++i) {
+                const unsigned char c = text[i];
+                if (std::isspace(c) || c == ',') {
+                    run = 0;
+                } else if (++run > kMaxAsciiToken) {
+                    at = i + 1 - run;
+                    std::ostringstream s;
+                    s << "ascii " << what << ": a token at byte " << offset + at
+                      << " is longer than " << kMaxAsciiToken
+                      << " characters (expected numbers separated by white space)";
+                    io::fail(path, s.str());
+                }
+            }
+        }
+    } else if (ascii) {
+        io::fail(path,
+                 "encoding 'ascii' with several data files or standard input is not "
+                 "supported (expected a single data file)");
+    }
 
     // gzip data in one file without line/byte skips (the common case) is inflated here:
     // Teem parses the header only (skipData). Teem's own gzip reader leaks its zlib state

@@ -1,0 +1,235 @@
+// Hostile input to the volume readers (issue 19): each refused with an InputError naming the
+// file, the field and what is accepted, before anything large is allocated.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nifti/nifti1.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fsw/error.hpp"
+#include "fsw/volume.hpp"
+#include "fsw/volume_io.hpp"
+#include "io/io_util.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace fsw;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+class HostileInput : public test::TempDirTest {
+  protected:
+    HostileInput() : TempDirTest("fsw_hostile_io_") {}
+};
+
+void writeFile(const std::string& path, const std::string& bytes) {
+    std::ofstream f(path, std::ios::binary);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+    ASSERT_TRUE(f.good()) << path;
+}
+
+std::string gzip(const std::string& s) {
+    const std::vector<uint8_t> z = io::gzipCompress(s.data(), s.size());
+    return std::string(z.begin(), z.end());
+}
+std::string zlib(const std::string& s) {
+    const std::vector<uint8_t> z = io::zlibCompress(s.data(), s.size());
+    return std::string(z.begin(), z.end());
+}
+
+void expectInputError(const std::function<void()>& fn, const std::vector<std::string>& parts) {
+    try {
+        fn();
+        ADD_FAILURE() << "no InputError thrown (expected one mentioning '" << parts.at(0) << "')";
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        for (const std::string& p : parts) EXPECT_THAT(msg, HasSubstr(p));
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "wrong exception type: " << e.what();
+    }
+}
+
+// A uint8 NIfTI-1 file of dims d whose data is `data`.
+std::string nifti(const Dims& d, const std::string& data, float voxOffset = 352) {
+    nifti_1_header h;
+    std::memset(&h, 0, sizeof h);
+    h.sizeof_hdr = 348;
+    h.dim[0] = 3;
+    for (int a = 0; a < 3; ++a) h.dim[a + 1] = short(d[a]);
+    for (int a = 4; a < 8; ++a) h.dim[a] = 1;
+    h.datatype = DT_UINT8;
+    h.bitpix = 8;
+    for (int a = 0; a < 4; ++a) h.pixdim[a] = 1;
+    h.vox_offset = voxOffset;
+    std::memcpy(h.magic, "n+1\0", 4);
+    return std::string(reinterpret_cast<const char*>(&h), sizeof h) + std::string(4, '\0') + data;
+}
+
+// Runs fn in a child process; its wall time, and the rise of the child's peak RSS
+// (VmHWM, reset at the start) over its RSS at the start; ok when fn returned true.
+struct ChildRun {
+    bool ok;
+    double seconds;
+    long peakRiseBytes;
+};
+long statusKiB(const char* field) {
+    std::ifstream f("/proc/self/status");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field));
+    return -1;
+}
+ChildRun inChild(const std::function<bool()>& fn) {
+    int fds[2];
+    if (pipe(fds) != 0) return {false, 0, 0};
+    const auto t0 = std::chrono::steady_clock::now();
+    const pid_t pid = fork();
+    if (pid == 0) {
+        alarm(60);
+        close(fds[0]);
+        const long start = statusKiB("VmRSS:");
+        { std::ofstream("/proc/self/clear_refs") << "5"; }  // resets VmHWM to the current RSS
+        const bool ok = fn();
+        const long result[2] = {ok ? 1L : 0L, (statusKiB("VmHWM:") - start) * 1024L};
+        if (write(fds[1], result, sizeof result) != sizeof result) _exit(2);
+        _exit(0);
+    }
+    close(fds[1]);
+    long result[2] = {0, 0};
+    const bool got = read(fds[0], result, sizeof result) == sizeof result;
+    close(fds[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {got && result[0] == 1, s, result[1]};
+}
+
+bool refusedWith(const std::string& path, const std::string& word) {
+    try {
+        readVolume(path);
+    } catch (const InputError& e) {
+        return std::string(e.what()).find(word) != std::string::npos;
+    } catch (...) {
+    }
+    return false;
+}
+
+}  // namespace
+
+// Row 1: Teem scans each ascii token into a fixed buffer (a stack overflow past ~1,100
+// characters); long tokens are refused before Teem sees the data.
+TEST_F(HostileInput, Issue19NrrdAsciiLongTokenIsRefused) {
+    for (const char* enc : {"ascii", "txt", "text"}) {
+        std::string data(1200, '7');
+        data = "1 2 3 " + data + " 5 6 7 8\n";
+        const std::string name = std::string("long-") + enc + ".nrrd";
+        writeFile(path(name), std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n") +
+                                  "encoding: " + enc + "\n\n" + data);
+        expectInputError([&] { readVolume(path(name)); },
+                         {name + ": ", "ascii", "longer than 256 characters"});
+    }
+    // Detached ascii data is checked too.
+    writeFile(path("long.raw"), std::string(5000, '1'));
+    writeFile(path("long.nhdr"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n"
+              "encoding: ascii\ndata file: long.raw\n");
+    expectInputError([&] { readVolume(path("long.nhdr")); },
+                     {"long.nhdr: ", "long.raw", "longer than 256"});
+    // Ordinary ascii still reads.
+    writeFile(path("ok.nrrd"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n"
+              "encoding: ascii\n\n1 2 3 4\n5 6 7 250\n");
+    const Volume v = readVolume(path("ok.nrrd"));
+    EXPECT_EQ(v.valueAt(0), 1);
+    EXPECT_EQ(v.valueAt(7), 250);
+}
+
+// Row 2: vox_offset of 3.4e38 overflowed uint64 and read the samples from byte 0.
+TEST_F(HostileInput, Issue19NiftiHugeVoxOffsetIsRefused) {
+    const std::string data(16 * 16 * 16, '\x05');
+    for (const float off : {3.4e38f, 1.9e19f, 1e15f}) {
+        writeFile(path("off.nii"), nifti({16, 16, 16}, data, off));
+        expectInputError([&] { readVolume(path("off.nii")); }, {"off.nii: ", "vox_offset"});
+        writeFile(path("off.nii.gz"), gzip(nifti({16, 16, 16}, data, off)));
+        expectInputError([&] { readVolume(path("off.nii.gz")); }, {"off.nii.gz: ", "vox_offset"});
+    }
+    // 348..351 overlap the extension flag: refused, as the message says (>= 352).
+    for (const float off : {348.f, 351.f}) {
+        writeFile(path("small.nii"), nifti({16, 16, 16}, data, off));
+        expectInputError([&] { readVolume(path("small.nii")); },
+                         {"small.nii: ", "vox_offset is " + std::to_string(int(off)), "352"});
+    }
+}
+
+// Row 3: tiny compressed files declaring 1600^3 uint8 were inflated into a 4 GiB volume
+// before the stream proved it had the data.
+TEST_F(HostileInput, Issue19TinyCompressedFileDeclaringAHugeVolumeIsRefusedAtOnce) {
+    const std::string some(4000, '\0');
+    writeFile(path("bomb.nrrd"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1600 1600 1600\nencoding: gzip\n\n" +
+                  gzip(some));
+    writeFile(path("bomb.nii.gz"), gzip(nifti({1600, 1600, 1600}, some)));
+    writeFile(path("bomb.mha"),
+              "ObjectType = Image\nNDims = 3\nDimSize = 1600 1600 1600\nElementType = "
+              "MET_UCHAR\nCompressedData = True\nElementDataFile = LOCAL\n" +
+                  zlib(some));
+    for (const char* name : {"bomb.nrrd", "bomb.nii.gz", "bomb.mha"}) {
+        const std::string p = path(name);
+        EXPECT_LT(fs::file_size(p), 1000u) << name;
+        const ChildRun r = inChild([&] { return refusedWith(p, "truncated"); });
+        EXPECT_TRUE(r.ok) << name << ": not refused as truncated";
+        EXPECT_LT(r.seconds, 1.0) << name;
+        EXPECT_LT(r.peakRiseBytes, 32L << 20) << name;
+        std::printf("[ figures  ] %s: refused in %.3f s, peak RSS rise %.1f MiB\n", name, r.seconds,
+                    double(r.peakRiseBytes) / (1 << 20));
+    }
+}
+
+// Row 10: dim[3] = 8 over 16^3 voxels of data was read silently.
+TEST_F(HostileInput, Issue19NiftiDataLongerThanTheHeaderIsRefused) {
+    const std::string data(16 * 16 * 16, '\x05');
+    writeFile(path("long.nii"), nifti({16, 16, 8}, data));
+    expectInputError([&] { readVolume(path("long.nii")); },
+                     {"long.nii: ", "longer than the header", "2400", "4448"});
+    writeFile(path("long.nii.gz"), gzip(nifti({16, 16, 8}, data)));
+    expectInputError([&] { readVolume(path("long.nii.gz")); },
+                     {"long.nii.gz: ", "longer than the header", "2048", "16x16x8"});
+    // The exact size still reads.
+    writeFile(path("ok.nii.gz"), gzip(nifti({16, 16, 16}, data)));
+    EXPECT_EQ(readVolume(path("ok.nii.gz")).dims(), (Dims{16, 16, 16}));
+}
+
+// Smaller rows: duplicate MetaImage keys; /dev/zero as a data file.
+TEST_F(HostileInput, Issue19DuplicateMetaImageKeyIsRefused) {
+    writeFile(path("dup.mha"),
+              "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nDimSize = 4 4 4\nElementType = "
+              "MET_UCHAR\nElementDataFile = LOCAL\n" +
+                  std::string(8, '\0'));
+    expectInputError([&] { readVolume(path("dup.mha")); },
+                     {"dup.mha: ", "duplicate key 'DimSize'", "line 4"});
+}
+
+TEST_F(HostileInput, Issue19DevZeroAsDataFileIsNotAFile) {
+    writeFile(path("zero.mhd"),
+              "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+              "ElementDataFile = /dev/zero\n");
+    expectInputError([&] { readVolume(path("zero.mhd")); },
+                     {"zero.mhd: ", "/dev/zero", "not a regular file"});
+    writeFile(path("zero.nhdr"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n"
+              "encoding: raw\ndata file: /dev/zero\n");
+    expectInputError([&] { readVolume(path("zero.nhdr")); },
+                     {"zero.nhdr: ", "/dev/zero", "not a regular file"});
+    expectInputError([&] { readVolume("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+}
