@@ -282,6 +282,10 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         }
         RenderStats stats;
         std::unique_ptr<Renderer> renderer = makeRenderer(vol, o);
+        // Beyond the frame: the copy over the background, the quantized pixels and the image
+        // writer's own copy of them.
+        const uint64_t pixels = uint64_t(view.width) * uint64_t(view.height);
+        renderer->checkFrameMemory(view, (opaque ? pixels * 4 * sizeof(float) : 0) + pixels * 16);
         ProgressBar bar(a->method, !a->quiet);
         RenderControl control;
         control.progress = [&bar](double f) { bar.update(f); };

@@ -4,6 +4,7 @@
 #include "fsw/renderer.hpp"
 
 #include <new>
+#include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
@@ -13,6 +14,7 @@
 #include "render/common/render_control.hpp"
 #include "render/fourier/fourier_renderer.hpp"
 #include "render/preintegrated/preintegrated_renderer.hpp"
+#include "util/memory.hpp"
 
 namespace fsw {
 
@@ -20,9 +22,17 @@ Renderer::~Renderer() = default;
 
 Image Renderer::render(const TransferFunction& tf, const View& view, RenderStats* stats,
                        const RenderControl* control) {
-    Image out;
+    Image out;  // empty: the render below checks the frame's memory before allocating it
     render(tf, view, out, stats, control);
     return out;
+}
+
+void Renderer::checkFrameMemory(const View& view, uint64_t extraBytes) const {
+    const uint64_t need = estimateFrameBytes(view) + extraBytes;
+    std::ostringstream what;
+    what << "View size " << view.width << "x" << view.height << ": the frame (intermediate and "
+         << "output images" << (extraBytes ? ", the caller's copies" : "") << ")";
+    checkMemory(need, what.str());
 }
 
 void Renderer::setOptions(const RenderOptions& options) {
@@ -63,6 +73,8 @@ class PipelineRenderer final : public Renderer {
                 const RenderControl* control) override {
         checkView(view);
         checkCancel(control);
+        // Before the output image is (re)allocated.
+        if (out.width() != view.width || out.height() != view.height) checkFrameMemory(view, 0);
         guarded([&] {
             if constexpr (std::is_same_v<Pipeline, FourierRenderer>)
                 pipeline_->render(tf, view, options(), out, stats, control);
@@ -86,7 +98,10 @@ class PipelineRenderer final : public Renderer {
     uint64_t estimateFrameBytes(const View& view) const override {
         checkView(view);
         if constexpr (std::is_same_v<Pipeline, FourierRenderer>) {
-            return pipeline_->estimateBytes(view, options());
+            // The pipeline's figure covers its spectra, slices and intermediate image; the
+            // output image comes on top.
+            return pipeline_->estimateBytes(view, options()) +
+                   uint64_t(view.width) * uint64_t(view.height) * 4 * sizeof(float);
         } else {
             const ShearWarp sw = factorize(viewMatrix(view, dims_, spacing_), dims_, spacing_);
             const uint64_t inter = uint64_t(sw.interWidth) * uint64_t(sw.interHeight);

@@ -6,7 +6,9 @@
 
 namespace fsw {
 
-// MemAvailable from /proc/meminfo in bytes (UINT64_MAX when it cannot be read).
+// Bytes this process can still allocate: the least of MemAvailable (/proc/meminfo), the
+// cgroup v2 limit less its use, and RLIMIT_AS (ulimit -v) less the address space in use
+// (UINT64_MAX when none can be read).
 uint64_t availableMemoryBytes();
 
 // Throws InputError "<what> would need N MiB but only M MiB are available" when `bytes`

@@ -76,6 +76,10 @@ class FSW_API Renderer {
     // Bytes a frame of this view would hold beyond the preprocessed volume (the Fourier and
     // spatial methods estimate it before allocating and refuse what cannot fit).
     virtual uint64_t estimateFrameBytes(const View& view) const = 0;
+    // Throws InputError naming the view size when estimateFrameBytes(view) + extraBytes
+    // (the caller's own copies of the image) exceeds the available memory; render() checks
+    // it before allocating the frame.
+    void checkFrameMemory(const View& view, uint64_t extraBytes) const;
     // The bytes the renderer holds now: its own representation of the volume (normalized
     // samples, slice stacks, spectra), caches, the last frame's buffers.
     virtual uint64_t memoryBytes() const = 0;

@@ -2,11 +2,15 @@
 // the Renderer interface and makeRenderer for every method, option checks in the library's
 // terms, progress and cancellation, the thread rule, the version.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -427,4 +431,60 @@ TEST(Version, HeaderLibraryAndProjectAgree) {
     EXPECT_EQ(v.major, kHeaderVersion.major);
     EXPECT_EQ(v.minor, kHeaderVersion.minor);
     EXPECT_EQ(v.patch, kHeaderVersion.patch);
+}
+
+namespace {
+long statusKiB(const char* field) {
+    std::ifstream f("/proc/self/status");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field));
+    return -1;
+}
+}  // namespace
+
+// Issue 19 row 11: a 16384x16384 frame (the documented maximum) that cannot fit is refused
+// before allocating, naming the size. The available memory is made small with RLIMIT_AS
+// (ulimit -v), which availableMemoryBytes honours, for the duration of the test.
+TEST(RendererApi, Issue19AFrameThatCannotFitIsRefusedNamingTheSize) {
+    const std::vector<float> c = cOrder();
+    const VolumeView volume(c.data(), ScalarType::Float32, {kN, kN, kN});
+    for (Method m : kMethods) {
+        RenderOptions o = optionsFor(m);
+        o.threads = 1;
+        std::unique_ptr<Renderer> r = makeRenderer(volume, o);
+        View v = smallView();
+        v.width = v.height = 16384;
+        rlimit old{};
+        ASSERT_EQ(getrlimit(RLIMIT_AS, &old), 0);
+        const long vmKiB = statusKiB("VmSize:");
+        ASSERT_GT(vmKiB, 0);
+        rlimit lim = old;
+        lim.rlim_cur = rlim_t(vmKiB) * 1024 + (rlim_t(1) << 30);  // 1 GiB more than in use
+        if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < lim.rlim_cur)
+            lim.rlim_cur = old.rlim_cur;
+        const long start = statusKiB("VmRSS:");
+        { std::ofstream("/proc/self/clear_refs") << "5"; }  // resets VmHWM
+        const auto t0 = std::chrono::steady_clock::now();
+        std::string message;
+        ASSERT_EQ(setrlimit(RLIMIT_AS, &lim), 0);
+        try {
+            r->render(rampTF(), v);
+        } catch (const InputError& e) {
+            message = e.what();
+        } catch (const std::exception& e) {
+            message = std::string("not an InputError: ") + e.what();
+        }
+        setrlimit(RLIMIT_AS, &old);
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const long rise = (statusKiB("VmHWM:") - start) * 1024L;
+        EXPECT_NE(message.find("16384x16384"), std::string::npos) << int(m) << ": " << message;
+        EXPECT_NE(message.find("MiB"), std::string::npos) << int(m) << ": " << message;
+        EXPECT_LT(s, 1.0) << int(m);
+        EXPECT_LT(rise, 64L << 20) << int(m);
+        std::printf(
+            "[ figures  ] method %d: 16384x16384 refused in %.3f s, peak RSS rise %.1f "
+            "MiB: %s\n",
+            int(m), s, double(rise) / (1 << 20), message.c_str());
+    }
 }

@@ -1,6 +1,8 @@
 // The fsw command-line tool: exit codes, error messages, files written.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -234,4 +236,32 @@ TEST(Cli, Issue19HostileInputExitsTwoNamingTheOption) {
             EXPECT_NE(r.output.find(m), std::string::npos) << c.args << "\n" << r.output;
     }
     EXPECT_FALSE(fs::exists(out)) << "a failed render left an output file";
+}
+
+// Issue 19 row 11: --size 16384x16384 (the documented maximum) grew to 7 GB; a frame that
+// cannot fit the available memory (here ulimit -v: 3 GB of address space) exits 2 before
+// allocating, naming --size.
+TEST(Cli, Issue19AFrameThatCannotFitExitsTwoNamingTheSize) {
+    const fs::path out = tempDir() / "never.png";
+    for (const char* method : {"classic", "preintegrated", "fourier"}) {
+        const std::string cmd = "bash -c 'ulimit -v 3000000; exec " + std::string(FSW_CLI_PATH) +
+                                " render --method " + method + " --size 16384x16384 -o " +
+                                out.string() + "' 2>&1";
+        const auto t0 = std::chrono::steady_clock::now();
+        FILE* p = popen(cmd.c_str(), "r");
+        ASSERT_NE(p, nullptr);
+        std::string output;
+        char buf[4096];
+        while (std::fgets(buf, sizeof buf, p)) output += buf;
+        const int status = pclose(p);
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << method << ": " << output;
+        EXPECT_NE(output.find("--size"), std::string::npos) << output;
+        EXPECT_NE(output.find("16384x16384"), std::string::npos) << output;
+        EXPECT_LT(s, 5.0) << method;
+        std::printf("[ figures  ] %s: exit %d in %.2f s: %s", method, WEXITSTATUS(status), s,
+                    output.c_str());
+    }
+    EXPECT_FALSE(fs::exists(out));
 }
