@@ -283,7 +283,7 @@ Volume readNrrd(const std::string& path) {
             std::size_t run = 0, at = 0;
             for (std::size_t i = 0; i < text.size(); ++i) {
                 const unsigned char c = text[i];
-                if (std::isspace(c) || c == ',') {
+                if (std::isspace(c)) {  // what ends a scanf %s token
                     run = 0;
                 } else if (++run > kMaxAsciiToken) {
                     at = i + 1 - run;

@@ -139,6 +139,15 @@ TEST_F(HostileInput, Issue19NrrdAsciiLongTokenIsRefused) {
         expectInputError([&] { readVolume(path(name)); },
                          {name + ": ", "ascii", "longer than 256 characters"});
     }
+    // Commas do not end a token for Teem's scanf("%s").
+    std::string commas;
+    for (int i = 0; i < 600; ++i) commas += "1,";
+    writeFile(path("commas.nrrd"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n"
+              "encoding: ascii\n\n" +
+                  commas + "\n");
+    expectInputError([&] { readVolume(path("commas.nrrd")); },
+                     {"commas.nrrd: ", "longer than 256 characters"});
     // Detached ascii data is checked too.
     writeFile(path("long.raw"), std::string(5000, '1'));
     writeFile(path("long.nhdr"),
