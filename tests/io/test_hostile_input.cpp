@@ -21,6 +21,7 @@
 #include "fsw/volume.hpp"
 #include "fsw/volume_io.hpp"
 #include "io/io_util.hpp"
+#include "support/file_bytes.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace fsw;
@@ -34,20 +35,10 @@ class HostileInput : public test::TempDirTest {
     HostileInput() : TempDirTest("fsw_hostile_io_") {}
 };
 
-void writeFile(const std::string& path, const std::string& bytes) {
-    std::ofstream f(path, std::ios::binary);
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-    ASSERT_TRUE(f.good()) << path;
-}
+using test::writeFile;
 
-std::string gzip(const std::string& s) {
-    const std::vector<uint8_t> z = io::gzipCompress(s.data(), s.size());
-    return std::string(z.begin(), z.end());
-}
-std::string zlib(const std::string& s) {
-    const std::vector<uint8_t> z = io::zlibCompress(s.data(), s.size());
-    return std::string(z.begin(), z.end());
-}
+using test::gzip;
+using test::zlib;
 
 void expectInputError(const std::function<void()>& fn, const std::vector<std::string>& parts) {
     try {

@@ -18,6 +18,7 @@
 #include "fsw/volume.hpp"
 #include "fsw/volume_io.hpp"
 #include "io/io_util.hpp"
+#include "support/file_bytes.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace fsw;
@@ -32,28 +33,17 @@ class VolumeIOTest : public test::TempDirTest {
     VolumeIOTest() : TempDirTest("fsw_volume_io_") {}
 };
 
-void writeFile(const std::string& path, const std::string& bytes) {
-    std::ofstream f(path, std::ios::binary);
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-    ASSERT_TRUE(f.good()) << path;
-}
+using test::writeFile;
 
 std::string bytesOf(const void* p, std::size_t n) {
     return std::string(static_cast<const char*>(p), n);
-}
-std::string bytesOf(const std::vector<uint8_t>& v) {
-    return bytesOf(v.data(), v.size());
 }
 std::string bytesOf(const Volume& v) {
     return bytesOf(v.bytes(), v.byteSize());
 }
 
-std::string gzip(const std::string& s) {
-    return bytesOf(io::gzipCompress(s.data(), s.size()));
-}
-std::string zlib(const std::string& s) {
-    return bytesOf(io::zlibCompress(s.data(), s.size()));
-}
+using test::gzip;
+using test::zlib;
 
 // Samples in the byte order opposite to the native one.
 std::string swapped(const Volume& v) {
