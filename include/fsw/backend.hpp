@@ -12,7 +12,7 @@ namespace fsw {
 
 enum class Backend { Cpu, OpenCL };
 
-// "cpu" or "opencl"; throws InputError (naming --backend) for anything else.
+// "cpu" or "opencl"; throws InputError naming the backend and the choices for anything else.
 FSW_API Backend parseBackend(const std::string& name);
 FSW_API const char* backendName(Backend b);
 // The backend named by the environment variable FSW_BACKEND (cpu|opencl), Cpu when unset
