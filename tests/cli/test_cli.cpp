@@ -242,6 +242,9 @@ TEST(Cli, Issue19HostileInputExitsTwoNamingTheOption) {
 // cannot fit the available memory (here ulimit -v: 3 GB of address space) exits 2 before
 // allocating, naming --size.
 TEST(Cli, Issue19AFrameThatCannotFitExitsTwoNamingTheSize) {
+#if defined(FSW_TEST_SANITIZED)
+    GTEST_SKIP() << "AddressSanitizer cannot map its shadow memory under ulimit -v";
+#endif
     const fs::path out = tempDir() / "never.png";
     for (const char* method : {"classic", "preintegrated", "fourier"}) {
         const std::string cmd = "bash -c 'ulimit -v 3000000; exec " + std::string(FSW_CLI_PATH) +
