@@ -47,7 +47,11 @@ void Renderer::setOptions(const RenderOptions& options) {
 
 namespace {
 
-// Runs fn, passing fsw errors through and turning anything else into one.
+// Renderers read the view when made and when invalidated: it must hold data.
+void requireData(const VolumeView& volume, const char* who) {
+    if (volume.empty()) throw InputError(std::string(who) + ": the volume view is empty (no data)");
+}
+
 // Runs fn (`what`: "rendering", "reading the volume"), passing fsw errors through; memory
 // that could not be had is bad input (a request that cannot fit), anything else an Error.
 template <typename Fn>
@@ -89,8 +93,7 @@ class PipelineRenderer final : public Renderer {
     }
 
     void invalidate(const VolumeView& volume) override {
-        if (volume.empty())
-            throw InputError("Renderer::invalidate: the volume view is empty (no data)");
+        requireData(volume, "Renderer::invalidate");
         std::unique_ptr<Pipeline> fresh;
         guarded("reading the volume",
                 [&] { fresh = std::make_unique<Pipeline>(volume, options().threads); });
@@ -126,7 +129,7 @@ class PipelineRenderer final : public Renderer {
 
 std::unique_ptr<Renderer> makeRenderer(const VolumeView& volume, const RenderOptions& options) {
     validateOptions(options);
-    if (volume.empty()) throw InputError("makeRenderer: the volume view is empty (no data)");
+    requireData(volume, "makeRenderer");
     if (options.backend == Backend::OpenCL) resolveOpenCLDevice(options.device);
     switch (options.method) {
         case Method::Classic:

@@ -23,15 +23,16 @@ std::vector<float> normalizedSamples(const VolumeView& v, int threads) {
     const double lo = v.range().lo, span = v.range().hi - v.range().lo;
     const double inv = span > 0 ? 1.0 / span : 0.0;
     const bool checkFinite = v.type() == ScalarType::Float32;
-    // The first bad voxel in z order, whichever thread sees it.
-    std::vector<int64_t> badZ(std::size_t(d[2]), -1);
+    // Per slice, the row-major index of its first bad voxel (each slice has one writer); the
+    // first bad slice names the voxel, whichever thread saw it.
+    std::vector<int64_t> firstBad(std::size_t(d[2]), -1);
     parallelFor(d[2], threads, 1, [&](int64_t z0, int64_t z1) {
         forEachRowOf(v, z0, z1, [&](int64_t y, int64_t z, auto row) {
             float* o = out.data() + std::size_t((z * d[1] + y) * d[0]);
             for (int64_t x = 0; x < d[0]; ++x) {
                 const double s = double(row(x));
                 if (checkFinite && !std::isfinite(s)) {
-                    badZ[std::size_t(z)] = z;
+                    if (firstBad[std::size_t(z)] < 0) firstBad[std::size_t(z)] = y * d[0] + x;
                     o[x] = 0;
                     continue;
                 }
@@ -40,14 +41,9 @@ std::vector<float> normalizedSamples(const VolumeView& v, int threads) {
             }
         });
     });
-    if (checkFinite)
-        for (int64_t z = 0; z < d[2]; ++z)
-            if (badZ[std::size_t(z)] >= 0)
-                for (int64_t y = 0; y < d[1]; ++y)
-                    for (int64_t x = 0; x < d[0]; ++x) {
-                        const double s = v.value(x, y, z);
-                        if (!std::isfinite(s)) throwNonFinite(s, x, y, z);
-                    }
+    for (int64_t z = 0; z < d[2]; ++z)
+        if (const int64_t i = firstBad[std::size_t(z)]; i >= 0)
+            throwNonFinite(v.value(i % d[0], i / d[0], z), i % d[0], i / d[0], z);
     return out;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fsw/error.hpp"
+#include "fsw/volume_view.hpp"
 #include "util/memory.hpp"
 #include "volume/view_samples.hpp"
 
@@ -144,28 +145,13 @@ void Volume::setRange(double lo, double hi) {
 }
 
 void Volume::updateRange() {
-    const int64_t n = voxelCount();
-    if (n == 0) {
-        rangeMin_ = rangeMax_ = 0;
-        rangeState_ = RangeState::Computed;
-        return;
-    }
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int64_t i = 0; i < n; ++i) {
-        const double v = valueAt(i);
-        if (!std::isfinite(v)) {
-            const int64_t x = i % dims_[0], y = (i / dims_[0]) % dims_[1],
-                          z = i / (dims_[0] * dims_[1]);
-            std::ostringstream s;
-            s << "float data holds " << (std::isnan(v) ? "NaN" : "Inf") << " at voxel (" << x
-              << ", " << y << ", " << z << ") (expected finite values)";
-            throw InputError(s.str());
-        }
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-    }
-    rangeMin_ = lo;
-    rangeMax_ = hi;
+    // The view's scan (a given range only skips the view's own): NaN/Inf named by voxel.
+    ValueRange r;
+    if (voxelCount() > 0)
+        r = computeRange(VolumeView(data_.data(), type_, dims_, denseStrides(dims_), spacing_,
+                                    ValueRange{0, 0}));
+    rangeMin_ = r.lo;
+    rangeMax_ = r.hi;
     rangeState_ = RangeState::Computed;
 }
 

@@ -7,6 +7,7 @@
 
 #include "fsw/error.hpp"
 #include "fsw/renderer.hpp"
+#include "fsw/view.hpp"
 
 namespace fsw {
 
@@ -19,10 +20,6 @@ template <typename T>
     std::ostringstream m;
     m << "RenderOptions::" << field << " is " << value << " (expected " << expected << ")";
     throw InputError(m.str());
-}
-
-bool finite(double x) {
-    return std::isfinite(x);
 }
 
 void checkCommon(const RenderOptions& o) {
@@ -140,14 +137,7 @@ void checkView(const View& v) {
         m << "View size is " << v.width << "x" << v.height << " (expected 1..16384 each)";
         throw InputError(m.str());
     }
-    for (auto [name, a] : {std::pair<const char*, double>{"azimuth", v.azimuth},
-                           {"elevation", v.elevation},
-                           {"roll", v.roll}})
-        if (!finite(a)) {
-            std::ostringstream m;
-            m << "View::" << name << " is " << a << " (expected a finite angle in degrees)";
-            throw InputError(m.str());
-        }
+    viewRotation(v);  // refuses non-finite angles, or a non-finite View::matrix where set
     if (!(v.zoom >= 1e-6 && v.zoom <= 1e6)) {
         std::ostringstream m;
         m << "View::zoom is " << v.zoom << " (expected a magnification in [1e-6, 1e6])";

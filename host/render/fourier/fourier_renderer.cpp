@@ -176,8 +176,10 @@ class FourierFramePass {
         r_.stages = FourierStageTimes();
         prepareVolume();
         checkCancel(control_);
+        // The sample distance in units of the TF's reference length (the finest spacing).
         const double dref = std::min({r_.spacing[0], r_.spacing[1], r_.spacing[2]});
-        const ClassificationLut lut(tf_, frame().sampleDistancePhysical / dref);
+        const double length = frame().sampleDistancePhysical / dref;
+        const ClassificationLut lut(tf_, length);
         if constexpr (std::is_same_v<T, float>) {
             if (opt_.backend == Backend::OpenCL) {
                 renderOnDevice(lut, image);
@@ -188,7 +190,7 @@ class FourierFramePass {
         }
         makeSources();
         checkCancel(control_);
-        prepareSlabTable();
+        prepareSlabTable(lut, length);
         const HeadlightShader shader(opt_.shading, normalMatrix(r_.sw.mPrime));
         Batches batches(*this, lut, shader);
         batches.run();
@@ -294,14 +296,12 @@ class FourierFramePass {
                 fr, map_, *st_.inverse, scale, st_.density.ptr(), shade_ ? st_.dk.ptr() : nullptr));
     }
 
-    // Pre-integrated classification: the table of the slab length (rebuilt when the transfer
-    // function, its size or the integration changes).
-    void prepareSlabTable() {
+    // Pre-integrated classification: the table of the slab `length` (rebuilt when the transfer
+    // function, as sampled in the frame's `lut`, its size or the integration changes).
+    void prepareSlabTable(const ClassificationLut& lut, double length) {
         if (opt_.fourier.classify != FourierOptions::Classify::Preintegrated) return;
         const PreintegratedOptions& po = opt_.preintegrated;
-        const double dref = std::min({r_.spacing[0], r_.spacing[1], r_.spacing[2]});
-        const double length = frame().sampleDistancePhysical / dref;
-        std::vector<float> key = ClassificationLut(tf_, length).table();
+        std::vector<float> key = lut.table();
         key.push_back(float(po.tableSize));
         key.push_back(float(int(po.integration)));
         key.push_back(float(length));
