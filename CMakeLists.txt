@@ -124,6 +124,9 @@ add_library(fsw_research STATIC ${FSW_RESEARCH_SOURCES})
 target_compile_options(fsw_research PRIVATE ${FSW_WARNINGS})
 target_link_libraries(fsw_research PUBLIC fsw_internal)
 
+# ---- the viewer's server (fsw view): viewer/ and the page in web/ ----
+add_subdirectory(viewer)
+
 # ---- command-line tool ----
 file(GLOB FSW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(fsw-cli ${FSW_CLI_SOURCES})
@@ -131,7 +134,7 @@ set_target_properties(fsw-cli PROPERTIES OUTPUT_NAME fsw)
 target_compile_options(fsw-cli PRIVATE ${FSW_WARNINGS})
 # The tool uses the public API only (the shared library), as any user program would.
 target_include_directories(fsw-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/cli)
-target_link_libraries(fsw-cli PRIVATE fsw CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(fsw-cli PRIVATE fsw fsw_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # ---- benchmarks ----
 if(FSW_BUILD_BENCH)

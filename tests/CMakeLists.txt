@@ -7,6 +7,9 @@ include(GoogleTest)
 # (#include "support/..."), the CPU-against-OpenCL comparison they share with fsw-bench in
 # testing/ (#include "testing/renderer_traits.hpp").
 file(GLOB_RECURSE FSW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# tests/viewer tests the viewer's server, which links the shared library (public API only):
+# an executable of its own, below.
+list(FILTER FSW_TEST_SOURCES EXCLUDE REGEX "/tests/viewer/")
 add_executable(fsw_tests ${FSW_TEST_SOURCES})
 target_compile_options(fsw_tests PRIVATE ${FSW_WARNINGS})
 target_include_directories(fsw_tests PRIVATE
@@ -45,3 +48,22 @@ add_test(NAME install_consumer
     -DSANITIZE=${FSW_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
+
+# The viewer's server (viewer/): messages, access rules, encoders, the frame loop and the
+# server over loopback. Links the shared library as the tool does (public API only).
+file(GLOB FSW_VIEWER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_*.cpp)
+add_executable(fsw_viewer_tests ${FSW_VIEWER_TEST_SOURCES})
+target_compile_options(fsw_viewer_tests PRIVATE ${FSW_WARNINGS})
+find_package(PNG REQUIRED)
+pkg_check_modules(TURBOJPEG_TESTS REQUIRED IMPORTED_TARGET libturbojpeg)
+target_link_libraries(fsw_viewer_tests PRIVATE fsw_viewer GTest::gtest GTest::gtest_main
+                                               PNG::PNG PkgConfig::TURBOJPEG_TESTS)
+gtest_discover_tests(fsw_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+                     LABELS "unit;viewer")
+
+# The page in a real headless Chromium (Debian's chromium, driven by puppeteer-core from
+# tests/browser/package-lock.json): tests/browser/run.sh starts `fsw view` on a free port.
+add_test(NAME browser_viewer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:fsw-cli>
+          ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set_tests_properties(browser_viewer PROPERTIES TIMEOUT 600 LABELS browser RUN_SERIAL ON)

@@ -9,5 +9,6 @@ namespace fsw::cli {
 std::function<int()> addRenderCommand(CLI::App& app);
 std::function<int()> addInfoCommand(CLI::App& app);
 std::function<int()> addDevicesCommand(CLI::App& app);
+std::function<int()> addViewCommand(CLI::App& app);
 
 }  // namespace fsw::cli

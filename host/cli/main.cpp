@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
     const auto render = fsw::cli::addRenderCommand(app);
     const auto info = fsw::cli::addInfoCommand(app);
     const auto devices = fsw::cli::addDevicesCommand(app);
+    const auto view = fsw::cli::addViewCommand(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
         if (app.got_subcommand("render")) return render();
         if (app.got_subcommand("info")) return info();
         if (app.got_subcommand("devices")) return devices();
+        if (app.got_subcommand("view")) return view();
     } catch (const fsw::InputError& e) {
         std::fprintf(stderr, "fsw: error: %s\n", withFlag(e.what()).c_str());
         return 2;

@@ -1,0 +1,48 @@
+// The volume `fsw view` shows, its histogram, and one renderer per method, made on first use
+// and kept (moving between methods costs no second preprocessing). Shared by every page the
+// server has open; a renderer is used by one frame at a time (its lock).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "fsw/renderer.hpp"
+#include "fsw/volume.hpp"
+
+namespace fsw::viewer {
+
+class Scene {
+  public:
+    Scene(Volume volume, std::string name);
+
+    const Volume& volume() const { return volume_; }
+    const std::string& name() const { return name_; }
+    // Counts of the normalized values in 256 bins (a sample of at most 2^24 voxels).
+    const std::vector<uint64_t>& histogram() const { return histogram_; }
+
+    // Makes the renderer of options.method now (its preprocessing), if not made yet.
+    void prepare(const RenderOptions& options);
+    // Renders with the renderer of options.method (made, or given these options, first).
+    // The renderer is locked for the call. Throws as Renderer::render does.
+    void render(const RenderOptions& options, const TransferFunction& tf, const View& view,
+                Image& out, RenderStats* stats, const RenderControl* control);
+
+  private:
+    struct Slot {
+        std::mutex lock;
+        std::unique_ptr<Renderer> renderer;
+    };
+    Slot& slot(Method method);
+
+    Volume volume_;
+    std::string name_;
+    std::vector<uint64_t> histogram_;
+    std::mutex slotsLock_;
+    std::map<Method, std::unique_ptr<Slot>> slots_;
+};
+
+}  // namespace fsw::viewer
