@@ -13,7 +13,15 @@ packages=(
   ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd clinfo
   libclfft-dev
   python3-matplotlib pybind11-dev python3-pytest python3-openimageio
+  libboost-dev libturbojpeg0-dev libpng-dev
+  chromium
 )
+# The browser test's driver (puppeteer-core, tests/browser/package-lock.json) runs on Node.js:
+# Debian's nodejs and npm unless a node is already installed (e.g. NodeSource's, with its own
+# npm, which Debian's npm package would conflict with).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -43,7 +43,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   # test, with PoCL's worker threads still alive: once in an earlier session, and for five
   # OpenCL tests twice in a row on 2026-12-15 (every test itself had passed). So the OpenCL
   # tests run under AddressSanitizer and UBSan without the leak check; all others with it.
-  ctest --output-on-failure -j"$(nproc)" "${repeat[@]}" -E OpenCL
+  # The browser test (label browser) measures frame rates and a cancellation latency that an
+  # instrumented server cannot keep; the viewer's server runs under the sanitizers in its own
+  # tests (fsw_viewer_tests, over loopback).
+  ctest --output-on-failure -j"$(nproc)" "${repeat[@]}" -E OpenCL -LE browser
   ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
     ctest --output-on-failure -j"$(nproc)" "${repeat[@]}" -R OpenCL
 else

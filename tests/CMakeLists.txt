@@ -59,11 +59,17 @@ pkg_check_modules(TURBOJPEG_TESTS REQUIRED IMPORTED_TARGET libturbojpeg)
 target_link_libraries(fsw_viewer_tests PRIVATE fsw_viewer GTest::gtest GTest::gtest_main
                                                PNG::PNG PkgConfig::TURBOJPEG_TESTS)
 gtest_discover_tests(fsw_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
-                     LABELS "unit;viewer")
+                     LABELS viewer)
 
 # The page in a real headless Chromium (Debian's chromium, driven by puppeteer-core from
 # tests/browser/package-lock.json): tests/browser/run.sh starts `fsw view` on a free port.
+# On VolPack's brainsmall (libvolpack1-dev, installed by scripts/install-deps.sh) when present,
+# the built-in volume otherwise.
+set(FSW_BROWSER_VOLUME /usr/share/doc/libvolpack1-dev/examples/brainsmall.den)
+if(NOT EXISTS ${FSW_BROWSER_VOLUME})
+  set(FSW_BROWSER_VOLUME "")
+endif()
 add_test(NAME browser_viewer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:fsw-cli>
-          ${CMAKE_CURRENT_BINARY_DIR}/browser)
+          ${CMAKE_CURRENT_BINARY_DIR}/browser ${FSW_BROWSER_VOLUME})
 set_tests_properties(browser_viewer PROPERTIES TIMEOUT 600 LABELS browser RUN_SERIAL ON)

@@ -16,12 +16,11 @@ void toRgb8(const Image& image, std::vector<uint8_t>& rgb) {
     const std::vector<float>& px = image.pixels();
     const std::size_t n = std::size_t(image.width()) * std::size_t(image.height());
     rgb.resize(n * 3);
+    // Premultiplied over black: the colour as it stands, rounded half up (a loop the compiler
+    // vectorizes; lround per channel took 4 ms of a 512^2 frame).
     for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            // Premultiplied over black: the colour as it stands.
-            const float v = std::clamp(px[i * 4 + c], 0.f, 1.f);
-            rgb[i * 3 + c] = uint8_t(std::lround(v * 255.f));
-        }
+        for (std::size_t c = 0; c < 3; ++c)
+            rgb[i * 3 + c] = uint8_t(std::clamp(px[i * 4 + c], 0.f, 1.f) * 255.f + 0.5f);
 }
 
 FrameEncoder::FrameEncoder() : turbo_(tjInitCompress()) {

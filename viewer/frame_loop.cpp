@@ -89,10 +89,11 @@ void FrameLoop::fastLoop() {
         guard.unlock();
         const Method method = s.state.settings.fast;
         try {
+            const RenderOptions options = renderOptions(method, s.state.settings, s.state.tfEditing);
+            scene_.prepare(options, s.state.tf);  // once per method
             RenderStats stats;
             const Clock::time_point t0 = Clock::now();
-            scene_.render(renderOptions(method, s.state.settings, s.state.tfEditing), s.state.tf,
-                          cameraView(s.state.camera), image, &stats, nullptr);
+            scene_.render(options, s.state.tf, cameraView(s.state.camera), image, &stats, nullptr);
             sendFrame(s, "fast", method, image, stats, msSince(t0));
         } catch (const std::exception& e) {
             sendError(std::string("fast frame (") + methodKey(method) + "): " + e.what());
@@ -109,6 +110,17 @@ bool FrameLoop::qualityDue() const {
 
 void FrameLoop::qualityLoop() {
     std::unique_lock<std::mutex> guard(lock_);
+    {
+        // While the first fast frames are looked at: the quality method's preprocessing.
+        const State first = state_;
+        guard.unlock();
+        try {
+            scene_.prepare(renderOptions(first.settings.quality, first.settings, false), first.tf);
+        } catch (const std::exception&) {
+            // Reported by the quality frame that needs it.
+        }
+        guard.lock();
+    }
     for (;;) {
         while (!stop_ && !qualityDue()) {
             if (state_.settings.refine && qualityDone_ != version_)
@@ -183,9 +195,9 @@ void FrameLoop::sendFrame(const Snapshot& s, const char* kind, Method method, co
     Outgoing o;
     o.kind = Outgoing::Kind::Frame;
     o.seq = s.version;
-    o.bytes.resize(4);
     const uint32_t n = uint32_t(h.size());
-    for (int i = 0; i < 4; ++i) o.bytes[std::size_t(i)] = uint8_t(n >> (8 * i));
+    o.bytes.reserve(4 + h.size() + file.size());
+    for (int i = 0; i < 4; ++i) o.bytes.push_back(uint8_t(n >> (8 * i)));  // little endian
     o.bytes.insert(o.bytes.end(), h.begin(), h.end());
     o.bytes.insert(o.bytes.end(), file.begin(), file.end());
     sink_(std::move(o));

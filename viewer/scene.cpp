@@ -33,10 +33,26 @@ Scene::Slot& Scene::slot(Method method) {
     return *s;
 }
 
-void Scene::prepare(const RenderOptions& options) {
+void Scene::prepare(const RenderOptions& options, const TransferFunction& tf) {
     Slot& s = slot(options.method);
     std::lock_guard<std::mutex> guard(s.lock);
-    if (!s.renderer) s.renderer = makeRenderer(volume_, options);
+    if (s.prepared) return;
+    if (!s.renderer)
+        s.renderer = makeRenderer(volume_, options);
+    else
+        s.renderer->setOptions(options);
+    if (options.method == Method::Classic || options.method == Method::Preintegrated) {
+        Image image;
+        const double along[3][2] = {{0, 0}, {90, 0}, {0, 90}};  // z, x, y toward the viewer
+        for (const auto& [azimuth, elevation] : along) {
+            View v;
+            v.azimuth = azimuth;
+            v.elevation = elevation;
+            v.width = v.height = 16;
+            s.renderer->render(tf, v, image);
+        }
+    }
+    s.prepared = true;
 }
 
 void Scene::render(const RenderOptions& options, const TransferFunction& tf, const View& view,

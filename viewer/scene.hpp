@@ -24,8 +24,11 @@ class Scene {
     // Counts of the normalized values in 256 bins (a sample of at most 2^24 voxels).
     const std::vector<uint64_t>& histogram() const { return histogram_; }
 
-    // Makes the renderer of options.method now (its preprocessing), if not made yet.
-    void prepare(const RenderOptions& options);
+    // Makes the renderer of options.method now (its preprocessing), if not made yet; the
+    // slice renderers (classic, pre-integrated) also build their slice stacks for all three
+    // principal axes (a frame along each), so that a turn never waits for one (100-250 ms
+    // each for the engine's 256x256x128).
+    void prepare(const RenderOptions& options, const TransferFunction& tf);
     // Renders with the renderer of options.method (made, or given these options, first).
     // The renderer is locked for the call. Throws as Renderer::render does.
     void render(const RenderOptions& options, const TransferFunction& tf, const View& view,
@@ -35,6 +38,7 @@ class Scene {
     struct Slot {
         std::mutex lock;
         std::unique_ptr<Renderer> renderer;
+        bool prepared = false;
     };
     Slot& slot(Method method);
 

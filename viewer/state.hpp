@@ -36,7 +36,7 @@ struct Settings {
     double fourierZoom = 0;  // 0: automatic
     SpectralWindow window = SpectralWindow::Rectangular;
     FourierOptions::Classify classify = FourierOptions::Classify::Point;
-    bool shading = true;
+    bool shading = false;  // as `fsw render`; shaded slice frames take 2-4x longer
     bool refine = true;  // false: no quality frame when input rests
 };
 

@@ -27,6 +27,7 @@ struct ViewArgs {
     std::string tf;
     std::string fast = "classic", quality = "fourier";
     std::string webDir;
+    bool shading = false;
 };
 
 bool loopback(const std::string& address) {
@@ -47,7 +48,8 @@ viewer::State initialState(const ViewArgs& a, const Volume& v) {
         !a.tf.empty() ? a.tf : (a.volume.builtIn() ? "iso-solid" : "grey-ramp");
     s.tf = TransferFunction::fromSpec(spec, v.rangeMin(), v.rangeMax());
     const std::string settings = nlohmann::json{{"type", "settings"}, {"fast", a.fast},
-                                                {"quality", a.quality}}.dump();
+                                                {"quality", a.quality},
+                                                {"shading", a.shading}}.dump();
     try {
         s = viewer::applyMessage(s, settings).state;
     } catch (const InputError& e) {
@@ -71,7 +73,8 @@ int runView(const ViewArgs& a) {
     config.initial = initialState(a, volume);
     viewer::Scene scene(std::move(volume), name);
     const viewer::Settings& s = config.initial.settings;
-    scene.prepare(viewer::renderOptions(s.fast, s, false));  // the first frame comes at once
+    // The first frame comes at once, and no turn waits for a slice stack.
+    scene.prepare(viewer::renderOptions(s.fast, s, false), config.initial.tf);
     viewer::Server server(scene, config);
     if (!loopback(a.bind))
         std::fprintf(stderr,
@@ -108,6 +111,7 @@ std::function<int()> addViewCommand(CLI::App& app) {
     cmd->add_option("--quality", args->quality,
                     "Method when input rests: fourier, spatial, classic, preintegrated")
         ->capture_default_str();
+    cmd->add_flag("--shading", args->shading, "Start with Blinn-Phong shading on");
     cmd->add_option("--web-dir", args->webDir,
                     "Developers: serve the page's files from this folder instead of the "
                     "embedded copies (only the embedded names)");

@@ -114,6 +114,14 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --method classic --filter linear -o " + out.string(), "--filter"},
         {"render --no-such-option", "no-such-option"},
         {"info " + bad.string(), "bad.nrrd"},
+        // fsw view refuses before it listens (so these return instead of serving).
+        {"view --bind 1.2.3.4.5", "--bind"},
+        {"view --bind 127.0.0.1 --port 70000", "--port"},
+        {"view --fast fourier", "--fast"},
+        {"view --quality nosuch", "--quality"},
+        {"view --tf nopreset", "nopreset"},
+        {"view /nonexistent/vol.nrrd", "/nonexistent/vol.nrrd"},
+        {"view --web-dir /nonexistent/web", "--web-dir"},
     };
     for (const Case& c : cases) {
         const Result r = runCli(c.args);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "assets.hpp"
+#include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "server.hpp"
 
@@ -176,6 +177,28 @@ TEST_F(ViewerServer, AMessageOverTheBoundClosesTheSocket) {
     }
     EXPECT_EQ(ec, websocket::error::closed);
     EXPECT_EQ(ws.reason().code, websocket::close_code::too_big);
+}
+
+}  // namespace
+}  // namespace fsw::viewer
+
+namespace fsw::viewer {
+namespace {
+
+TEST(ViewerServerListen, APortInUseOrABadAddressIsBadInput) {
+    Scene scene(MarschnerLobbField::standard(9).sample(), "ml9");
+    ServerConfig config;
+    Server first(scene, config);
+    config.port = first.port();
+    try {
+        Server second(scene, config);
+        ADD_FAILURE() << "two servers on port " << config.port;
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot listen"), std::string::npos) << e.what();
+    }
+    config.port = 0;
+    config.bind = "not-an-address";
+    EXPECT_THROW(Server(scene, config), InputError);
 }
 
 }  // namespace
