@@ -395,11 +395,14 @@ class FourierFramePass<T>::Batches {
             checkCancel(p_.control_);
             const int nb = std::min(B_, n - b0);
             Timer ts;
+            // A cancel also stops the batch between its slices (a slice's inverse FFT at zoom 4
+            // of a 256^3 volume takes tens of milliseconds; a whole batch several of them).
             parallelFor(nb, p_.threads_, 1, [&](int64_t s0, int64_t s1) {
-                for (int64_t s = s0; s < s1; ++s)
+                for (int64_t s = s0; s < s1 && !cancelRequested(p_.control_); ++s)
                     synthesize(int(s), fr_.slices[std::size_t(b0 + s)]);
             });
             slicesMs_ += ts.ms();
+            checkCancel(p_.control_);
             Timer tc;
             parallelFor(fr_.H, p_.threads_, 4, [&](int64_t v0, int64_t v1) {
                 int64_t local = 0;
