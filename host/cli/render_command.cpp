@@ -2,6 +2,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -212,7 +213,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_flag("--no-skip", a->noSkip, "Disable empty-space skipping (same image, slower)");
     sub->add_option("--backend", a->backend,
-                    "Compute backend: cpu or opencl (default: $FSW_BACKEND, else cpu)");
+                    "Compute backend: cpu, opencl, or auto (an OpenCL GPU if there is one, else the "
+                    "CPU; default: $FSW_BACKEND, else cpu)");
     sub->add_option("--device", a->device,
                     "OpenCL device index, see `fsw devices` (default: $FSW_DEVICE, else 0)")
         ->check(CLI::NonNegativeNumber);
@@ -253,9 +255,24 @@ std::function<int()> addRenderCommand(CLI::App& app) {
                              "' (expected on or off)");
         o.preintegrated.opacityCorrection = a->opacityCorrection == "on";
         o.preintegrated.tableSize = a->tableSize;
-        o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
+        const char* envBackend = std::getenv("FSW_BACKEND");
+        const std::string chosen = !a->backend.empty() ? a->backend : envBackend ? envBackend : "";
         std::string where = "cpu";
-        if (o.backend == Backend::OpenCL) {
+        if (chosen == "auto") {
+            int gpu = -1;
+            o.backend = autoBackend(&gpu);
+            o.device = gpu;
+            where = gpu >= 0 ? "opencl device " + std::to_string(gpu) + ": " +
+                                   listOpenCLDevices()[std::size_t(gpu)].name
+                             : "cpu";
+            if (!a->quiet)
+                std::fprintf(stderr, "fsw: --backend auto: %s\n",
+                             gpu >= 0 ? ("the OpenCL GPU " + where).c_str()
+                                      : "the CPU (no OpenCL GPU found)");
+        } else {
+            o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
+        }
+        if (o.backend == Backend::OpenCL && chosen != "auto") {
             // Fails early (before loading the volume) when there is no such device.
             o.device = resolveOpenCLDevice(a->device);
             where = "opencl device " + std::to_string(o.device) + ": " +

@@ -25,7 +25,8 @@ Backend backendFromEnv() {
     const std::string v = e;
     if (v == "cpu") return Backend::Cpu;
     if (v == "opencl") return Backend::OpenCL;
-    throw InputError("FSW_BACKEND='" + v + "': unknown backend (expected cpu or opencl)");
+    throw InputError("FSW_BACKEND='" + v +
+                     "': unknown backend (expected cpu or opencl; the tool also takes auto)");
 }
 
 std::vector<DeviceInfo> listOpenCLDevices() {
@@ -69,6 +70,21 @@ int resolveOpenCLDevice(int requested) {
                          std::to_string(list.size()) + " found: " + names + ")");
     }
     return index;
+}
+
+Backend autoBackend(int* device) {
+    int gpu = -1;
+    try {
+        for (const auto& e : opencl::devices())
+            if (e.info.type == "GPU") {
+                gpu = e.info.index;
+                break;
+            }
+    } catch (const Error&) {
+        gpu = -1;  // an OpenCL that cannot even list its devices: the CPU
+    }
+    if (device) *device = gpu;
+    return gpu >= 0 ? Backend::OpenCL : Backend::Cpu;
 }
 
 std::string clfftVersion() {

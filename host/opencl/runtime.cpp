@@ -1,7 +1,9 @@
 // Device enumeration, per-device contexts and the program cache.
 #include "opencl/runtime.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cstdlib>
 
 namespace fsw::opencl {
 
@@ -117,6 +119,24 @@ DeviceContext::DeviceContext(const DeviceEntry& e) : info_(e.info), device_(e.de
     check(st, "clCreateContext");
     queue_ = cl::CommandQueue(context_, device_, cl::QueueProperties::None, &st);
     check(st, "clCreateCommandQueue");
+    cl_ulong maxAlloc = 0;
+    check(device_.getInfo(CL_DEVICE_MAX_MEM_ALLOC_SIZE, &maxAlloc),
+          "clGetDeviceInfo(CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
+    deviceMaxAlloc_ = info_.globalMemBytes ? std::min<uint64_t>(maxAlloc, info_.globalMemBytes)
+                                           : uint64_t(maxAlloc);
+}
+
+uint64_t DeviceContext::maxAllocBytes() const {
+    uint64_t limit = deviceMaxAlloc_;
+    if (const char* e = std::getenv("FSW_OPENCL_MAX_ALLOC"); e && *e) {
+        char* end = nullptr;
+        const unsigned long long v = std::strtoull(e, &end, 10);
+        if (*end != '\0' || v == 0)
+            throw InputError(std::string("FSW_OPENCL_MAX_ALLOC='") + e +
+                             "': expected a positive number of bytes");
+        limit = std::min<uint64_t>(limit, v);
+    }
+    return limit;
 }
 
 void DeviceContext::check(cl_int status, const std::string& call) const {
@@ -159,6 +179,13 @@ cl::Kernel DeviceContext::kernel(const cl::Program& program, const std::string& 
 }
 
 cl::Buffer DeviceContext::buffer(std::size_t bytes, cl_mem_flags flags) {
+    const uint64_t limit = maxAllocBytes();
+    if (bytes > limit)
+        throw InputError("OpenCL buffer of " + std::to_string(bytes) + " bytes on device " +
+                         info_.name + ": over its largest allocation of " +
+                         std::to_string(limit) + " bytes (CL_DEVICE_MAX_MEM_ALLOC_SIZE" +
+                         (limit < deviceMaxAlloc_ ? ", lowered by FSW_OPENCL_MAX_ALLOC" : "") +
+                         "); ask for a smaller image, zoom or step, or use the CPU backend");
     cl_int st = CL_SUCCESS;
     cl::Buffer b(context_, flags, bytes == 0 ? 4 : bytes, nullptr, &st);
     check(st, "clCreateBuffer(" + std::to_string(bytes) + " bytes)");

@@ -80,7 +80,13 @@ class DeviceContext {
     int programBuilds() const;
 
     cl::Kernel kernel(const cl::Program& program, const std::string& name);
+    // A device buffer. A request over maxAllocBytes() is refused before the driver sees it:
+    // InputError naming the bytes, the limit and the device (a request that cannot fit).
     cl::Buffer buffer(std::size_t bytes, cl_mem_flags flags = CL_MEM_READ_WRITE);
+    // The largest buffer: the device's CL_DEVICE_MAX_MEM_ALLOC_SIZE (at most its global
+    // memory), lowered by the environment variable FSW_OPENCL_MAX_ALLOC (bytes) when set,
+    // e.g. to leave room on a shared device.
+    uint64_t maxAllocBytes() const;
     void write(const cl::Buffer& b, std::size_t bytes, const void* src, std::size_t offset = 0);
     void read(const cl::Buffer& b, std::size_t bytes, void* dst, std::size_t offset = 0);
     void fill(const cl::Buffer& b, std::size_t bytes, cl_uint value = 0);
@@ -107,6 +113,7 @@ class DeviceContext {
     }
 
     DeviceInfo info_;
+    uint64_t deviceMaxAlloc_ = 0;
     cl::Device device_;
     cl::Context context_;
     cl::CommandQueue queue_;

@@ -38,6 +38,11 @@ FSW_API std::vector<DeviceInfo> listOpenCLDevices();
 // index (the message lists the devices found).
 FSW_API int resolveOpenCLDevice(int requested = -1);
 
+// What "auto" (`fsw render --backend auto`, FSW_BACKEND=auto) chooses: the first OpenCL GPU
+// (its flat index in *device when given), else the CPU (*device = -1). Never throws for a
+// missing OpenCL platform.
+FSW_API Backend autoBackend(int* device = nullptr);
+
 // The version of clFFT, the OpenCL backend's FFT library ("2.12.2"; needs no device).
 FSW_API std::string clfftVersion();
 

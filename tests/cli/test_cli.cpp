@@ -40,6 +40,21 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
         << "image is only background";  // alpha 1 everywhere + colour
 }
 
+TEST(Cli, BackendAutoSaysWhatItChose) {
+    const fs::path out = tempDir() / "auto.png";
+    const Result r = runCli("render --method classic --backend auto -o " + out.string() +
+                            " --size 48x48");
+    ASSERT_EQ(r.code, 0) << r.output;
+    int gpu = -1;
+    const bool opencl = fsw::autoBackend(&gpu) == fsw::Backend::OpenCL;
+    EXPECT_NE(r.output.find(opencl ? "--backend auto: the OpenCL GPU opencl device " +
+                                         std::to_string(gpu)
+                                   : std::string("--backend auto: the CPU (no OpenCL GPU found)")),
+              std::string::npos)
+        << r.output;
+    EXPECT_TRUE(fs::exists(out));
+}
+
 TEST(Cli, FourierOptionsRenderAndBadOnesExitTwo) {
     const fs::path out = tempDir() / "fd.exr";
     const std::string common = " --size 64x64 --background none -q -o " + out.string();
