@@ -55,6 +55,16 @@ find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)
 # Debian 12's TeemConfig.cmake points into its build tree: find Teem by hand.
 find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
 find_library(TEEM_LIBRARY teem REQUIRED)
+# GDCM (DICOM series, host/io/read_dicom.cpp): Debian 12's GDCMConfig.cmake imports every
+# gdcm* tool of libgdcm-tools and warns about each missing executable on every configure when
+# only libgdcm-dev is installed: find its headers and libraries by hand.
+find_path(GDCM_INCLUDE_DIR gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
+find_library(GDCM_MSFF_LIBRARY gdcmMSFF REQUIRED)
+find_library(GDCM_DSED_LIBRARY gdcmDSED REQUIRED)
+find_library(GDCM_DICT_LIBRARY gdcmDICT REQUIRED)
+find_library(GDCM_COMMON_LIBRARY gdcmCommon REQUIRED)
+set(GDCM_LIBRARIES ${GDCM_MSFF_LIBRARY} ${GDCM_DSED_LIBRARY} ${GDCM_DICT_LIBRARY}
+    ${GDCM_COMMON_LIBRARY})
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
@@ -84,7 +94,8 @@ list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/(cli|research)/")
 file(GLOB FSW_RESEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/research/*.cpp)
 
 set(FSW_PRIVATE_DEPS PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY}
-    PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ZLIB::ZLIB
+    PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ${GDCM_LIBRARIES}
+    ZLIB::ZLIB
     nlohmann_json::nlohmann_json TBB::tbb OpenCL::OpenCL ${FSW_CLFFT_LIBRARY})
 
 add_library(fsw_objects OBJECT ${FSW_LIB_SOURCES})
@@ -93,6 +104,8 @@ set_target_properties(fsw_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
 target_include_directories(fsw_objects
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
+# GDCM's headers as system headers: their own warnings are not fsw's.
+target_include_directories(fsw_objects SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
 target_compile_options(fsw_objects PRIVATE ${FSW_WARNINGS})
 # The AVX2 loops and the portable loops compute the same values operation for operation
 # (tests/render/common/test_simd.cpp); a build for a CPU with FMA (-march=native) must not fuse

@@ -16,6 +16,9 @@ target_include_directories(fsw_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/host ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(fsw_tests PRIVATE fsw_research GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_link_libraries(fsw_tests PRIVATE ${TEEM_LIBRARY})  # Teem: the filter tests' oracle
+# GDCM: the DICOM tests write their series with gdcm::ImageWriter.
+target_include_directories(fsw_tests SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
+target_link_libraries(fsw_tests PRIVATE ${GDCM_LIBRARIES})
 target_compile_definitions(fsw_tests PRIVATE
   FSW_PROJECT_VERSION="${PROJECT_VERSION}"
   FSW_LIBRARY_FILE="$<TARGET_FILE:fsw>"
