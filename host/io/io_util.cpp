@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -43,6 +44,17 @@ std::string resolveRelative(const std::string& headerPath, const std::string& na
     if (p.is_absolute()) return name;
     const fs::path dir = fs::path(headerPath).parent_path();
     return dir.empty() ? name : (dir / p).string();
+}
+
+bool isDicomFile(const std::string& path) {
+    if (hasSuffix(path, ".dcm")) return true;
+    char magic[4] = {};
+    std::ifstream in(path, std::ios::binary);
+    return in.seekg(128) && in.read(magic, 4) && std::memcmp(magic, "DICM", 4) == 0;
+}
+
+bool isTiffFile(const std::string& path) {
+    return hasSuffix(path, ".tif") || hasSuffix(path, ".tiff");
 }
 
 uint64_t fileSize(const std::string& path) {

@@ -25,6 +25,11 @@ bool hasSuffix(const std::string& path, const std::string& suffix);
 // Folder part of `path` ("" for a bare name); `name` resolved relative to it unless absolute.
 std::string resolveRelative(const std::string& headerPath, const std::string& name);
 
+// True for a DICOM file: "DICM" at byte 128 (the Part 10 preamble) or the extension .dcm.
+bool isDicomFile(const std::string& path);
+// True for a TIFF file by extension (.tif, .tiff).
+bool isTiffFile(const std::string& path);
+
 // Size of a regular file; throws InputError naming the path when it is missing, not a
 // regular file, or unreadable. `what` prefixes the message (defaults to the path itself).
 uint64_t fileSize(const std::string& path);

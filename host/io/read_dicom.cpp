@@ -1,0 +1,547 @@
+// DICOM series reader (GDCM).
+//
+// A folder (or one file of it: then the files of its folder with the same SeriesInstanceUID)
+// becomes one volume. Two passes: the headers of every file are read first (GDCM up to the
+// pixel data), checked and sorted, and only then is the volume allocated and each file's
+// pixel data decoded (gdcm::ImageReader, any transfer syntax GDCM has a codec for).
+//
+// Files of a folder: the regular files with the DICM magic at byte 128 or the extension .dcm;
+// those without Rows (DICOMDIR, structured reports) are skipped. A multi-frame file gives one
+// slice per frame (NumberOfFrames), its positions from the per-frame functional groups
+// (PlanePositionSequence) where present. Slices are sorted along the slice normal (the cross
+// product of ImageOrientationPatient's row and column directions) by the projection of
+// ImagePositionPatient; spacing x, y from PixelSpacing (column, row spacing), z from the
+// positions (evenly spaced within a relative 1e-3). RescaleSlope/Intercept applied: float32
+// where any slice's is not 1/0, else the stored type (uint8, uint16, int16). Refused, naming
+// the files: mixed sizes or pixel formats, missing or duplicated positions, uneven spacing,
+// differing orientations or pixel spacings, photometric interpretations other than
+// MONOCHROME1/2, bits allocated other than 8 (unsigned) or 16, pixel data GDCM cannot decode.
+#include <gdcmDataSet.h>
+#include <gdcmFile.h>
+#include <gdcmImage.h>
+#include <gdcmImageHelper.h>
+#include <gdcmImageReader.h>
+#include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
+#include <gdcmTrace.h>
+#include <gdcmTransferSyntax.h>
+#include <gdcmUIDs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "fsw/error.hpp"
+#include "fsw/volume_io.hpp"
+#include "io/io_util.hpp"
+
+namespace fsw {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const gdcm::Tag kPixelData(0x7fe0, 0x0010);
+const gdcm::Tag kRows(0x0028, 0x0010);
+const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+const gdcm::Tag kPosition(0x0020, 0x0032);
+const gdcm::Tag kOrientation(0x0020, 0x0037);
+const gdcm::Tag kPixelSpacing(0x0028, 0x0030);
+const gdcm::Tag kSliceThickness(0x0018, 0x0050);
+const gdcm::Tag kSpacingBetweenSlices(0x0018, 0x0088);
+const gdcm::Tag kRescaleIntercept(0x0028, 0x1052);
+const gdcm::Tag kRescaleSlope(0x0028, 0x1053);
+const gdcm::Tag kSharedGroups(0x5200, 0x9229);
+const gdcm::Tag kPerFrameGroups(0x5200, 0x9230);
+
+constexpr double kSpacingTolerance = 1e-3;   // relative, between slice distances
+constexpr double kDuplicateDistance = 1e-4;  // mm along the normal: the same position
+constexpr double kOrientationTolerance = 1e-4;
+
+// GDCM reports its own warnings and errors on stderr; fsw reports its own.
+void quietGdcm() {
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::ErrorOff();
+    gdcm::Trace::DebugOff();
+}
+
+// The text of an element (DS, IS, UI: trailing spaces and NULs removed); "" when absent.
+std::string textOf(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
+    if (!ds.FindDataElement(tag)) return "";
+    const gdcm::ByteValue* bv = ds.GetDataElement(tag).GetByteValue();
+    if (!bv) return "";
+    std::string s(bv->GetPointer(), bv->GetLength());
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
+    return s;
+}
+
+// The element's dataset: `ds` itself, else the functional group macros of frame `frame`
+// (per-frame first, then shared: each macro is a one-item sequence); nullptr when absent.
+const gdcm::DataSet* holderOf(const gdcm::DataSet& ds, const gdcm::Tag& tag, unsigned frame) {
+    if (ds.FindDataElement(tag)) return &ds;
+    for (const gdcm::Tag& groups : {kPerFrameGroups, kSharedGroups}) {
+        if (!ds.FindDataElement(groups)) continue;
+        const auto sq = ds.GetDataElement(groups).GetValueAsSQ();
+        if (!sq) continue;
+        const unsigned item = groups == kPerFrameGroups ? frame + 1 : 1;
+        if (item > sq->GetNumberOfItems()) continue;
+        const gdcm::DataSet& group = sq->GetItem(item).GetNestedDataSet();
+        for (auto it = group.Begin(); it != group.End(); ++it) {
+            const gdcm::DataElement& macro = *it;
+            const auto msq = macro.GetValueAsSQ();
+            if (!msq || msq->GetNumberOfItems() < 1) continue;
+            const gdcm::DataSet& inner = msq->GetItem(1).GetNestedDataSet();
+            if (inner.FindDataElement(tag)) return &inner;
+        }
+    }
+    return nullptr;
+}
+
+std::string tagName(const gdcm::Tag& tag) {
+    static const std::map<gdcm::Tag, const char*> names = {
+        {kPosition, "ImagePositionPatient (0020,0032)"},
+        {kOrientation, "ImageOrientationPatient (0020,0037)"},
+        {kPixelSpacing, "PixelSpacing (0028,0030)"},
+        {kRescaleIntercept, "RescaleIntercept (0028,1052)"},
+        {kRescaleSlope, "RescaleSlope (0028,1053)"},
+        {kSliceThickness, "SliceThickness (0018,0050)"},
+        {kSpacingBetweenSlices, "SpacingBetweenSlices (0018,0088)"}};
+    const auto it = names.find(tag);
+    std::ostringstream s;
+    if (it != names.end())
+        s << it->second;
+    else
+        s << tag;
+    return s.str();
+}
+
+// A decimal string's `count` numbers (backslash-separated); empty when the element is absent.
+std::vector<double> numbersOf(const std::string& what, const gdcm::DataSet& ds,
+                              const gdcm::Tag& tag, unsigned frame, std::size_t count) {
+    const gdcm::DataSet* holder = holderOf(ds, tag, frame);
+    if (!holder) return {};
+    const std::string text = textOf(*holder, tag);
+    if (text.empty()) return {};
+    std::vector<double> out;
+    std::istringstream in(text);
+    for (std::string tok; std::getline(in, tok, '\\');) {
+        const std::string t = io::trim(tok);
+        char* end = nullptr;
+        const double d = std::strtod(t.c_str(), &end);
+        if (t.empty() || *end != '\0' || !std::isfinite(d))
+            io::fail(what, tagName(tag) + " is '" + text + "' (expected " + std::to_string(count) +
+                               " finite numbers)");
+        out.push_back(d);
+    }
+    if (out.size() != count)
+        io::fail(what, tagName(tag) + " is '" + text + "' (expected " + std::to_string(count) +
+                           " numbers separated by '\\')");
+    return out;
+}
+
+// One file's header: what the series needs to sort, check and decode it.
+struct FileHeader {
+    std::string path;
+    std::string seriesUid;
+    unsigned columns = 0, rows = 0, frames = 1;
+    unsigned bitsAllocated = 0, bitsStored = 0, pixelRepresentation = 0;
+    std::string transferSyntax;  // name (UID)
+    double frameSpacing = 0;     // SpacingBetweenSlices, else SliceThickness; 0 when absent
+};
+
+// One slice: a frame of a file, its position and rescale.
+struct Slice {
+    std::size_t file = 0;
+    unsigned frame = 0;
+    std::vector<double> position, orientation, pixelSpacing;
+    double slope = 1, intercept = 0;
+    double distance = 0;  // along the slice normal
+};
+
+std::string sliceName(const FileHeader& f, const Slice& s) {
+    return f.frames > 1 ? f.path + " (frame " + std::to_string(s.frame + 1) + ")" : f.path;
+}
+
+std::string transferSyntaxName(const gdcm::TransferSyntax& ts) {
+    const char* uid = ts.GetString();
+    if (!uid) return "unknown";
+    gdcm::UIDs u;
+    const std::string name = u.SetFromUID(uid) && u.GetName() ? u.GetName() : "";
+    return name.empty() ? std::string(uid) : name + " (" + uid + ")";
+}
+
+bool readHeaderOnly(const std::string& path, gdcm::Reader& r) {
+    r.SetFileName(path.c_str());
+    return r.ReadUpToTag(kPixelData);
+}
+
+// The header of an image file; false for DICOM files that hold no image (no Rows).
+bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
+    if (!readHeaderOnly(path, r))
+        io::fail(path, "not a readable DICOM file (GDCM could not parse its header)");
+    const gdcm::File& f = r.GetFile();
+    const gdcm::DataSet& ds = f.GetDataSet();
+    if (!ds.FindDataElement(kRows)) return false;
+    h.path = path;
+    h.seriesUid = textOf(ds, kSeriesUid);
+    const gdcm::TransferSyntax ts = f.GetHeader().GetDataSetTransferSyntax();
+    if (!ts.IsValid()) io::fail(path, "unknown transfer syntax (expected one GDCM can decode)");
+    h.transferSyntax = transferSyntaxName(ts);
+    std::vector<double> dz = numbersOf(path, ds, kSpacingBetweenSlices, 0, 1);
+    if (dz.empty()) dz = numbersOf(path, ds, kSliceThickness, 0, 1);
+    if (!dz.empty() && dz[0] > 0) h.frameSpacing = dz[0];
+    const std::vector<unsigned> dims = gdcm::ImageHelper::GetDimensionsValue(f);
+    h.columns = dims.size() > 0 ? dims[0] : 0;
+    h.rows = dims.size() > 1 ? dims[1] : 0;
+    h.frames = dims.size() > 2 ? dims[2] : 1;
+    if (h.columns == 0 || h.rows == 0 || h.frames == 0) {
+        std::ostringstream s;
+        s << "Columns " << h.columns << ", Rows " << h.rows << ", NumberOfFrames " << h.frames
+          << " (expected positive sizes)";
+        io::fail(path, s.str());
+    }
+    const gdcm::PixelFormat pf = gdcm::ImageHelper::GetPixelFormatValue(f);
+    const gdcm::PhotometricInterpretation pi =
+        gdcm::ImageHelper::GetPhotometricInterpretationValue(f);
+    if (pf.GetSamplesPerPixel() != 1 ||
+        (pi.GetType() != gdcm::PhotometricInterpretation::MONOCHROME1 &&
+         pi.GetType() != gdcm::PhotometricInterpretation::MONOCHROME2)) {
+        const char* name = gdcm::PhotometricInterpretation::GetPIString(pi.GetType());
+        std::ostringstream s;
+        s << "unsupported PhotometricInterpretation " << (name ? io::trim(name) : "(unknown)")
+          << " with SamplesPerPixel " << pf.GetSamplesPerPixel()
+          << " (expected MONOCHROME1 or MONOCHROME2, 1 sample per pixel: colour images are "
+             "not volumes)";
+        io::fail(path, s.str());
+    }
+    h.bitsAllocated = pf.GetBitsAllocated();
+    h.bitsStored = pf.GetBitsStored();
+    h.pixelRepresentation = pf.GetPixelRepresentation();
+    const bool ok8 = h.bitsAllocated == 8 && h.pixelRepresentation == 0;
+    const bool ok16 = h.bitsAllocated == 16;
+    if (!(ok8 || ok16) || h.bitsStored == 0 || h.bitsStored > h.bitsAllocated) {
+        std::ostringstream s;
+        s << "unsupported pixel format: BitsAllocated " << h.bitsAllocated << ", BitsStored "
+          << h.bitsStored << ", PixelRepresentation " << h.pixelRepresentation
+          << " (expected 8-bit unsigned or 16-bit signed or unsigned samples)";
+        io::fail(path, s.str());
+    }
+    return true;
+}
+
+// The slices of a file: positions, orientation, spacing and rescale per frame.
+std::vector<Slice> slicesOf(const FileHeader& h, std::size_t fileIndex, const gdcm::DataSet& ds) {
+    std::vector<Slice> out;
+    for (unsigned k = 0; k < h.frames; ++k) {
+        Slice s;
+        s.file = fileIndex;
+        s.frame = k;
+        const std::string what =
+            h.frames > 1 ? h.path + " (frame " + std::to_string(k + 1) + ")" : h.path;
+        s.position = numbersOf(what, ds, kPosition, k, 3);
+        s.orientation = numbersOf(what, ds, kOrientation, k, 6);
+        s.pixelSpacing = numbersOf(what, ds, kPixelSpacing, k, 2);
+        if (const auto v = numbersOf(what, ds, kRescaleSlope, k, 1); !v.empty()) s.slope = v[0];
+        if (const auto v = numbersOf(what, ds, kRescaleIntercept, k, 1); !v.empty())
+            s.intercept = v[0];
+        if (s.slope == 0)
+            io::fail(what, "RescaleSlope (0028,1053) is 0 (expected a non-zero factor)");
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+// A classic multi-frame file with one position: frames stacked along the normal by
+// SpacingBetweenSlices (or SliceThickness).
+void stackFrames(const FileHeader& h, std::vector<Slice>& slices) {
+    if (slices.size() < 2 || slices[0].position.empty()) return;
+    for (std::size_t k = 1; k < slices.size(); ++k)
+        if (slices[k].position != slices[0].position) return;  // own positions per frame
+    if (h.frameSpacing == 0)
+        io::fail(h.path,
+                 "a multi-frame file whose frames share one ImagePositionPatient and no "
+                 "SpacingBetweenSlices (0018,0088) (expected a position per frame or "
+                 "the distance between frames)");
+    const std::vector<double>& o = slices[0].orientation;
+    if (o.size() != 6) return;  // refused later, naming the missing orientation
+    const double n[3] = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5],
+                         o[0] * o[4] - o[1] * o[3]};
+    for (std::size_t k = 1; k < slices.size(); ++k)
+        for (int a = 0; a < 3; ++a) slices[k].position[a] += double(k) * h.frameSpacing * n[a];
+}
+
+// The image files of a folder (DICM magic or .dcm), sorted by name.
+std::vector<std::string> candidateFiles(const std::string& dir) {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        std::error_code e2;
+        if (!it->is_regular_file(e2)) continue;
+        const std::string p = it->path().string();
+        if (io::isDicomFile(p)) out.push_back(p);
+    }
+    if (ec) io::fail(dir, "cannot list the folder (" + ec.message() + ")");
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+struct Series {
+    std::vector<FileHeader> files;
+    std::vector<Slice> slices;
+};
+
+// Reads the headers of `files`, keeping the images of the series `uid` (of every series when
+// null: then more than one is refused, naming them).
+Series readSeries(const std::string& where, const std::vector<std::string>& files,
+                  const std::string* uid) {
+    Series series;
+    std::map<std::string, std::vector<std::string>> bySeries;  // uid -> files (one series only)
+    for (const std::string& p : files) {
+        gdcm::Reader r;
+        FileHeader h;
+        if (!readHeader(p, h, r)) continue;
+        if (uid && h.seriesUid != *uid) continue;
+        bySeries[h.seriesUid].push_back(p);
+        std::vector<Slice> s = slicesOf(h, series.files.size(), r.GetFile().GetDataSet());
+        stackFrames(h, s);
+        series.files.push_back(h);
+        series.slices.insert(series.slices.end(), s.begin(), s.end());
+    }
+    if (series.files.empty())
+        io::fail(where,
+                 "no DICOM image files (expected files with the DICM magic or the "
+                 "extension .dcm holding pixel data)");
+    if (bySeries.size() > 1) {
+        std::ostringstream s;
+        s << "holds " << bySeries.size() << " DICOM series (";
+        bool first = true;
+        for (const auto& [u, fl] : bySeries) {
+            s << (first ? "" : "; ") << "SeriesInstanceUID '" << u << "': " << fl.size()
+              << " files, e.g. " << fl.front();
+            first = false;
+        }
+        s << "); expected one: give a file of the series to read";
+        io::fail(where, s.str());
+    }
+    return series;
+}
+
+// Same size and pixel format in every file.
+void checkSameFormat(const std::string& where, const Series& series) {
+    const FileHeader& a = series.files.front();
+    for (const FileHeader& b : series.files) {
+        if (b.columns != a.columns || b.rows != a.rows) {
+            std::ostringstream s;
+            s << "mixed image sizes in the series: " << a.path << " is " << a.columns << "x"
+              << a.rows << " (Columns x Rows), " << b.path << " is " << b.columns << "x" << b.rows
+              << " (expected every slice the same size)";
+            io::fail(where, s.str());
+        }
+        if (b.bitsAllocated != a.bitsAllocated || b.pixelRepresentation != a.pixelRepresentation) {
+            std::ostringstream s;
+            s << "mixed pixel formats in the series: " << a.path << " has BitsAllocated "
+              << a.bitsAllocated << ", PixelRepresentation " << a.pixelRepresentation << "; "
+              << b.path << " has " << b.bitsAllocated << ", " << b.pixelRepresentation
+              << " (expected one pixel format)";
+            io::fail(where, s.str());
+        }
+    }
+}
+
+bool near(const std::vector<double>& a, const std::vector<double>& b, double tol, bool relative) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double scale = relative ? std::max(std::abs(a[i]), std::abs(b[i])) : 1.0;
+        if (std::abs(a[i] - b[i]) > tol * scale) return false;
+    }
+    return true;
+}
+
+std::string listOf(const std::vector<double>& v) {
+    std::ostringstream s;
+    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "\\" : "") << v[i];
+    return s.str();
+}
+
+// Sorts the slices along the normal and returns the z spacing; refuses missing or duplicated
+// positions, differing orientations or pixel spacings, uneven spacing.
+double sortSlices(const std::string& where, Series& series) {
+    std::vector<Slice>& sl = series.slices;
+    const auto name = [&](const Slice& s) { return sliceName(series.files[s.file], s); };
+    const Slice& first = sl.front();
+    for (const Slice& s : sl) {
+        if (!near(s.pixelSpacing, first.pixelSpacing, kSpacingTolerance, true))
+            io::fail(where, "PixelSpacing (0028,0030) differs: " + listOf(first.pixelSpacing) +
+                                " in " + name(first) + ", " + listOf(s.pixelSpacing) + " in " +
+                                name(s) + " (expected one pixel spacing in the series)");
+    }
+    if (sl.size() == 1) {
+        const double dz = series.files.front().frameSpacing;
+        return dz > 0 ? dz : 1.0;
+    }
+    for (const Slice& s : sl) {
+        if (s.position.empty())
+            io::fail(where, name(s) +
+                                " has no ImagePositionPatient (0020,0032) (expected a "
+                                "position for every slice of a series of " +
+                                std::to_string(sl.size()) + ")");
+        if (s.orientation.empty())
+            io::fail(where, name(s) +
+                                " has no ImageOrientationPatient (0020,0037) (expected "
+                                "the row and column directions to sort the slices)");
+        if (!near(s.orientation, first.orientation, kOrientationTolerance, false))
+            io::fail(where,
+                     "ImageOrientationPatient (0020,0037) differs: " + listOf(first.orientation) +
+                         " in " + name(first) + ", " + listOf(s.orientation) + " in " + name(s) +
+                         " (expected parallel slices)");
+    }
+    const std::vector<double>& o = first.orientation;
+    const double n[3] = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5],
+                         o[0] * o[4] - o[1] * o[3]};
+    if (!(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) > 0.5))
+        io::fail(where, "ImageOrientationPatient (0020,0037) " + listOf(o) + " in " + name(first) +
+                            " (expected two orthogonal unit vectors)");
+    for (Slice& s : sl)
+        s.distance = s.position[0] * n[0] + s.position[1] * n[1] + s.position[2] * n[2];
+    std::stable_sort(sl.begin(), sl.end(),
+                     [](const Slice& a, const Slice& b) { return a.distance < b.distance; });
+    const double step0 = sl[1].distance - sl[0].distance;
+    for (std::size_t i = 0; i + 1 < sl.size(); ++i) {
+        const double step = sl[i + 1].distance - sl[i].distance;
+        if (step < kDuplicateDistance) {
+            std::ostringstream s;
+            s << "duplicated slice position: " << name(sl[i]) << " and " << name(sl[i + 1])
+              << " both at ImagePositionPatient " << listOf(sl[i].position)
+              << " (expected one slice per position)";
+            io::fail(where, s.str());
+        }
+    }
+    for (std::size_t i = 1; i + 1 < sl.size(); ++i) {
+        const double step = sl[i + 1].distance - sl[i].distance;
+        if (std::abs(step - step0) > kSpacingTolerance * step0) {
+            std::ostringstream s;
+            s << "uneven slice spacing: " << step0 << " between " << name(sl[0]) << " and "
+              << name(sl[1]) << ", " << step << " between " << name(sl[i]) << " and "
+              << name(sl[i + 1]) << " (expected evenly spaced slices within a relative "
+              << kSpacingTolerance << "; a missing slice?)";
+            io::fail(where, s.str());
+        }
+    }
+    return (sl.back().distance - sl.front().distance) / double(sl.size() - 1);
+}
+
+// Stored sample k of a frame (masked to BitsStored, sign-extended for signed samples).
+double storedValue(const FileHeader& h, const uint8_t* frame, std::size_t k) {
+    if (h.bitsAllocated == 8) return frame[k];
+    uint16_t u;
+    std::memcpy(&u, frame + 2 * k, 2);
+    const unsigned extra = h.bitsAllocated - h.bitsStored;
+    if (h.pixelRepresentation == 0) return double(uint16_t(u << extra) >> extra);
+    return double(int16_t(uint16_t(u << extra)) >> extra);
+}
+
+// Decodes a file's pixel data and copies each of its frames to its slice of the volume.
+void readPixels(const FileHeader& h, const std::vector<std::size_t>& zOfFrame,
+                const std::vector<Slice>& slices, Volume& v) {
+    gdcm::ImageReader r;
+    r.SetFileName(h.path.c_str());
+    if (!r.Read())
+        io::fail(h.path,
+                 "GDCM could not read the pixel data (transfer syntax " + h.transferSyntax + ")");
+    const gdcm::Image& image = r.GetImage();
+    const std::size_t frameSamples = std::size_t(h.columns) * h.rows;
+    const std::size_t frameBytes = frameSamples * (h.bitsAllocated / 8);
+    if (image.GetBufferLength() != frameBytes * h.frames) {
+        std::ostringstream s;
+        s << "pixel data decodes to " << image.GetBufferLength() << " bytes (expected "
+          << frameBytes * h.frames << ": " << h.columns << "x" << h.rows << "x" << h.frames
+          << " samples of " << h.bitsAllocated << " bits)";
+        io::fail(h.path, s.str());
+    }
+    std::vector<char> buf(image.GetBufferLength());
+    if (!image.GetBuffer(buf.data()))
+        io::fail(h.path, "GDCM cannot decode the pixel data (transfer syntax " + h.transferSyntax +
+                             "; expected an uncompressed or a JPEG, "
+                             "JPEG-LS, JPEG 2000 or RLE syntax)");
+    const std::size_t outElem = scalarSize(v.type());
+    uint8_t* out = v.bytes();
+    for (unsigned k = 0; k < h.frames; ++k) {
+        const std::size_t z = zOfFrame[k];
+        const Slice& s = slices[z];
+        const auto* frame = reinterpret_cast<const uint8_t*>(buf.data()) + k * frameBytes;
+        uint8_t* dst = out + z * frameSamples * outElem;
+        if (v.type() == ScalarType::Float32) {
+            for (std::size_t i = 0; i < frameSamples; ++i) {
+                const float f = float(storedValue(h, frame, i) * s.slope + s.intercept);
+                std::memcpy(dst + 4 * i, &f, 4);
+            }
+        } else if (v.type() == ScalarType::UInt8) {
+            std::memcpy(dst, frame, frameSamples);
+        } else {
+            for (std::size_t i = 0; i < frameSamples; ++i) {
+                const auto u = uint16_t(int(storedValue(h, frame, i)));
+                std::memcpy(dst + 2 * i, &u, 2);
+            }
+        }
+    }
+}
+
+ScalarType outputType(const Series& series) {
+    for (const Slice& s : series.slices)
+        if (s.slope != 1 || s.intercept != 0) return ScalarType::Float32;
+    const FileHeader& h = series.files.front();
+    if (h.bitsAllocated == 8) return ScalarType::UInt8;
+    return h.pixelRepresentation ? ScalarType::Int16 : ScalarType::UInt16;
+}
+
+}  // namespace
+
+Volume readDicom(const std::string& path) {
+    quietGdcm();
+    std::error_code ec;
+    const bool isDir = fs::is_directory(path, ec);
+    Series series;
+    if (isDir) {
+        series = readSeries(path, candidateFiles(path), nullptr);
+    } else {
+        io::fileSize(path);
+        gdcm::Reader r;
+        FileHeader h;
+        if (!readHeader(path, h, r))
+            io::fail(path,
+                     "a DICOM file without pixel data (no Rows (0028,0010); expected an "
+                     "image of a series)");
+        std::string dir = fs::path(path).parent_path().string();
+        if (dir.empty()) dir = ".";
+        series = readSeries(path, candidateFiles(dir), &h.seriesUid);
+    }
+    checkSameFormat(path, series);
+    const double dz = sortSlices(path, series);
+
+    const FileHeader& f0 = series.files.front();
+    const Dims dims{int64_t(f0.columns), int64_t(f0.rows), int64_t(series.slices.size())};
+    const ScalarType type = outputType(series);
+    checkVolumeSize(dims, scalarSize(type), path);
+    const std::vector<double>& ps = series.slices.front().pixelSpacing;
+    const Vec3d spacing =
+        io::sanitizeSpacing({ps.empty() ? 1.0 : ps[1], ps.empty() ? 1.0 : ps[0], dz});
+
+    // z index of every frame of every file.
+    std::vector<std::vector<std::size_t>> zOf(series.files.size());
+    for (std::size_t i = 0; i < series.files.size(); ++i) zOf[i].resize(series.files[i].frames);
+    for (std::size_t z = 0; z < series.slices.size(); ++z)
+        zOf[series.slices[z].file][series.slices[z].frame] = z;
+
+    Volume v(dims, type, spacing);
+    for (std::size_t i = 0; i < series.files.size(); ++i)
+        readPixels(series.files[i], zOf[i], series.slices, v);
+    io::finishVolume(v, path);
+    return v;
+}
+
+}  // namespace fsw
