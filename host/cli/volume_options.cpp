@@ -12,8 +12,8 @@ namespace fsw::cli {
 void VolumeOptions::add(CLI::App& app, bool optionalPath) {
     auto* p = app.add_option(
         "volume", path,
-        "Volume file: .nrrd .nhdr .nii .nii.gz .mhd .mha .den, or raw with "
-        "--dims/--type" +
+        "Volume file: .nrrd .nhdr .nii .nii.gz .mhd .mha .den .dcm .tif .tiff, a folder "
+        "(DICOM series or TIFF stack), or raw with --dims/--type" +
             std::string(optionalPath ? " (default: built-in Marschner-Lobb 41^3)" : ""));
     if (!optionalPath) p->required();
     app.add_option("--dims", dims, "Raw volumes: dimensions X Y Z")->expected(3);

@@ -2,6 +2,7 @@
 #include "fsw/volume_io.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -13,7 +14,10 @@ namespace fsw {
 
 namespace {
 
-const char* kKnownExtensions = ".raw, .nrrd, .nhdr, .nii, .nii.gz, .mhd, .mha or .den";
+namespace fs = std::filesystem;
+
+const char* kKnownExtensions =
+    ".raw, .nrrd, .nhdr, .nii, .nii.gz, .mhd, .mha, .den, .dcm, .tif or .tiff";
 
 std::string extensionForMessage(const std::string& path) {
     const std::string name = io::lowerFileName(path);
@@ -21,14 +25,51 @@ std::string extensionForMessage(const std::string& path) {
     return dot == std::string::npos ? std::string("(none)") : "'" + name.substr(dot) + "'";
 }
 
+// A folder: a DICOM series or a TIFF stack, by the files it holds.
+Volume readFolder(const std::string& path) {
+    std::size_t dicom = 0, tiff = 0, other = 0;
+    std::string firstDicom, firstTiff, firstOther;
+    std::error_code ec;
+    for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
+        std::error_code e2;
+        if (!it->is_regular_file(e2)) continue;
+        const std::string p = it->path().string();
+        const std::string name = it->path().filename().string();
+        if (io::isTiffFile(p)) {
+            if (tiff++ == 0) firstTiff = name;
+        } else if (io::isDicomFile(p)) {
+            if (dicom++ == 0) firstDicom = name;
+        } else if (other++ == 0) {
+            firstOther = name;
+        }
+    }
+    if (ec) io::fail(path, "cannot list the folder (" + ec.message() + ")");
+    if (dicom && !tiff) return readDicom(path);
+    if (tiff && !dicom) return readTiffStack(path);
+    std::ostringstream s;
+    if (dicom)
+        s << "a directory holding both DICOM files (" << dicom << ", e.g. " << firstDicom
+          << ") and TIFF files (" << tiff << ", e.g. " << firstTiff
+          << "); expected one kind: a DICOM series or a TIFF stack";
+    else
+        s << "a directory holding no DICOM (.dcm or the DICM magic) or TIFF (.tif, .tiff) files ("
+          << other << " other file" << (other == 1 ? "" : "s")
+          << (other ? ", e.g. " + firstOther : std::string()) << "; expected a DICOM series "
+          << "or a TIFF stack)";
+    io::fail(path, s.str());
+}
+
 }  // namespace
 
 Volume readVolume(const std::string& path, const RawLayout* raw) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) return readFolder(path);
     io::fileSize(path);  // "file not found" before anything else
     if (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr")) return readNrrd(path);
     if (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz")) return readNifti(path);
     if (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha")) return readMetaImage(path);
     if (io::hasSuffix(path, ".den")) return readDen(path);
+    if (io::isTiffFile(path)) return readTiffStack(path);
     if (io::hasSuffix(path, ".raw")) {
         if (!raw)
             io::fail(path,
@@ -36,8 +77,10 @@ Volume readVolume(const std::string& path, const RawLayout* raw) {
                      "type, optionally endian, header bytes and spacing)");
         return readRaw(path, *raw);
     }
-    // Any other extension is read as raw when a layout is given.
+    // Any other extension is read as raw when a layout is given, else as DICOM when it has
+    // the DICM magic (or .dcm).
     if (raw) return readRaw(path, *raw);
+    if (io::isDicomFile(path)) return readDicom(path);
     io::fail(path, "unknown extension " + extensionForMessage(path) + " (expected " +
                        kKnownExtensions + "; give a RawLayout (dims and type) to read it as raw)");
 }
