@@ -12,6 +12,7 @@
 #include "fsw/image.hpp"
 #include "support/cli.hpp"
 #include "support/temp_dir.hpp"
+#include "support/volume_stacks.hpp"
 
 namespace fs = std::filesystem;
 
@@ -121,6 +122,54 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         EXPECT_NE(r.output.find(c.mustMention), std::string::npos) << c.args << "\n" << r.output;
     }
     EXPECT_FALSE(fs::exists(out)) << "a failed render left an output file";
+}
+
+TEST(Cli, RendersADicomSeriesFolder) {
+    const fs::path dir = tempDir() / "dicom-series";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fsw::Volume v =
+        fsw::test::quantizedMarschnerLobb(fsw::ScalarType::Int16, 16, {1, 1, 1.5});
+    const std::string uid = fsw::test::newUid();
+    for (int64_t z = 0; z < 16; ++z)
+        fsw::test::writeDicom((dir / ("IM" + std::to_string(z) + ".dcm")).string(),
+                              fsw::test::dicomSlice(v, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    const fs::path out = tempDir() / "dicom.png";
+    const Result r =
+        runCli("render " + dir.string() + " --size 48x48 --iso 0 -q -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(fsw::readImage(out.string()).width(), 48);
+    const Result i = runCli("info " + dir.string());
+    ASSERT_EQ(i.code, 0) << i.output;
+    EXPECT_NE(i.output.find("16 x 16 x 16"), std::string::npos) << i.output;
+    EXPECT_NE(i.output.find("int16"), std::string::npos) << i.output;
+    EXPECT_NE(i.output.find("1.5"), std::string::npos) << i.output;
+}
+
+TEST(Cli, InfoAndRenderReadATiffStackFolder) {
+    const fs::path dir = tempDir() / "tiff-stack";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fsw::Volume v = fsw::test::quantizedMarschnerLobb(fsw::ScalarType::UInt16, 12);
+    for (int64_t z = 0; z < 12; ++z)
+        fsw::test::writeTiff((dir / ("slice" + std::to_string(z + 1) + ".tif")).string(),
+                             {fsw::test::tiffSlice(v, z)});
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    const Result i = runCli("info " + dir.string());
+    ASSERT_EQ(i.code, 0) << i.output;
+    EXPECT_NE(i.output.find("12 x 12 x 12"), std::string::npos) << i.output;
+    EXPECT_NE(i.output.find("uint16"), std::string::npos) << i.output;
+    const fs::path out = tempDir() / "tiff.png";
+    const Result r = runCli("render " + dir.string() + " --size 32x32 -q -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    // A folder with neither DICOM nor TIFF files: exit 2 naming the folder.
+    const fs::path empty = tempDir() / "empty-folder";
+    fs::create_directories(empty);
+    const Result e = runCli("info " + empty.string());
+    EXPECT_EQ(e.code, 2) << e.output;
+    EXPECT_NE(e.output.find(empty.string() + ": a directory holding no DICOM"), std::string::npos)
+        << e.output;
 }
 
 TEST(CliRealData, InfoPrintsDimsTypeRangeAndHistogram) {

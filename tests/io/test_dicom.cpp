@@ -1,0 +1,306 @@
+// DICOM series (readDicom, GDCM): series written with GDCM from the generators read back
+// equal (values, dims, spacing), in shuffled file order, tilted, rescaled, multi-frame and
+// compressed; each refusal an InputError naming the files and the field.
+#include <gdcmFragment.h>
+#include <gdcmSequenceOfFragments.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fsw/error.hpp"
+#include "fsw/volume.hpp"
+#include "fsw/volume_io.hpp"
+#include "support/temp_dir.hpp"
+#include "support/volume_stacks.hpp"
+
+using namespace fsw;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+class DicomTest : public test::TempDirTest {
+  protected:
+    DicomTest() : TempDirTest("fsw_dicom_") {}
+
+    // Writes every slice of `v` to its own file, slice z named by the shuffled `order`
+    // (names sort differently from z). Returns the file names by z.
+    std::vector<std::string> writeSeries(const Volume& v,
+                                         const std::array<double, 6>& orientation = {1, 0, 0, 0, 1,
+                                                                                     0},
+                                         double slope = 1, double intercept = 0) {
+        std::vector<std::string> names;
+        const std::string uid = test::newUid();
+        const int64_t n = v.dims()[2];
+        for (int64_t z = 0; z < n; ++z) {
+            const int64_t shuffled = (z * 7 + 3) % n;  // 7 is prime to the test sizes
+            names.push_back(path("im" + std::to_string(1000 + shuffled) + ".dcm"));
+            test::DicomImage d = test::dicomSlice(v, z, orientation, {-12.5, 40, 7}, uid);
+            d.slope = slope;
+            d.intercept = intercept;
+            test::writeDicom(names.back(), d);
+        }
+        return names;
+    }
+};
+
+void expectSameVolume(const Volume& expected, const Volume& actual) {
+    ASSERT_EQ(actual.dims(), expected.dims());
+    ASSERT_EQ(actual.type(), expected.type()) << scalarName(actual.type());
+    for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(actual.spacing()[a], expected.spacing()[a], 1e-7 * expected.spacing()[a])
+            << "xyz"[a];
+    ASSERT_EQ(actual.byteSize(), expected.byteSize());
+    int64_t bad = 0;
+    for (int64_t i = 0; i < expected.voxelCount(); ++i)
+        if (actual.valueAt(i) != expected.valueAt(i) && bad++ < 5)
+            ADD_FAILURE() << "voxel " << i << ": " << actual.valueAt(i) << " (expected "
+                          << expected.valueAt(i) << ")";
+    EXPECT_EQ(bad, 0);
+}
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+}
+
+}  // namespace
+
+TEST_F(DicomTest, SeriesInShuffledFileOrderReadsBackEqual) {
+    for (const ScalarType t : {ScalarType::UInt16, ScalarType::Int16, ScalarType::UInt8}) {
+        SCOPED_TRACE(scalarName(t));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        const Volume v = test::quantizedMarschnerLobb(t, 16, {0.7, 0.9, 1.25});
+        const std::vector<std::string> names = writeSeries(v);
+        ASSERT_FALSE(HasFatalFailure());
+        expectSameVolume(v, readDicom(dir_.string()));
+        // One file of the series reads the whole series; so does readVolume on the folder.
+        expectSameVolume(v, readDicom(names[5]));
+        expectSameVolume(v, readVolume(dir_.string()));
+        expectSameVolume(v, readVolume(names[0]));
+    }
+}
+
+TEST_F(DicomTest, TiltedSeriesIsSortedAlongTheSliceNormal) {
+    // Oblique slices: rows along x, columns along (0, 1, -1) / sqrt 2; the normal (row x
+    // column) is (0, 1, 1) / sqrt 2: the positions move in y and z together.
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 12, {0.5, 0.5, 2});
+    const double c = std::sqrt(0.5);
+    writeSeries(v, {1, 0, 0, 0, c, -c});
+    ASSERT_FALSE(HasFatalFailure());
+    expectSameVolume(v, readDicom(dir_.string()));
+}
+
+TEST_F(DicomTest, RescaleSlopeAndInterceptGiveFloat32) {
+    const Volume stored = test::quantizedMarschnerLobb(ScalarType::Int16, 16, {1, 1, 1});
+    writeSeries(stored, {1, 0, 0, 0, 1, 0}, 0.25, -1024);
+    ASSERT_FALSE(HasFatalFailure());
+    Volume expected(stored.dims(), ScalarType::Float32, stored.spacing());
+    for (int64_t i = 0; i < stored.voxelCount(); ++i)
+        expected.setValueAt(i, stored.valueAt(i) * 0.25 - 1024);
+    expectSameVolume(expected, readDicom(dir_.string()));
+}
+
+TEST_F(DicomTest, MultiFrameFileReadsBackEqual) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 16, {0.8, 0.6, 1.5});
+    test::DicomImage d;
+    d.columns = d.rows = d.frames = 16;
+    d.samples = test::sliceBytes(v, 0, 16);
+    d.spacing = {0.8, 0.6, 1.5};
+    d.origin = {3, -4, 100};
+    d.sopClass = "";  // GDCM's multi-frame class, with a position per frame
+    test::writeDicom(path("multi.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    expectSameVolume(v, readDicom(path("multi.dcm")));
+    expectSameVolume(v, readVolume(dir_.string()));
+    // Rescaled: float32.
+    d.slope = 2;
+    d.intercept = -5;
+    test::writeDicom(path("multi.dcm"), d);
+    Volume expected(v.dims(), ScalarType::Float32, v.spacing());
+    for (int64_t i = 0; i < v.voxelCount(); ++i) expected.setValueAt(i, v.valueAt(i) * 2 - 5);
+    expectSameVolume(expected, readDicom(path("multi.dcm")));
+}
+
+TEST_F(DicomTest, CompressedTransferSyntaxesReadBackEqual) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 2});
+    for (const auto ts :
+         {gdcm::TransferSyntax::RLELossless, gdcm::TransferSyntax::JPEGLosslessProcess14_1,
+          gdcm::TransferSyntax::JPEGLSLossless, gdcm::TransferSyntax::JPEG2000Lossless,
+          gdcm::TransferSyntax::ImplicitVRLittleEndian,
+          gdcm::TransferSyntax::ExplicitVRBigEndian}) {
+        SCOPED_TRACE(gdcm::TransferSyntax::GetTSString(ts));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        const std::string uid = test::newUid();
+        for (int64_t z = 0; z < 8; ++z) {
+            test::DicomImage d = test::dicomSlice(v, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid);
+            d.syntax = ts;
+            test::writeDicom(path("s" + std::to_string(z) + ".dcm"), d);
+        }
+        ASSERT_FALSE(HasFatalFailure());
+        expectSameVolume(v, readDicom(dir_.string()));
+    }
+}
+
+TEST_F(DicomTest, FileWithTheMagicButNoExtensionIsReadAsDicom) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 1});
+    const std::string uid = test::newUid();
+    for (int64_t z = 0; z < 8; ++z)
+        test::writeDicom(path("IM" + std::to_string(z)),
+                         test::dicomSlice(v, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
+    ASSERT_FALSE(HasFatalFailure());
+    write("README.txt", "not an image\n");
+    expectSameVolume(v, readVolume(path("IM3")));
+    expectSameVolume(v, readVolume(dir_.string()));
+}
+
+TEST_F(DicomTest, TwoSeriesInAFolderAreRefusedUnlessAFileChoosesOne) {
+    const Volume a = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 1});
+    const Volume b = test::quantizedMarschnerLobb(ScalarType::UInt16, 6, {1, 1, 1});
+    const std::string ua = test::newUid(), ub = test::newUid();
+    for (int64_t z = 0; z < 8; ++z)
+        test::writeDicom(path("a" + std::to_string(z) + ".dcm"),
+                         test::dicomSlice(a, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, ua));
+    for (int64_t z = 0; z < 6; ++z)
+        test::writeDicom(path("b" + std::to_string(z) + ".dcm"),
+                         test::dicomSlice(b, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, ub));
+    ASSERT_FALSE(HasFatalFailure());
+    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("2 DICOM series"));
+    EXPECT_THAT(m, HasSubstr(ua));
+    EXPECT_THAT(m, HasSubstr(ub));
+    expectSameVolume(a, readDicom(path("a2.dcm")));
+    expectSameVolume(b, readDicom(path("b4.dcm")));
+}
+
+TEST_F(DicomTest, MixedSizesAreRefusedNamingTheFiles) {
+    const Volume a = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 1});
+    const Volume b = test::quantizedMarschnerLobb(ScalarType::UInt16, 6, {1, 1, 1});
+    const std::string uid = test::newUid();
+    for (int64_t z = 0; z < 4; ++z)
+        test::writeDicom(path("a" + std::to_string(z) + ".dcm"),
+                         test::dicomSlice(a, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
+    test::writeDicom(path("a4.dcm"), test::dicomSlice(b, 4, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
+    ASSERT_FALSE(HasFatalFailure());
+    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("mixed image sizes"));
+    EXPECT_THAT(m, HasSubstr("a0.dcm is 8x8"));
+    EXPECT_THAT(m, HasSubstr("a4.dcm is 6x6"));
+}
+
+TEST_F(DicomTest, MissingAndDuplicatedPositionsAreRefusedNamingTheFiles) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 1});
+    const std::vector<std::string> names = writeSeries(v);
+    ASSERT_FALSE(HasFatalFailure());
+    // Slice 3 at slice 4's position.
+    test::editDicom(names[3], [](gdcm::File& f) {
+        test::insertText(f.GetDataSet(), gdcm::Tag(0x0020, 0x0032), "-12.5\\40\\11", gdcm::VR::DS);
+    });
+    std::string m = errorOf([&] { readDicom(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("duplicated slice position"));
+    EXPECT_THAT(m, HasSubstr(fs::path(names[3]).filename().string()));
+    EXPECT_THAT(m, HasSubstr(fs::path(names[4]).filename().string()));
+    EXPECT_THAT(m, HasSubstr("-12.5\\40\\11"));
+    // Slice 3 without a position.
+    test::editDicom(names[3],
+                    [](gdcm::File& f) { f.GetDataSet().Remove(gdcm::Tag(0x0020, 0x0032)); });
+    m = errorOf([&] { readDicom(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr(names[3] + " has no ImagePositionPatient (0020,0032)"));
+}
+
+TEST_F(DicomTest, UnevenSpacingIsRefusedWithBothSpacingsAndTheFiles) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 8, {1, 1, 1});
+    const std::vector<std::string> names = writeSeries(v);
+    ASSERT_FALSE(HasFatalFailure());
+    fs::remove(names[5]);  // a missing slice: 1 mm, then 2 mm between slices 4 and 6
+    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("uneven slice spacing: 1 between"));
+    EXPECT_THAT(m, HasSubstr(", 2 between " + names[4] + " and " + names[6]));
+    EXPECT_THAT(m, HasSubstr("0.001"));
+    // Within the tolerance: read, the spacing the mean step.
+    writeSeries(v);
+    test::editDicom(names[5], [](gdcm::File& f) {
+        test::insertText(f.GetDataSet(), gdcm::Tag(0x0020, 0x0032), "-12.5\\40\\12.0004",
+                         gdcm::VR::DS);
+    });
+    EXPECT_NEAR(readDicom(dir_.string()).spacing()[2], 1.0, 1e-9);
+}
+
+TEST_F(DicomTest, ColourAndUnsupportedBitsAreRefused) {
+    test::DicomImage rgb;
+    rgb.columns = rgb.rows = 4;
+    rgb.format = gdcm::PixelFormat(3, 8, 8, 7, 0);
+    rgb.photometric = gdcm::PhotometricInterpretation::RGB;
+    rgb.samples.assign(4 * 4 * 3, 7);
+    rgb.sopClass = "1.2.840.10008.5.1.4.1.1.7";  // secondary capture
+    test::writeDicom(path("rgb.dcm"), rgb);
+    ASSERT_FALSE(HasFatalFailure());
+    std::string m = errorOf([&] { readDicom(path("rgb.dcm")); });
+    EXPECT_THAT(m, HasSubstr("rgb.dcm: unsupported PhotometricInterpretation RGB with "));
+    EXPECT_THAT(m, HasSubstr("expected MONOCHROME1 or MONOCHROME2"));
+    fs::remove(path("rgb.dcm"));
+
+    test::DicomImage wide;
+    wide.columns = wide.rows = 4;
+    wide.format = gdcm::PixelFormat::UINT32;
+    wide.samples.assign(4 * 4 * 4, 1);
+    wide.sopClass = "1.2.840.10008.5.1.4.1.1.7";
+    test::writeDicom(path("wide.dcm"), wide);
+    ASSERT_FALSE(HasFatalFailure());
+    m = errorOf([&] { readVolume(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("wide.dcm: unsupported pixel format: BitsAllocated 32"));
+}
+
+TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
+    test::DicomImage d;
+    d.columns = d.rows = 4;
+    d.samples.assign(4 * 4 * 2, 1);
+    test::writeDicom(path("mpeg.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    // The same file declared MPEG-2 (no GDCM codec), its pixel data one encapsulated fragment.
+    test::editDicom(path("mpeg.dcm"), [](gdcm::File& f) {
+        f.GetHeader().SetDataSetTransferSyntax(gdcm::TransferSyntax::MPEG2MainProfile);
+        gdcm::SmartPointer<gdcm::SequenceOfFragments> sq = new gdcm::SequenceOfFragments;
+        gdcm::Fragment frag;
+        const std::string junk(64, 'x');
+        frag.SetByteValue(junk.data(), uint32_t(junk.size()));
+        sq->AddFragment(frag);
+        gdcm::DataElement px(gdcm::Tag(0x7fe0, 0x0010));
+        px.SetVR(gdcm::VR::OB);
+        px.SetValue(*sq);
+        f.GetDataSet().Replace(px);
+    });
+    const std::string m = errorOf([&] { readDicom(path("mpeg.dcm")); });
+    EXPECT_THAT(m, HasSubstr("mpeg.dcm: GDCM "));
+    EXPECT_THAT(m, HasSubstr("MPEG2"));
+}
+
+TEST_F(DicomTest, FolderWithDicomAndTiffOrNeitherIsRefusedSayingWhatItHolds) {
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 4, {1, 1, 1});
+    writeSeries(v);
+    test::writeTiffStack(path("stack.tif"), v);
+    ASSERT_FALSE(HasFatalFailure());
+    std::string m = errorOf([&] { readVolume(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr("both DICOM files (4, e.g. "));
+    EXPECT_THAT(m, HasSubstr("TIFF files (1, e.g. stack.tif)"));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write("notes.txt", "x");
+    m = errorOf([&] { readVolume(dir_.string()); });
+    EXPECT_THAT(m, HasSubstr(dir_.string() + ": a directory holding no DICOM"));
+    EXPECT_THAT(m, HasSubstr("1 other file, e.g. notes.txt"));
+}

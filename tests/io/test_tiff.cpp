@@ -1,0 +1,138 @@
+// TIFF stacks (readTiffStack, OpenImageIO): multi-page TIFFs and folders of single-page TIFFs
+// written with OpenImageIO read back equal; multichannel, mismatched and unsupported pages
+// refused naming the page or file.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fsw/error.hpp"
+#include "fsw/volume.hpp"
+#include "fsw/volume_io.hpp"
+#include "support/temp_dir.hpp"
+#include "support/volume_stacks.hpp"
+
+using namespace fsw;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+class TiffStackTest : public test::TempDirTest {
+  protected:
+    TiffStackTest() : TempDirTest("fsw_tiff_") {}
+};
+
+void expectSameVolume(const Volume& expected, const Volume& actual) {
+    ASSERT_EQ(actual.dims(), expected.dims());
+    ASSERT_EQ(actual.type(), expected.type()) << scalarName(actual.type());
+    EXPECT_EQ(actual.spacing(), (Vec3d{1, 1, 1}));
+    ASSERT_EQ(actual.byteSize(), expected.byteSize());
+    EXPECT_EQ(std::memcmp(actual.bytes(), expected.bytes(), expected.byteSize()), 0);
+}
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+}
+
+Volume floatMarschnerLobb(int n) {
+    Volume v = MarschnerLobbField::standard(n).sample();
+    v.setSpacing({1, 1, 1});
+    return v;
+}
+
+}  // namespace
+
+TEST_F(TiffStackTest, MultiPageTiffReadsBackEqual) {
+    for (const ScalarType t :
+         {ScalarType::UInt8, ScalarType::UInt16, ScalarType::Int16, ScalarType::Float32}) {
+        SCOPED_TRACE(scalarName(t));
+        const Volume v =
+            t == ScalarType::Float32 ? floatMarschnerLobb(16) : test::quantizedMarschnerLobb(t, 16);
+        const std::string p = path(std::string("stack_") + scalarName(t) + ".tiff");
+        test::writeTiffStack(p, v);
+        ASSERT_FALSE(HasFatalFailure());
+        expectSameVolume(v, readTiffStack(p));
+        expectSameVolume(v, readVolume(p));
+    }
+}
+
+TEST_F(TiffStackTest, FolderOfPagesReadsInNaturalNameOrder) {
+    // 12 slices named slice1.tif ... slice12.tif: by characters slice10 would come second.
+    const Volume v = test::quantizedMarschnerLobb(ScalarType::UInt16, 12);
+    for (int64_t z = 0; z < 12; ++z)
+        test::writeTiff(path("slice" + std::to_string(z + 1) + ".tif"), {test::tiffSlice(v, z)});
+    ASSERT_FALSE(HasFatalFailure());
+    write("notes.txt", "ignored\n");
+    expectSameVolume(v, readTiffStack(dir_.string()));
+    expectSameVolume(v, readVolume(dir_.string()));
+    // Zero-padded names sort the same way.
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    for (int64_t z = 0; z < 12; ++z)
+        test::writeTiff(
+            path("img_" + std::string(z + 1 < 10 ? "00" : "0") + std::to_string(z + 1) + ".TIF"),
+            {test::tiffSlice(v, z)});
+    expectSameVolume(v, readVolume(dir_.string()));
+}
+
+TEST_F(TiffStackTest, MultichannelPagesAreRefusedNamingTheChannelCount) {
+    test::TiffPage rgb;
+    rgb.width = rgb.height = 4;
+    rgb.channels = 3;
+    rgb.type = OIIO::TypeDesc::UINT8;
+    rgb.samples.assign(4 * 4 * 3, 9);
+    test::writeTiff(path("rgb.tif"), {rgb});
+    ASSERT_FALSE(HasFatalFailure());
+    const std::string m = errorOf([&] { readVolume(path("rgb.tif")); });
+    EXPECT_THAT(m, HasSubstr("rgb.tif: 3 channels (expected 1"));
+}
+
+TEST_F(TiffStackTest, MismatchedPagesAreRefusedNamingThePage) {
+    const Volume a = test::quantizedMarschnerLobb(ScalarType::UInt16, 8);
+    const Volume b = test::quantizedMarschnerLobb(ScalarType::UInt16, 6);
+    test::writeTiff(path("sizes.tif"),
+                    {test::tiffSlice(a, 0), test::tiffSlice(a, 1), test::tiffSlice(b, 2)});
+    ASSERT_FALSE(HasFatalFailure());
+    std::string m = errorOf([&] { readTiffStack(path("sizes.tif")); });
+    EXPECT_THAT(m, HasSubstr("sizes.tif page 3: page size 6x6 differs from"));
+    EXPECT_THAT(m, HasSubstr("sizes.tif page 1 (8x8"));
+
+    // A folder: a float page among uint16 pages.
+    const fs::path folder = dir_ / "folder";
+    fs::create_directories(folder);
+    const Volume f = floatMarschnerLobb(8);
+    for (int64_t z = 0; z < 4; ++z)
+        test::writeTiff((folder / ("p" + std::to_string(z) + ".tif")).string(),
+                        {z == 2 ? test::tiffSlice(f, z) : test::tiffSlice(a, z)});
+    m = errorOf([&] { readVolume(folder.string()); });
+    EXPECT_THAT(m, HasSubstr("p2.tif: sample type float differs from"));
+    EXPECT_THAT(m, HasSubstr("p0.tif (uint16"));
+
+    // A multi-page file among single pages.
+    test::writeTiff((folder / "p2.tif").string(), {test::tiffSlice(a, 2), test::tiffSlice(a, 3)});
+    m = errorOf([&] { readVolume(folder.string()); });
+    EXPECT_THAT(m, HasSubstr("p2.tif: 2 pages (expected single-page TIFFs in a folder"));
+}
+
+TEST_F(TiffStackTest, UnsupportedSampleTypesAreRefused) {
+    test::TiffPage p;
+    p.width = p.height = 4;
+    p.type = OIIO::TypeDesc::UINT32;
+    p.samples.assign(4 * 4 * 4, 1);
+    test::writeTiff(path("u32.tif"), {p});
+    ASSERT_FALSE(HasFatalFailure());
+    const std::string m = errorOf([&] { readTiffStack(path("u32.tif")); });
+    EXPECT_THAT(m, HasSubstr("u32.tif: unsupported sample type uint of 32 bits"));
+    EXPECT_THAT(m, HasSubstr("expected uint8, uint16, int16 or float32"));
+}
