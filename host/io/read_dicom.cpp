@@ -231,6 +231,15 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
           << " (expected 8-bit unsigned or 16-bit signed or unsigned samples)";
         io::fail(path, s.str());
     }
+    // Uncompressed samples must be in the file before anything is allocated for them.
+    const uint64_t need = uint64_t(h.columns) * h.rows * h.frames * (h.bitsAllocated / 8);
+    if (!ts.IsEncapsulated() && io::fileSize(path) < need) {
+        std::ostringstream s;
+        s << "truncated pixel data: " << h.columns << "x" << h.rows << "x" << h.frames
+          << " samples of " << h.bitsAllocated << " bits need " << need
+          << " bytes, the file has only " << io::fileSize(path);
+        io::fail(path, s.str());
+    }
     return true;
 }
 
@@ -518,7 +527,10 @@ Volume readDicom(const std::string& path) {
                      "image of a series)");
         std::string dir = fs::path(path).parent_path().string();
         if (dir.empty()) dir = ".";
-        series = readSeries(path, candidateFiles(dir), &h.seriesUid);
+        std::vector<std::string> files = candidateFiles(dir);
+        if (std::find(files.begin(), files.end(), path) == files.end())
+            files.push_back(path);  // neither .dcm nor the DICM magic, but read as DICOM
+        series = readSeries(path, files, &h.seriesUid);
     }
     checkSameFormat(path, series);
     const double dz = sortSlices(path, series);

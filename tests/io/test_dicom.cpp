@@ -265,6 +265,18 @@ TEST_F(DicomTest, ColourAndUnsupportedBitsAreRefused) {
     EXPECT_THAT(m, HasSubstr("wide.dcm: unsupported pixel format: BitsAllocated 32"));
 }
 
+TEST_F(DicomTest, TruncatedPixelDataIsRefusedBeforeAllocating) {
+    test::DicomImage d;
+    d.columns = d.rows = 64;
+    d.samples.assign(64 * 64 * 2, 1);
+    test::writeDicom(path("cut.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    fs::resize_file(path("cut.dcm"), fs::file_size(path("cut.dcm")) - 1000);
+    const std::string m = errorOf([&] { readVolume(path("cut.dcm")); });
+    EXPECT_THAT(m, HasSubstr("cut.dcm: truncated pixel data: 64x64x1 samples of 16 bits need "
+                             "8192 bytes"));
+}
+
 TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
     test::DicomImage d;
     d.columns = d.rows = 4;
