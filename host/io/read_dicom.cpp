@@ -70,6 +70,21 @@ void quietGdcm() {
     gdcm::Trace::DebugOff();
 }
 
+// Runs `f`, which calls GDCM on `path`: GDCM throws std::exception and C strings on some
+// malformed files; they become an InputError naming the file.
+template <typename F>
+auto withGdcm(const std::string& path, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        io::fail(path, std::string("GDCM could not read the file (") + e.what() + ")");
+    } catch (const char* m) {
+        io::fail(path, std::string("GDCM could not read the file (") + (m ? m : "") + ")");
+    }
+}
+
 // The text of an element (DS, IS, UI: trailing spaces and NULs removed); "" when absent.
 std::string textOf(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
     if (!ds.FindDataElement(tag)) return "";
@@ -175,14 +190,10 @@ std::string transferSyntaxName(const gdcm::TransferSyntax& ts) {
     return name.empty() ? std::string(uid) : name + " (" + uid + ")";
 }
 
-bool readHeaderOnly(const std::string& path, gdcm::Reader& r) {
-    r.SetFileName(path.c_str());
-    return r.ReadUpToTag(kPixelData);
-}
-
 // The header of an image file; false for DICOM files that hold no image (no Rows).
 bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
-    if (!readHeaderOnly(path, r))
+    r.SetFileName(path.c_str());
+    if (!r.ReadUpToTag(kPixelData))
         io::fail(path, "not a readable DICOM file (GDCM could not parse its header)");
     const gdcm::File& f = r.GetFile();
     const gdcm::DataSet& ds = f.GetDataSet();
@@ -313,10 +324,11 @@ Series readSeries(const std::string& where, const std::vector<std::string>& file
     for (const std::string& p : files) {
         gdcm::Reader r;
         FileHeader h;
-        if (!readHeader(p, h, r)) continue;
+        if (!withGdcm(p, [&] { return readHeader(p, h, r); })) continue;
         if (uid && h.seriesUid != *uid) continue;
         bySeries[h.seriesUid].push_back(p);
-        std::vector<Slice> s = slicesOf(h, series.files.size(), r.GetFile().GetDataSet());
+        std::vector<Slice> s =
+            withGdcm(p, [&] { return slicesOf(h, series.files.size(), r.GetFile().GetDataSet()); });
         stackFrames(h, s);
         series.files.push_back(h);
         series.slices.insert(series.slices.end(), s.begin(), s.end());
@@ -521,7 +533,7 @@ Volume readDicom(const std::string& path) {
         io::fileSize(path);
         gdcm::Reader r;
         FileHeader h;
-        if (!readHeader(path, h, r))
+        if (!withGdcm(path, [&] { return readHeader(path, h, r); }))
             io::fail(path,
                      "a DICOM file without pixel data (no Rows (0028,0010); expected an "
                      "image of a series)");
@@ -551,7 +563,8 @@ Volume readDicom(const std::string& path) {
 
     Volume v(dims, type, spacing);
     for (std::size_t i = 0; i < series.files.size(); ++i)
-        readPixels(series.files[i], zOf[i], series.slices, v);
+        withGdcm(series.files[i].path,
+                 [&] { readPixels(series.files[i], zOf[i], series.slices, v); });
     io::finishVolume(v, path);
     return v;
 }
