@@ -22,7 +22,8 @@ std::vector<float> normalizedSamples(const VolumeView& v, int threads) {
     std::vector<float> out(std::size_t(v.voxelCount()), 0.0f);
     const double lo = v.range().lo, span = v.range().hi - v.range().lo;
     const double inv = span > 0 ? 1.0 / span : 0.0;
-    const bool checkFinite = v.type() == ScalarType::Float32;
+    const bool checkFinite = isFloatType(v.type());
+    const bool nanIsEmpty = v.nanPolicy() == NanPolicy::Transparent;
     // Per slice, the row-major index of its first bad voxel (each slice has one writer); the
     // first bad slice names the voxel, whichever thread saw it.
     std::vector<int64_t> firstBad(std::size_t(d[2]), -1);
@@ -32,8 +33,9 @@ std::vector<float> normalizedSamples(const VolumeView& v, int threads) {
             for (int64_t x = 0; x < d[0]; ++x) {
                 const double s = double(row(x));
                 if (checkFinite && !std::isfinite(s)) {
+                    o[x] = 0;  // NaN under Transparent: the range's low end
+                    if (nanIsEmpty && std::isnan(s)) continue;
                     if (firstBad[std::size_t(z)] < 0) firstBad[std::size_t(z)] = y * d[0] + x;
-                    o[x] = 0;
                     continue;
                 }
                 // Clamped far outside [0, 1] only, where a float cannot hold it (a tiny span).

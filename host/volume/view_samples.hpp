@@ -9,29 +9,39 @@
 
 namespace fsw {
 
-// One sample of `type` at element offset `i` from `data`.
-inline double sampleAt(ScalarType type, const void* data, int64_t i) {
-    const uint8_t* p = static_cast<const uint8_t*>(data);
+// Calls fn(T()) with T the C++ type of `type` (uint8_t, uint16_t, int16_t, float, int8_t,
+// int32_t, uint32_t, double) and returns its result.
+template <typename Fn>
+decltype(auto) withScalarType(ScalarType type, Fn&& fn) {
     switch (type) {
         case ScalarType::UInt8:
-            return p[i];
-        case ScalarType::UInt16: {
-            uint16_t v;
-            std::memcpy(&v, p + 2 * i, 2);
-            return v;
-        }
-        case ScalarType::Int16: {
-            int16_t v;
-            std::memcpy(&v, p + 2 * i, 2);
-            return v;
-        }
-        case ScalarType::Float32: {
-            float v;
-            std::memcpy(&v, p + 4 * i, 4);
-            return v;
-        }
+            return fn(uint8_t());
+        case ScalarType::UInt16:
+            return fn(uint16_t());
+        case ScalarType::Int16:
+            return fn(int16_t());
+        case ScalarType::Float32:
+            return fn(float());
+        case ScalarType::Int8:
+            return fn(int8_t());
+        case ScalarType::Int32:
+            return fn(int32_t());
+        case ScalarType::UInt32:
+            return fn(uint32_t());
+        case ScalarType::Float64:
+            return fn(double());
     }
-    return 0;
+    return fn(uint8_t());
+}
+
+// One sample of `type` at element offset `i` from `data`.
+inline double sampleAt(ScalarType type, const void* data, int64_t i) {
+    return withScalarType(type, [&](auto tag) {
+        using T = decltype(tag);
+        T v;
+        std::memcpy(&v, static_cast<const uint8_t*>(data) + std::size_t(i) * sizeof(T), sizeof(T));
+        return double(v);
+    });
 }
 
 // Calls fn(y, z, row) for every row of the view, z slowest, where row(x) returns the sample
@@ -54,20 +64,7 @@ void forEachRowOf(const VolumeView& v, int64_t z0, int64_t z1, Fn&& fn) {
                 });
             }
     };
-    switch (v.type()) {
-        case ScalarType::UInt8:
-            walk(uint8_t());
-            break;
-        case ScalarType::UInt16:
-            walk(uint16_t());
-            break;
-        case ScalarType::Int16:
-            walk(int16_t());
-            break;
-        case ScalarType::Float32:
-            walk(float());
-            break;
-    }
+    withScalarType(v.type(), walk);
 }
 template <typename Fn>
 void forEachRow(const VolumeView& v, Fn&& fn) {
@@ -79,7 +76,8 @@ void forEachRow(const VolumeView& v, Fn&& fn) {
 
 // The view normalized by its range to [0, 1] floats, x fastest and dense:
 // (v - lo) / (hi - lo), all 0 when hi == lo. Refuses NaN or Inf (throwNonFinite) whether
-// the range was given or computed. Parallel over z on `threads` (0 = all cores).
+// the range was given or computed, except NaN under NanPolicy::Transparent, which becomes 0
+// (the range's low end). Parallel over z on `threads` (0 = all cores).
 std::vector<float> normalizedSamples(const VolumeView& v, int threads = 0);
 
 // An 8-bit view's codes, dense and x fastest (empty for other types).

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "fsw/error.hpp"
 #include "fsw/volume_view.hpp"
@@ -16,16 +17,7 @@
 namespace fsw {
 
 std::size_t scalarSize(ScalarType t) {
-    switch (t) {
-        case ScalarType::UInt8:
-            return 1;
-        case ScalarType::UInt16:
-        case ScalarType::Int16:
-            return 2;
-        case ScalarType::Float32:
-            return 4;
-    }
-    return 1;
+    return withScalarType(t, [](auto tag) { return sizeof(tag); });
 }
 
 const char* scalarName(ScalarType t) {
@@ -38,8 +30,20 @@ const char* scalarName(ScalarType t) {
             return "int16";
         case ScalarType::Float32:
             return "float32";
+        case ScalarType::Int8:
+            return "int8";
+        case ScalarType::Int32:
+            return "int32";
+        case ScalarType::UInt32:
+            return "uint32";
+        case ScalarType::Float64:
+            return "float64";
     }
     return "?";
+}
+
+bool isFloatType(ScalarType t) {
+    return t == ScalarType::Float32 || t == ScalarType::Float64;
 }
 
 ScalarType parseScalarType(const std::string& name, const std::string& what) {
@@ -52,8 +56,16 @@ ScalarType parseScalarType(const std::string& name, const std::string& what) {
     if (n == "int16" || n == "short" || n == "signed short" || n == "int16_t" || n == "i16")
         return ScalarType::Int16;
     if (n == "float32" || n == "float" || n == "f32") return ScalarType::Float32;
+    if (n == "int8" || n == "char" || n == "signed char" || n == "schar" || n == "int8_t" ||
+        n == "i8")
+        return ScalarType::Int8;
+    if (n == "int32" || n == "int" || n == "signed int" || n == "int32_t" || n == "i32")
+        return ScalarType::Int32;
+    if (n == "uint32" || n == "uint" || n == "unsigned int" || n == "uint32_t" || n == "u32")
+        return ScalarType::UInt32;
+    if (n == "float64" || n == "double" || n == "f64") return ScalarType::Float64;
     throw InputError(what + ": unsupported scalar type '" + name +
-                     "' (expected uint8, uint16, int16 or float32)");
+                     "' (expected uint8, uint16, int16, float32, int8, int32, uint32 or float64)");
 }
 
 void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what) {
@@ -111,26 +123,19 @@ double Volume::valueAt(int64_t i) const {
 
 void Volume::setValueAt(int64_t i, double v) {
     uint8_t* p = bytes();
-    switch (type_) {
-        case ScalarType::UInt8:
-            p[i] = uint8_t(std::clamp(std::lround(v), 0L, 255L));
-            break;
-        case ScalarType::UInt16: {
-            uint16_t x = uint16_t(std::clamp(std::lround(v), 0L, 65535L));
-            std::memcpy(p + 2 * i, &x, 2);
-            break;
+    withScalarType(type_, [&](auto tag) {
+        using T = decltype(tag);
+        T x;
+        if constexpr (std::is_floating_point_v<T>) {
+            x = T(v);
+        } else {
+            // Rounded to the nearest integer and clamped to the type's range (NaN gives 0).
+            const double lo = double(std::numeric_limits<T>::lowest());
+            const double hi = double(std::numeric_limits<T>::max());
+            x = std::isnan(v) ? T(0) : T(std::clamp(std::round(v), lo, hi));
         }
-        case ScalarType::Int16: {
-            int16_t x = int16_t(std::clamp(std::lround(v), -32768L, 32767L));
-            std::memcpy(p + 2 * i, &x, 2);
-            break;
-        }
-        case ScalarType::Float32: {
-            float x = float(v);
-            std::memcpy(p + 4 * i, &x, 4);
-            break;
-        }
-    }
+        std::memcpy(p + std::size_t(i) * sizeof(T), &x, sizeof(T));
+    });
 }
 
 void Volume::setRange(double lo, double hi) {
@@ -153,6 +158,24 @@ void Volume::updateRange() {
     rangeMin_ = r.lo;
     rangeMax_ = r.hi;
     rangeState_ = RangeState::Computed;
+}
+
+int64_t Volume::fillNan() {
+    if (!isFloatType(type_) || voxelCount() == 0) {
+        updateRange();
+        return 0;
+    }
+    const VolumeView view(data_.data(), type_, dims_, denseStrides(dims_), spacing_, std::nullopt,
+                          NanPolicy::Transparent);  // range of the finite samples; Inf refused
+    const int64_t count = view.nanCount();
+    if (count > 0) {
+        const double fill = view.range().lo;
+        const int64_t n = voxelCount();
+        for (int64_t i = 0; i < n; ++i)
+            if (std::isnan(valueAt(i))) setValueAt(i, fill);
+    }
+    updateRange();
+    return count;
 }
 
 float Volume::normalized(int64_t x, int64_t y, int64_t z) const {

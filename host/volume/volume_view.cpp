@@ -74,7 +74,11 @@ Strides denseStrides(const Dims& d) {
 
 VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
                        const Vec3d& spacing, std::optional<ValueRange> range)
-    : data_(data), type_(type), dims_(dims), strides_(strides) {
+    : VolumeView(data, type, dims, strides, spacing, range, NanPolicy::Refuse) {}
+
+VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
+                       const Vec3d& spacing, std::optional<ValueRange> range, NanPolicy nan)
+    : data_(data), type_(type), dims_(dims), strides_(strides), nan_(nan) {
     if (!data) throw InputError("volume view: the data pointer is null");
     // Sizes only: the memory is the caller's, nothing is allocated for it.
     checkDims(dims);
@@ -87,6 +91,12 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, cons
             throw InputError(m.str());
         }
     spacing_ = spacing;
+    if (nan_ == NanPolicy::Transparent && isFloatType(type_)) {
+        forEachRow(*this, [&](int64_t, int64_t, auto row) {
+            for (int64_t x = 0; x < dims_[0]; ++x)
+                if (std::isnan(double(row(x)))) ++nanCount_;
+        });
+    }
     if (range) {
         checkRange(*range);
         range_ = *range;
@@ -113,15 +123,19 @@ double VolumeView::value(int64_t x, int64_t y, int64_t z) const {
 
 ValueRange computeRange(const VolumeView& v) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const bool skipNan = v.nanPolicy() == NanPolicy::Transparent;
     forEachRow(v, [&](int64_t y, int64_t z, auto row) {
         for (int64_t x = 0; x < v.dims()[0]; ++x) {
             const double s = double(row(x));
-            if (!std::isfinite(s)) throwNonFinite(s, x, y, z);
+            if (!std::isfinite(s)) {
+                if (skipNan && std::isnan(s)) continue;
+                throwNonFinite(s, x, y, z);
+            }
             lo = std::min(lo, s);
             hi = std::max(hi, s);
         }
     });
-    if (v.voxelCount() == 0) return {0, 0};
+    if (v.voxelCount() == 0 || lo > hi) return {0, 0};  // empty, or every sample NaN
     return {lo, hi};
 }
 

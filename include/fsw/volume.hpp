@@ -10,15 +10,32 @@
 
 namespace fsw {
 
-enum class ScalarType { UInt8, UInt16, Int16, Float32 };
+// The sample types a volume holds, each carried natively (no conversion on reading): the
+// renderers normalize every type by the volume's value range to the same floats.
+// Int8, Int32, UInt32 and Float64 were added after 1.0 (appended: the values of the first
+// four are unchanged).
+enum class ScalarType { UInt8, UInt16, Int16, Float32, Int8, Int32, UInt32, Float64 };
 
 // Bytes per sample of a scalar type.
 FSW_API std::size_t scalarSize(ScalarType t);
-// "uint8", "uint16", "int16", "float32".
+// "uint8", "uint16", "int16", "float32", "int8", "int32", "uint32", "float64".
 FSW_API const char* scalarName(ScalarType t);
-// Parses the names above (plus common aliases: uchar, ushort, short, float, ...);
-// throws InputError naming `what` when unknown.
+// True for Float32 and Float64 (the types that can hold NaN and Inf).
+FSW_API bool isFloatType(ScalarType t);
+// Parses the names above plus common aliases (case-insensitive): uchar, unsigned char,
+// uint8_t, u8; ushort, u16; short, i16; float, f32; char, signed char, schar, int8_t, i8;
+// int, i32, int32_t; uint, unsigned int, u32, uint32_t; double, f64. Throws InputError
+// naming `what` when unknown.
 FSW_API ScalarType parseScalarType(const std::string& name, const std::string& what = "type");
+
+// How float samples that are NaN are taken ("no data", as resampling tools write outside
+// the field of view). Inf is always refused.
+//  - Refuse: an InputError naming the first NaN voxel (x, y, z).
+//  - Transparent: NaN voxels are left out of the value range and take the range's low end
+//    (normalized value 0) wherever the renderers read the volume: they render as a voxel
+//    of the minimum does, which is empty wherever the transfer function's opacity at 0 is 0
+//    (every preset's is). See VolumeView and ReadOptions::nan.
+enum class NanPolicy { Refuse, Transparent };
 
 using Dims = std::array<int64_t, 3>;
 using Vec3d = std::array<double, 3>;
@@ -74,6 +91,11 @@ class FSW_API Volume {
     // Recomputes the range from the data (min, max). Throws InputError if float data holds
     // NaN or Inf.
     void updateRange();
+    // Float volumes: replaces every NaN sample by the minimum of the finite samples (0 when
+    // there are none) and recomputes the range (updateRange); returns the count replaced.
+    // Throws InputError for Inf. Other types: updateRange() and 0. The readers call it under
+    // NanPolicy::Transparent.
+    int64_t fillNan();
 
     // (v - lo) / (hi - lo) for one voxel; 0 when hi == lo.
     float normalized(int64_t x, int64_t y, int64_t z) const;

@@ -42,6 +42,13 @@ class FSW_API VolumeView {
     // denseStrides(dims).
     VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
                const Vec3d& spacing = {1, 1, 1}, std::optional<ValueRange> range = std::nullopt);
+    // The same with a NaN policy for float data (NanPolicy, fsw/volume.hpp). Under
+    // NanPolicy::Transparent NaN samples are counted (nanCount()) and left out of the computed
+    // range, and the renderers take them as the range's low end (normalized 0): a NaN voxel
+    // renders as a voxel of value range().lo does, empty where the transfer function's opacity
+    // at 0 is 0. Inf is refused as above. NanPolicy::Refuse is the constructor above.
+    VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,
+               const Vec3d& spacing, std::optional<ValueRange> range, NanPolicy nan);
     // Dense, x fastest (denseStrides), unit spacing, the range computed.
     VolumeView(const void* data, ScalarType type, const Dims& dims);
     // A view of a Volume's memory with its spacing and its range when one was set (by
@@ -55,6 +62,10 @@ class FSW_API VolumeView {
     const Strides& strides() const { return strides_; }
     const Vec3d& spacing() const { return spacing_; }
     const ValueRange& range() const { return range_; }
+    NanPolicy nanPolicy() const { return nan_; }
+    // NaN samples in the view, counted at construction under NanPolicy::Transparent (0 under
+    // Refuse, where there are none).
+    int64_t nanCount() const { return nanCount_; }
     int64_t voxelCount() const { return dims_[0] * dims_[1] * dims_[2]; }
     bool empty() const { return data_ == nullptr; }
     // x fastest with no gaps (denseStrides).
@@ -74,10 +85,12 @@ class FSW_API VolumeView {
     Strides strides_{0, 0, 0};
     Vec3d spacing_{1, 1, 1};
     ValueRange range_;
+    NanPolicy nan_ = NanPolicy::Refuse;
+    int64_t nanCount_ = 0;
 };
 
 // The data's (min, max) over the view; throws InputError naming the first NaN or Inf voxel of
-// float data.
+// float data (NaN is skipped under NanPolicy::Transparent; all NaN gives {0, 0}).
 FSW_API ValueRange computeRange(const VolumeView& view);
 
 }  // namespace fsw

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -515,5 +518,115 @@ TEST(RendererApi, Issue19AFrameThatCannotFitIsRefusedNamingTheSize) {
             "[ figures  ] method %d: 16384x16384 refused in %.3f s, peak RSS rise %.1f "
             "MiB: %s\n",
             int(m), s, double(rise) / (1 << 20), message.c_str());
+    }
+}
+
+TEST(VolumeView, Int8Int32UInt32AndFloat64RenderAsTheFloat32OfTheSameValues) {
+    // Integer values in [-100, 100] (uint32: shifted by 100, with its range shifted too).
+    const std::size_t n = std::size_t(kX) * kY * kZ;
+    std::vector<float> f32(n);
+    std::vector<int8_t> i8(n);
+    std::vector<int32_t> i32(n);
+    std::vector<uint32_t> u32(n);
+    std::vector<double> f64(n);
+    for (int z = 0; z < kZ; ++z)
+        for (int y = 0; y < kY; ++y)
+            for (int x = 0; x < kX; ++x) {
+                const std::size_t i = std::size_t((z * kY + y) * kX + x);
+                const long v = std::lround(sample(x, y, z)) - 100;
+                f32[i] = float(v);
+                i8[i] = int8_t(v);
+                i32[i] = int32_t(v * 1);
+                u32[i] = uint32_t(v + 100);
+                f64[i] = double(v);
+            }
+    const VolumeView ref(f32.data(), ScalarType::Float32, kDims);
+    const VolumeView views[] = {VolumeView(i8.data(), ScalarType::Int8, kDims),
+                                VolumeView(i32.data(), ScalarType::Int32, kDims),
+                                VolumeView(u32.data(), ScalarType::UInt32, kDims),
+                                VolumeView(f64.data(), ScalarType::Float64, kDims)};
+    for (const VolumeView& v : views) {
+        const double shift = v.type() == ScalarType::UInt32 ? 100 : 0;
+        EXPECT_EQ(v.range().lo, ref.range().lo + shift) << scalarName(v.type());
+        EXPECT_EQ(v.range().hi, ref.range().hi + shift) << scalarName(v.type());
+        EXPECT_EQ(v.value(3, 4, 5), ref.value(3, 4, 5) + shift);
+        for (Method m : kMethods) {
+            const RenderOptions o = optionsFor(m);
+            const Image a = makeRenderer(ref, o)->render(rampTF(), smallView());
+            EXPECT_GT(alphaSum(a), 10.0);
+            EXPECT_TRUE(sameImage(a, makeRenderer(v, o)->render(rampTF(), smallView())))
+                << scalarName(v.type()) << " method " << int(m);
+        }
+    }
+    // Strided float64 (x slowest) as well.
+    std::vector<double> xs(n);
+    for (int x = 0; x < kX; ++x)
+        for (int y = 0; y < kY; ++y)
+            for (int z = 0; z < kZ; ++z)
+                xs[std::size_t((x * kY + y) * kZ + z)] = f64[std::size_t((z * kY + y) * kX + x)];
+    const VolumeView strided(xs.data(), ScalarType::Float64, kDims, Strides{kY * kZ, kZ, 1});
+    EXPECT_TRUE(sameImage(makeRenderer(ref, optionsFor(Method::Classic))->render(rampTF(), smallView()),
+                          makeRenderer(strided, optionsFor(Method::Classic))
+                              ->render(rampTF(), smallView())));
+}
+
+TEST(VolumeView, NanTransparentRendersAsTheBlockFilledWithTheMinimumInEveryMethod) {
+    for (ScalarType t : {ScalarType::Float32, ScalarType::Float64}) {
+        std::vector<float> f = cOrder();
+        // A NaN block (what a resampling tool writes outside its field of view).
+        std::vector<bool> block(f.size(), false);
+        for (int z = 0; z < 8; ++z)
+            for (int y = 0; y < kY; ++y)
+                for (int x = 10; x < kX; ++x) block[std::size_t((z * kY + y) * kX + x)] = true;
+        float lo = 1e30f;
+        for (std::size_t i = 0; i < f.size(); ++i)
+            if (!block[i]) lo = std::min(lo, f[i]);
+        std::vector<float> withNan = f, filled = f;
+        int64_t count = 0;
+        for (std::size_t i = 0; i < f.size(); ++i)
+            if (block[i]) withNan[i] = std::nanf(""), filled[i] = lo, ++count;
+        std::vector<double> withNan64(withNan.begin(), withNan.end()),
+            filled64(filled.begin(), filled.end());
+        const void* nanData = t == ScalarType::Float32 ? static_cast<const void*>(withNan.data())
+                                                       : withNan64.data();
+        const void* fillData = t == ScalarType::Float32 ? static_cast<const void*>(filled.data())
+                                                        : filled64.data();
+        const VolumeView nanView(nanData, t, kDims, denseStrides(kDims), {1, 1, 1}, std::nullopt,
+                                 NanPolicy::Transparent);
+        const VolumeView fillView(fillData, t, kDims);
+        EXPECT_EQ(nanView.nanCount(), count);
+        EXPECT_EQ(nanView.nanPolicy(), NanPolicy::Transparent);
+        EXPECT_EQ(nanView.range().lo, fillView.range().lo);
+        EXPECT_EQ(nanView.range().hi, fillView.range().hi);
+        EXPECT_EQ(fillView.nanCount(), 0);
+        for (Method m : kMethods) {
+            for (bool shade : {false, true}) {
+                RenderOptions o = optionsFor(m);
+                o.shading.enabled = shade;
+                const Image a = makeRenderer(fillView, o)->render(rampTF(), smallView());
+                EXPECT_GT(alphaSum(a), 10.0);
+                EXPECT_TRUE(sameImage(a, makeRenderer(nanView, o)->render(rampTF(), smallView())))
+                    << scalarName(t) << " method " << int(m) << " shading " << shade;
+            }
+        }
+        // With a given range the NaN voxels take its low end.
+        const VolumeView given(nanData, t, kDims, denseStrides(kDims), {1, 1, 1},
+                               ValueRange{40, 200}, NanPolicy::Transparent);
+        std::vector<float> at40 = f;
+        for (std::size_t i = 0; i < f.size(); ++i)
+            if (block[i]) at40[i] = 40;
+        const VolumeView at40View(at40.data(), ScalarType::Float32, kDims, denseStrides(kDims),
+                                  {1, 1, 1}, ValueRange{40, 200});
+        EXPECT_TRUE(sameImage(makeRenderer(at40View, optionsFor(Method::Fourier))
+                                  ->render(rampTF(), smallView()),
+                              makeRenderer(given, optionsFor(Method::Fourier))
+                                  ->render(rampTF(), smallView())));
+        // Refuse (the default) still names the voxel; Inf is refused under Transparent.
+        EXPECT_THROW(VolumeView(nanData, t, kDims), InputError);
+        std::vector<float> inf = withNan;
+        inf[0] = std::numeric_limits<float>::infinity();
+        EXPECT_THROW(VolumeView(inf.data(), ScalarType::Float32, kDims, denseStrides(kDims),
+                                {1, 1, 1}, std::nullopt, NanPolicy::Transparent),
+                     InputError);
     }
 }
