@@ -152,6 +152,45 @@ void finishVolume(Volume& v, const std::string& path) {
     }
 }
 
+void finishVolume(Volume& v, const std::string& path, const ReadOptions& options,
+                  ReadInfo* info) {
+    if (options.nan == NanPolicy::Refuse) return finishVolume(v, path);
+    try {
+        const int64_t n = v.fillNan();
+        if (info) info->nanVoxels = n;
+    } catch (const InputError& e) {
+        fail(path, e.what());
+    }
+}
+
+void checkFrame(const std::string& path, const ReadOptions& options, int64_t frames,
+                int64_t components, ReadInfo* info) {
+    auto check = [&](const char* what, const char* plural, int64_t index, int64_t count) {
+        if (index >= 0 && index < count) return;
+        std::ostringstream s;
+        s << what << " " << index << " is out of range: the file has " << count << " "
+          << (count == 1 ? what : plural) << " (expected 0"
+          << (count > 1 ? ".." + std::to_string(count - 1) : std::string()) << ")";
+        fail(path, s.str());
+    };
+    check("frame", "frames", options.frame, frames);
+    check("component", "components", options.component, components);
+    if (info) {
+        info->frames = frames;
+        info->components = components;
+    }
+}
+
+void gatherVolume(const uint8_t* src, std::size_t elemSize, const Dims& dims,
+                  const std::array<int64_t, 3>& strides, int64_t base, uint8_t* dst) {
+    for (int64_t z = 0; z < dims[2]; ++z)
+        for (int64_t y = 0; y < dims[1]; ++y) {
+            const int64_t row = base + y * strides[1] + z * strides[2];
+            for (int64_t x = 0; x < dims[0]; ++x, dst += elemSize)
+                std::memcpy(dst, src + std::size_t(row + x * strides[0]) * elemSize, elemSize);
+        }
+}
+
 void inflateExact(const uint8_t* src, std::size_t n, uint8_t* dst, std::size_t expected,
                   const std::string& path, const std::string& what) {
     z_stream zs;

@@ -1,6 +1,7 @@
 // Private helpers of the volume readers and writers (host/io): file names and sizes,
 // byte swapping, zlib, error messages that start with the file path.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -51,6 +52,22 @@ Vec3d sanitizeSpacing(const Vec3d& s);
 
 // Volume::updateRange(), with the file path prefixed to any InputError (NaN/Inf data).
 void finishVolume(Volume& v, const std::string& path);
+// The same under a reader's options: NanPolicy::Transparent fills NaN (Volume::fillNan) and
+// records the count in info->nanVoxels (when info is given); Refuse is updateRange().
+void finishVolume(Volume& v, const std::string& path, const ReadOptions& options,
+                  ReadInfo* info);
+
+// Checks options.frame and options.component against a file's frame and component counts
+// (InputError "<path>: frame 7 is out of range: the file has 3 frames (expected 0..2)") and
+// records the counts in info (when given).
+void checkFrame(const std::string& path, const ReadOptions& options, int64_t frames,
+                int64_t components, ReadInfo* info);
+
+// Copies one 3D volume of `elemSize`-byte samples out of a bigger array: voxel (x, y, z) is
+// element base + x * strides[0] + y * strides[1] + z * strides[2] of src; dst is dense, x
+// fastest.
+void gatherVolume(const uint8_t* src, std::size_t elemSize, const Dims& dims,
+                  const std::array<int64_t, 3>& strides, int64_t base, uint8_t* dst);
 
 // zlib inflate of a zlib- or gzip-wrapped stream into dst; the result must be exactly
 // `expected` bytes, else InputError "<path>: ..." (truncated / corrupt / too much data);

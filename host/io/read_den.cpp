@@ -21,7 +21,12 @@ constexpr std::size_t kDenHeaderBytes = 62;
 }
 
 Volume readDen(const std::string& path) {
+    return readDen(path, ReadOptions{});
+}
+
+Volume readDen(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     const uint64_t fsize = io::fileSize(path);
+    io::checkFrame(path, options, 1, 1, info);
     if (fsize < 2) io::fail(path, "truncated .den file: no header (expected 62 bytes)");
     uint8_t hdr[kDenHeaderBytes] = {};
     io::readExact(path, 0, hdr, fsize < kDenHeaderBytes ? std::size_t(fsize) : kDenHeaderBytes);
@@ -70,7 +75,7 @@ Volume readDen(const std::string& path) {
     }
     Volume v(dims, ScalarType::UInt8);
     io::readExact(path, kDenHeaderBytes, v.bytes(), v.byteSize());
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 

@@ -1,9 +1,12 @@
 // MetaImage reader (.mhd with a detached data file, .mha with ElementDataFile = LOCAL).
 //
 // An own small parser of the "Key = Value" header (keys matched case-insensitively; the
-// header ends with the ElementDataFile line). Supported: NDims = 3, DimSize, ElementType
-// MET_UCHAR / MET_USHORT / MET_SHORT / MET_FLOAT, ElementSpacing (or ElementSize),
-// BinaryDataByteOrderMSB / ElementByteOrderMSB, ElementNumberOfChannels = 1, HeaderSize,
+// header ends with the ElementDataFile line). Supported: NDims = 3 or 4 (the fourth axis, the
+// slowest, holds frames: ReadOptions::frame picks one), DimSize, ElementType MET_UCHAR /
+// MET_CHAR / MET_USHORT / MET_SHORT / MET_UINT / MET_INT / MET_FLOAT / MET_DOUBLE (each read
+// as the ScalarType of its size and sign), ElementSpacing (or ElementSize),
+// BinaryDataByteOrderMSB / ElementByteOrderMSB, ElementNumberOfChannels
+// (> 1: interleaved components, ReadOptions::component picks one), HeaderSize,
 // CompressedData (zlib or gzip stream; CompressedDataSize optional). HeaderSize = n > 0 skips
 // n bytes at the start of the data (the data file, or for LOCAL the bytes after the header);
 // HeaderSize = -1 means the samples are the last bytes of the file (uncompressed only).
@@ -141,6 +144,10 @@ int64_t parseInt(const std::string& path, const std::string& key, const std::str
 }  // namespace
 
 Volume readMetaImage(const std::string& path) {
+    return readMetaImage(path, ReadOptions{});
+}
+
+Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     const uint64_t fsize = io::fileSize(path);
     const Header h = parseHeader(path, fsize);
 
@@ -148,16 +155,20 @@ Volume readMetaImage(const std::string& path) {
         io::fail(path, "ObjectType = '" + *v + "' (expected Image)");
     const std::string* nd = h.find("NDims");
     if (!nd) io::fail(path, "MetaImage header has no NDims field (expected NDims = 3)");
-    if (parseInt(path, "NDims", *nd) != 3)
-        io::fail(path, "NDims = " + *nd + " (expected 3: only 3D volumes are supported)");
+    const int64_t ndims = parseInt(path, "NDims", *nd);
+    if (ndims != 3 && ndims != 4)
+        io::fail(path, "NDims = " + *nd +
+                           " (expected 3 for a volume or 4 for a series of volumes (frames))");
+    const std::size_t naxes = std::size_t(ndims);
     const std::string* ds = h.find("DimSize");
-    if (!ds) io::fail(path, "MetaImage header has no DimSize field (expected 3 sizes)");
-    const std::vector<double> dv = parseNumbers(path, "DimSize", *ds, 3);
+    if (!ds) io::fail(path, "MetaImage header has no DimSize field (expected " + *nd + " sizes)");
+    const std::vector<double> dv = parseNumbers(path, "DimSize", *ds, naxes);
     Dims dims{};
-    for (int a = 0; a < 3; ++a) {
+    int64_t frames = 1;
+    for (std::size_t a = 0; a < naxes; ++a) {
         if (!(dv[a] >= 1) || dv[a] > 9.0e18 || dv[a] != std::floor(dv[a]))
-            io::fail(path, "DimSize = '" + *ds + "' (expected 3 positive integers)");
-        dims[a] = int64_t(dv[a]);
+            io::fail(path, "DimSize = '" + *ds + "' (expected " + *nd + " positive integers)");
+        (a < 3 ? dims[a] : frames) = int64_t(dv[a]);
     }
 
     const std::string* et = h.find("ElementType");
@@ -173,20 +184,33 @@ Volume readMetaImage(const std::string& path) {
         type = ScalarType::Int16;
     else if (etu == "MET_FLOAT")
         type = ScalarType::Float32;
+    else if (etu == "MET_CHAR")
+        type = ScalarType::Int8;
+    else if (etu == "MET_INT")
+        type = ScalarType::Int32;
+    else if (etu == "MET_UINT")
+        type = ScalarType::UInt32;
+    else if (etu == "MET_DOUBLE")
+        type = ScalarType::Float64;
     else
         io::fail(path, "unsupported ElementType '" + etu +
-                           "' (expected MET_UCHAR, MET_USHORT, MET_SHORT or MET_FLOAT)");
-    if (const std::string* c = h.find("ElementNumberOfChannels");
-        c && parseInt(path, "ElementNumberOfChannels", *c) != 1)
-        io::fail(path, "ElementNumberOfChannels = " + *c +
-                           " (expected 1: only scalar volumes are supported)");
+                           "' (expected MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, "
+                           "MET_INT, MET_FLOAT or MET_DOUBLE)");
+    int64_t components = 1;
+    if (const std::string* c = h.find("ElementNumberOfChannels")) {
+        components = parseInt(path, "ElementNumberOfChannels", *c);
+        if (components < 1 || components > 4096)
+            io::fail(path, "ElementNumberOfChannels = " + *c +
+                               " (expected 1 for scalars, up to 4096 interleaved components)");
+    }
+    io::checkFrame(path, options, frames, components, info);
     if (const std::string* b = h.find("BinaryData"); b && !parseBool(path, "BinaryData", *b))
         io::fail(path, "BinaryData = False: ASCII sample data is not supported (expected True)");
 
     Vec3d spacing{1, 1, 1};
     const char* spacingKey = h.find("ElementSpacing") ? "ElementSpacing" : "ElementSize";
     if (const std::string* sp = h.find(spacingKey)) {
-        const std::vector<double> s = parseNumbers(path, spacingKey, *sp, 3);
+        const std::vector<double> s = parseNumbers(path, spacingKey, *sp, naxes);
         spacing = io::sanitizeSpacing({s[0], s[1], s[2]});
     }
 
@@ -217,8 +241,17 @@ Volume readMetaImage(const std::string& path) {
 
     const std::size_t elem = scalarSize(type);
     checkVolumeSize(dims, elem, path);
-    const uint64_t dataBytes = uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * elem;
-
+    // Every frame and component (read whole unless one frame block can be read alone).
+    const int64_t volumes = frames * components;
+    const uint64_t volumeBytes =
+        uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * elem;
+    if (double(volumeBytes) * double(volumes) > 281474976710656.0)  // 2^48
+        io::fail(path, "DimSize = '" + *ds + "' with " + std::to_string(components) +
+                           " channels exceeds 2^48 bytes (expected a file that can exist)");
+    const uint64_t dataBytes = volumeBytes * uint64_t(volumes);
+    const std::string sizeText =
+        io::dimsString(dims) + (frames > 1 ? "x" + std::to_string(frames) : std::string()) +
+        (components > 1 ? " x " + std::to_string(components) + " channels" : std::string());
     // Where the samples are.
     const std::string dataName = *h.find("ElementDataFile");
     std::string dataPath;
@@ -257,7 +290,7 @@ Volume readMetaImage(const std::string& path) {
         if (dsize < base + dataBytes) {
             std::ostringstream s;
             s << "truncated data: HeaderSize = -1 needs " << dataBytes << " bytes of samples ("
-              << io::dimsString(dims) << " " << scalarName(type) << "), the file has only "
+              << sizeText << " " << scalarName(type) << "), the file has only "
               << (dsize > base ? dsize - base : 0);
             io::fail(path, where + s.str());
         }
@@ -275,7 +308,7 @@ Volume readMetaImage(const std::string& path) {
         if (avail != dataBytes) {
             std::ostringstream s;
             s << (avail < dataBytes ? "truncated data" : "data size disagrees with the header")
-              << ": DimSize " << io::dimsString(dims) << " of " << etu << " needs " << dataBytes
+              << ": DimSize " << sizeText << " of " << etu << " needs " << dataBytes
               << " bytes, the file holds " << avail << " bytes of samples";
             io::fail(path, where + s.str());
         }
@@ -297,16 +330,32 @@ Volume readMetaImage(const std::string& path) {
     }
 
     Volume v(dims, type, spacing);
-    if (!compressed) {
-        io::readExact(dataPath, offset, v.bytes(), v.byteSize());
+    const uint64_t frameOffset = uint64_t(options.frame) * volumeBytes;
+    if (!compressed && components == 1) {  // one frame block, read alone
+        io::readExact(dataPath, offset + frameOffset, v.bytes(), v.byteSize());
     } else {
-        std::vector<uint8_t> packed(n);
-        io::readExact(dataPath, offset, packed.data(), packed.size());
-        io::inflateExact(packed.data(), packed.size(), v.bytes(), v.byteSize(), path,
-                         where + "compressed data");
+        if (volumes > 1) checkVolumeSize(dims, elem * std::size_t(volumes + 1), path);
+        std::vector<uint8_t> all;
+        uint8_t* dst = v.bytes();
+        if (volumes > 1) {
+            all.resize(std::size_t(dataBytes));
+            dst = all.data();
+        }
+        if (!compressed) {
+            io::readExact(dataPath, offset, dst, std::size_t(dataBytes));
+        } else {
+            std::vector<uint8_t> packed(n);
+            io::readExact(dataPath, offset, packed.data(), packed.size());
+            io::inflateExact(packed.data(), packed.size(), dst, std::size_t(dataBytes), path,
+                             where + "compressed data");
+        }
+        if (volumes > 1)  // channels interleaved (fastest), frames slowest
+            io::gatherVolume(all.data() + frameOffset * std::size_t(components), elem, dims,
+                             {components, components * dims[0], components * dims[0] * dims[1]},
+                             options.component, v.bytes());
     }
     io::toNative(v.bytes(), std::size_t(v.voxelCount()), elem, endian);
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 

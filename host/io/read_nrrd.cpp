@@ -8,14 +8,20 @@
 // condensed into the InputError. Exception: gzip data in a single file without skips is
 // inflated by fsw itself after Teem has parsed the header (see readNrrd).
 //
-// Types: uchar, ushort, short and float are read as they are; signed char is widened to
-// int16 and double narrowed to float32 (both common in the wild and converted without
-// surprises); int, uint, (u)llong and block are refused with the list of supported types.
+// Types: uchar, signed char, ushort, short, uint, int, float and double are read as they are
+// (the ScalarType of the same size and sign); (u)llong and block are refused with the list of
+// supported types.
+//
+// Dimensions: 3 (a scalar volume), 4 or 5 with one frame and one component read
+// (ReadOptions): an axis of a range kind (vector, list, point, covariant-vector, normal,
+// complex, colors, 2/3/4-vector, quaternion, matrices) is the component axis; of the others,
+// the one of kind time, else the slowest, is the frame axis when four remain; the remaining
+// three are x, y, z in file order.
 #include <teem/nrrd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -37,7 +43,8 @@ constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
 // Longest ascii sample token accepted (Teem scans tokens into a fixed-size buffer).
 constexpr std::size_t kMaxAsciiToken = 256;
 const char* kSupportedTypes =
-    "uchar/uint8, ushort/uint16, short/int16 or float (signed char and double are converted)";
+    "uchar/uint8, signed char/int8, ushort/uint16, short/int16, uint/uint32, int/int32, float "
+    "or double";
 
 struct NrrdHeader {
     int dimension = -1;
@@ -137,7 +144,7 @@ NrrdHeader preParse(const std::string& path) {
             char* end = nullptr;
             const long d = std::strtol(value.c_str(), &end, 10);
             if (end == value.c_str() || *end != '\0')
-                io::fail(path, "dimension '" + value + "' is not a number (expected 3)");
+                io::fail(path, "dimension '" + value + "' is not a number (expected 3, 4 or 5)");
             h.dimension = int(d);
         } else if (field == "type") {
             h.typeText = value;
@@ -171,10 +178,11 @@ NrrdHeader preParse(const std::string& path) {
     if (!ended && h.dataFile.empty() && fsize > text.size())
         io::fail(path, "NRRD header is longer than 1 MiB or lacks the blank line that ends it");
     if (h.dimension < 0) io::fail(path, "NRRD header has no 'dimension' field (expected 3)");
-    if (h.dimension != 3) {
+    if (h.dimension < 3 || h.dimension > 5) {
         std::ostringstream s;
-        s << "dimension is " << h.dimension << " (expected 3: only 3D scalar volumes are supported"
-          << (h.dimension > 3 ? "; 4D, vector or multi-component data is not)" : ")");
+        s << "dimension is " << h.dimension
+          << " (expected 3 for a scalar volume, or 4 or 5 with a frame (time) and/or a component "
+             "(vector, list) axis)";
         io::fail(path, s.str());
     }
     if (!haveType) io::fail(path, "NRRD header has no 'type' field");
@@ -187,21 +195,34 @@ NrrdHeader preParse(const std::string& path) {
         case nrrdTypeFloat:
         case nrrdTypeChar:
         case nrrdTypeDouble:
+        case nrrdTypeInt:
+        case nrrdTypeUInt:
             break;
         default:
             io::fail(path,
                      "unsupported type '" + h.typeText + "' (expected " + kSupportedTypes + ")");
     }
     if (!haveSizes) io::fail(path, "NRRD header has no 'sizes' field");
-    if (h.sizes.size() != 3) {
+    if (h.sizes.size() != std::size_t(h.dimension)) {
         std::ostringstream s;
-        s << "sizes has " << h.sizes.size() << " values (expected 3, one per dimension)";
+        s << "sizes has " << h.sizes.size() << " values (expected " << h.dimension
+          << ", one per dimension)";
         io::fail(path, s.str());
     }
-    // Memory: the samples in the file's type (Teem's buffer) plus fsw's volume.
+    // Memory: the samples in the file's type (Teem's buffer) plus fsw's volume. With more
+    // than three axes the extra ones count into z here; the volume itself is checked below.
     const std::size_t inSize = nrrdTypeSize[h.type];
-    const std::size_t outSize = h.type == nrrdTypeChar ? 2 : h.type == nrrdTypeDouble ? 4 : inSize;
-    checkVolumeSize({h.sizes[0], h.sizes[1], h.sizes[2]}, inSize + outSize, path);
+    Dims all{h.sizes[0], h.sizes[1], h.sizes[2]};
+    for (std::size_t a = 3; a < h.sizes.size(); ++a) {
+        if (h.sizes[a] <= 0) {
+            std::ostringstream s;
+            s << "sizes: axis " << a << " is " << h.sizes[a] << " (expected a positive size)";
+            io::fail(path, s.str());
+        }
+        if (all[2] > 0 && h.sizes[a] > (int64_t(1) << 40) / all[2]) all[2] = int64_t(1) << 40;
+        else all[2] *= h.sizes[a];
+    }
+    checkVolumeSize(all, h.sizes.size() > 3 ? inSize : 2 * inSize, path);
 
     if (!h.dataFile.empty()) {
         // A single file name (not LIST and not a "format min max step" pattern): check it.
@@ -236,11 +257,59 @@ NrrdHeader preParse(const std::string& path) {
     return h;
 }
 
-template <typename T>
-T readAs(const void* p, std::size_t i) {
-    T v;
-    std::memcpy(&v, static_cast<const uint8_t*>(p) + i * sizeof(T), sizeof(T));
-    return v;
+// Which of a loaded nrrd's axes are x, y, z, the frame and the component (-1: none).
+struct AxisRoles {
+    int spatial[3] = {0, 1, 2};
+    int frame = -1;
+    int component = -1;
+};
+
+bool isRangeKind(int kind) {
+    return kind != nrrdKindUnknown && kind != nrrdKindStub && kind != nrrdKindScalar &&
+           !nrrdKindIsDomain(kind);
+}
+
+AxisRoles axisRoles(const std::string& path, const Nrrd* nrrd) {
+    AxisRoles r;
+    const int dim = int(nrrd->dim);
+    if (dim == 3) return r;
+    if (dim < 3 || dim > 5) {
+        std::ostringstream s;
+        s << "dimension is " << dim << " (expected 3, 4 or 5)";
+        io::fail(path, s.str());
+    }
+    std::vector<int> rest;
+    for (int a = 0; a < dim; ++a) {
+        if (!isRangeKind(nrrd->axis[a].kind)) {
+            rest.push_back(a);
+        } else if (r.component < 0) {
+            r.component = a;
+        } else {
+            std::ostringstream s;
+            s << "axes " << r.component << " and " << a << " are both of a range kind ("
+              << airEnumStr(nrrdKind, nrrd->axis[r.component].kind) << ", "
+              << airEnumStr(nrrdKind, nrrd->axis[a].kind)
+              << ") (expected at most one component axis)";
+            io::fail(path, s.str());
+        }
+    }
+    if (rest.size() == 4) {
+        // The axis of kind time, else the slowest.
+        const auto time = std::find_if(rest.begin(), rest.end(),
+                                       [&](int a) { return nrrd->axis[a].kind == nrrdKindTime; });
+        r.frame = time != rest.end() ? *time : rest.back();
+        rest.erase(std::find(rest.begin(), rest.end(), r.frame));
+    }
+    if (rest.size() != 3) {
+        std::ostringstream s;
+        s << dim << " axes with " << (r.component >= 0 ? "one" : "no")
+          << " component axis (kinds vector, list, ...) leave " << rest.size()
+          << " axes for x, y, z and a frame (expected 3 spatial axes, at most one frame axis and "
+             "one component axis)";
+        io::fail(path, s.str());
+    }
+    for (int k = 0; k < 3; ++k) r.spatial[k] = rest[std::size_t(k)];
+    return r;
 }
 
 [[noreturn]] void failTeem(const std::string& path) {
@@ -264,6 +333,10 @@ struct NrrdGuard {
 }  // namespace
 
 Volume readNrrd(const std::string& path) {
+    return readNrrd(path, ReadOptions{});
+}
+
+Volume readNrrd(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     const NrrdHeader h = preParse(path);
     const bool ascii = h.encoding == nrrdEncodingTypeAscii;
     if ((ascii || h.encoding == nrrdEncodingTypeGzip) && !h.singleDataPath.empty()) {
@@ -274,8 +347,8 @@ Volume readNrrd(const std::string& path) {
         const std::string what =
             dataPath == path ? std::string("data") : "data file " + dataPath + ": data";
         if (!ascii) {
-            const uint64_t expected = uint64_t(h.sizes[0]) * uint64_t(h.sizes[1]) *
-                                      uint64_t(h.sizes[2]) * nrrdTypeSize[h.type];
+            uint64_t expected = nrrdTypeSize[h.type];
+            for (int64_t size : h.sizes) expected *= uint64_t(size);  // checked above
             io::checkInflatable(path, avail, expected, "gzip " + what);
         } else {
             // Teem scans each ascii token into a fixed buffer: refuse long tokens first.
@@ -318,28 +391,39 @@ Volume readNrrd(const std::string& path) {
         if (nrrdLoad(t.nrrd, path.c_str(), t.nio)) failTeem(path);
     }
     const Nrrd* nrrd = t.nrrd;
-    if (nrrd->dim != 3) {
-        std::ostringstream s;
-        s << "dimension is " << nrrd->dim << " (expected 3)";
-        io::fail(path, s.str());
-    }
-    const Dims dims{int64_t(nrrd->axis[0].size), int64_t(nrrd->axis[1].size),
-                    int64_t(nrrd->axis[2].size)};
+    const AxisRoles roles = axisRoles(path, nrrd);
+    const Dims dims{int64_t(nrrd->axis[roles.spatial[0]].size),
+                    int64_t(nrrd->axis[roles.spatial[1]].size),
+                    int64_t(nrrd->axis[roles.spatial[2]].size)};
+    const int64_t frames = roles.frame >= 0 ? int64_t(nrrd->axis[roles.frame].size) : 1;
+    const int64_t components =
+        roles.component >= 0 ? int64_t(nrrd->axis[roles.component].size) : 1;
+    io::checkFrame(path, options, frames, components, info);
     ScalarType out = ScalarType::UInt8;
     switch (nrrd->type) {
         case nrrdTypeUChar:
             out = ScalarType::UInt8;
             break;
+        case nrrdTypeChar:
+            out = ScalarType::Int8;
+            break;
         case nrrdTypeUShort:
             out = ScalarType::UInt16;
             break;
         case nrrdTypeShort:
-        case nrrdTypeChar:
             out = ScalarType::Int16;
             break;
+        case nrrdTypeUInt:
+            out = ScalarType::UInt32;
+            break;
+        case nrrdTypeInt:
+            out = ScalarType::Int32;
+            break;
         case nrrdTypeFloat:
-        case nrrdTypeDouble:
             out = ScalarType::Float32;
+            break;
+        case nrrdTypeDouble:
+            out = ScalarType::Float64;
             break;
         default:
             io::fail(path, std::string("unsupported type '") + airEnumStr(nrrdType, nrrd->type) +
@@ -349,7 +433,7 @@ Volume readNrrd(const std::string& path) {
 
     Vec3d spacing{1, 1, 1};
     for (int a = 0; a < 3; ++a) {
-        const NrrdAxisInfo& ax = nrrd->axis[a];
+        const NrrdAxisInfo& ax = nrrd->axis[roles.spatial[a]];
         double s = std::nan("");
         if (nrrd->spaceDim > 0 && !std::isnan(ax.spaceDirection[0]))
             s = nrrdSpaceVecNorm(nrrd->spaceDim, ax.spaceDirection);
@@ -359,8 +443,8 @@ Volume readNrrd(const std::string& path) {
     }
     Volume v(dims, out, io::sanitizeSpacing(spacing));
     const std::size_t n = std::size_t(v.voxelCount());
-    const std::size_t inSize = nrrdTypeSize[nrrd->type];
-    const bool sameLayout = inSize == scalarSize(out);
+    const std::size_t total = std::size_t(n) * std::size_t(frames * components);
+    const std::size_t elem = scalarSize(out);
 
     // The samples in the file's type, native byte order.
     std::vector<uint8_t> buffer;
@@ -374,38 +458,33 @@ Volume readNrrd(const std::string& path) {
         const std::string what =
             dataPath == path ? std::string("gzip data") : "data file " + dataPath + ": gzip data";
         uint8_t* dst = v.bytes();
-        if (!sameLayout) {
-            buffer.resize(n * inSize);
+        if (total != n) {
+            buffer.resize(total * elem);
             dst = buffer.data();
         }
-        io::inflateExact(packed.data(), packed.size(), dst, n * inSize, path, what);
+        io::inflateExact(packed.data(), packed.size(), dst, total * elem, path, what);
         packed = std::vector<uint8_t>();
-        if (inSize > 1 && t.nio->endian != airMyEndian()) io::swapBytes(dst, n, inSize);
+        if (elem > 1 && t.nio->endian != airMyEndian()) io::swapBytes(dst, total, elem);
         src = dst;
     }
     if (!src) io::fail(path, "Teem returned no data");
 
-    if (nrrd->type == nrrdTypeChar) {
-        for (std::size_t i = 0; i < n; ++i)
-            v.setValueAt(int64_t(i), static_cast<const signed char*>(src)[i]);
-    } else if (nrrd->type == nrrdTypeDouble) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const double d = readAs<double>(src, i);
-            if (std::isfinite(d) && std::fabs(d) > double(FLT_MAX)) {
-                const int64_t x = int64_t(i) % dims[0], y = (int64_t(i) / dims[0]) % dims[1],
-                              z = int64_t(i) / (dims[0] * dims[1]);
-                std::ostringstream s;
-                s << "double value " << d << " at voxel (" << x << ", " << y << ", " << z
-                  << ") does not fit float32 (expected |value| <= " << FLT_MAX << ")";
-                io::fail(path, s.str());
-            }
-            const float f = float(d);
-            std::memcpy(v.bytes() + 4 * i, &f, 4);
-        }
+    if (total != n) {
+        // Element strides of the file's axes (axis 0 fastest).
+        std::vector<int64_t> stride(std::size_t(nrrd->dim), 1);
+        for (unsigned a = 1; a < nrrd->dim; ++a)
+            stride[a] = stride[a - 1] * int64_t(nrrd->axis[a - 1].size);
+        const int64_t base = (roles.frame >= 0 ? options.frame * stride[roles.frame] : 0) +
+                             (roles.component >= 0 ? options.component * stride[roles.component]
+                                                   : 0);
+        io::gatherVolume(static_cast<const uint8_t*>(src), elem, dims,
+                         {stride[roles.spatial[0]], stride[roles.spatial[1]],
+                          stride[roles.spatial[2]]},
+                         base, v.bytes());
     } else if (src != v.bytes()) {
         std::memcpy(v.bytes(), src, v.byteSize());
     }
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 

@@ -24,26 +24,40 @@ std::string extensionForMessage(const std::string& path) {
 }  // namespace
 
 Volume readVolume(const std::string& path, const RawLayout* raw) {
+    return readVolume(path, raw, ReadOptions{});
+}
+
+Volume readVolume(const std::string& path, const RawLayout* raw, const ReadOptions& options,
+                  ReadInfo* info) {
     io::fileSize(path);  // "file not found" before anything else
-    if (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr")) return readNrrd(path);
-    if (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz")) return readNifti(path);
-    if (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha")) return readMetaImage(path);
-    if (io::hasSuffix(path, ".den")) return readDen(path);
+    if (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr"))
+        return readNrrd(path, options, info);
+    if (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz"))
+        return readNifti(path, options, info);
+    if (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha"))
+        return readMetaImage(path, options, info);
+    if (io::hasSuffix(path, ".den")) return readDen(path, options, info);
     if (io::hasSuffix(path, ".raw")) {
         if (!raw)
             io::fail(path,
                      "a .raw file has no header: its layout must be given (RawLayout: dims and "
                      "type, optionally endian, header bytes and spacing)");
-        return readRaw(path, *raw);
+        return readRaw(path, *raw, options, info);
     }
     // Any other extension is read as raw when a layout is given.
-    if (raw) return readRaw(path, *raw);
+    if (raw) return readRaw(path, *raw, options, info);
     io::fail(path, "unknown extension " + extensionForMessage(path) + " (expected " +
                        kKnownExtensions + "; give a RawLayout (dims and type) to read it as raw)");
 }
 
 Volume readRaw(const std::string& path, const RawLayout& layout) {
+    return readRaw(path, layout, ReadOptions{});
+}
+
+Volume readRaw(const std::string& path, const RawLayout& layout, const ReadOptions& options,
+               ReadInfo* info) {
     const uint64_t size = io::fileSize(path);
+    io::checkFrame(path, options, 1, 1, info);
     const std::size_t elem = scalarSize(layout.type);
     checkVolumeSize(layout.dims, elem, path);
     for (int a = 0; a < 3; ++a) {
@@ -70,7 +84,7 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
     Volume v(layout.dims, layout.type, layout.spacing);
     io::readExact(path, layout.headerBytes, v.bytes(), v.byteSize());
     io::toNative(v.bytes(), std::size_t(v.voxelCount()), elem, layout.endian);
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 
@@ -84,6 +98,14 @@ static const char* nrrdTypeName(ScalarType t) {
             return "short";
         case ScalarType::Float32:
             return "float";
+        case ScalarType::Int8:
+            return "signed char";
+        case ScalarType::Int32:
+            return "int";
+        case ScalarType::UInt32:
+            return "uint";
+        case ScalarType::Float64:
+            return "double";
     }
     return "uchar";
 }

@@ -1,4 +1,4 @@
-// Reading volumes from files: raw, NRRD (.nrrd/.nhdr), NIfTI-1 (.nii/.nii.gz),
+// Reading volumes from files: raw, NRRD (.nrrd/.nhdr), NIfTI-1 and -2 (.nii/.nii.gz),
 // MetaImage (.mhd/.mha), VolPack (.den). The reader is chosen by extension and the
 // content is checked (magic, header fields, data size).
 #pragma once
@@ -20,20 +20,62 @@ struct FSW_API RawLayout {
     uint64_t headerBytes = 0;  // bytes to skip before the samples
 };
 
-// How float data with NaN or Inf is treated: refused (default) with an InputError naming
-// the file and the first bad voxel.
+// What to read from a file that holds more than one 3D scalar volume, and how NaN is taken.
+struct FSW_API ReadOptions {
+    // The frame of a 4D file (time series): NRRD with a fourth (time or unlabelled) axis,
+    // NIfTI dim[4] (dim[0] >= 4), MetaImage NDims = 4 (the slowest axis). 0 is the first; out of
+    // range (frame >= the file's frame count, or < 0) is an InputError naming the file, the
+    // frame count and the index. Files of one frame take only 0.
+    int64_t frame = 0;
+    // The component of a vector (multi-channel) volume: NRRD's axis of a range kind (vector,
+    // list, point, covariant-vector, normal, RGB-color, 3-vector, ...), NIfTI dim[5]
+    // (dim[0] = 5), MetaImage ElementNumberOfChannels > 1. Out of range: an InputError as for
+    // the frame.
+    int64_t component = 0;
+    // Float samples that are NaN: Transparent (the default) replaces each by the minimum of the
+    // finite samples (Volume::fillNan) and reports the count in ReadInfo::nanVoxels; Refuse
+    // throws an InputError naming the file and the first NaN voxel. Inf is always refused.
+    NanPolicy nan = NanPolicy::Transparent;
+};
+
+// What a reader found beyond the volume it returns (the library prints nothing: a caller such
+// as the CLI tells the user).
+struct FSW_API ReadInfo {
+    int64_t frames = 1;      // frames in the file (the volume is ReadOptions::frame of them)
+    int64_t components = 1;  // components per voxel (the volume is ReadOptions::component)
+    int64_t nanVoxels = 0;   // NaN samples replaced by the minimum (NanPolicy::Transparent)
+};
+
 // Reads a volume; `raw` is used for .raw files (and required for them). Throws InputError
 // naming the file and the problem: unknown extension, missing file, truncated data,
 // header dims that disagree with the data size, sizes that overflow or exceed memory,
-// unsupported types or encodings, a missing detached data file, NaN/Inf in float data.
+// unsupported types or encodings, a missing detached data file, Inf in float data (and NaN
+// under NanPolicy::Refuse), a frame or component out of range. The forms without options
+// read with ReadOptions{} (frame 0, component 0, NaN transparent).
 FSW_API Volume readVolume(const std::string& path, const RawLayout* raw = nullptr);
+FSW_API Volume readVolume(const std::string& path, const RawLayout* raw,
+                          const ReadOptions& options, ReadInfo* info = nullptr);
 
-// Individual readers (readVolume dispatches to these).
+// Individual readers (readVolume dispatches to these). Types: raw any ScalarType; NRRD uchar,
+// signed char, ushort, short, uint, int, float, double; NIfTI-1 and NIfTI-2 DT_UINT8, DT_INT8,
+// DT_UINT16, DT_INT16, DT_UINT32, DT_INT32, DT_FLOAT32, DT_FLOAT64; MetaImage MET_UCHAR,
+// MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT, MET_DOUBLE; .den uint8.
+// Each is read as the ScalarType of its own size and sign.
 FSW_API Volume readRaw(const std::string& path, const RawLayout& layout);
 FSW_API Volume readNrrd(const std::string& path);
 FSW_API Volume readNifti(const std::string& path);
 FSW_API Volume readMetaImage(const std::string& path);
 FSW_API Volume readDen(const std::string& path);
+FSW_API Volume readRaw(const std::string& path, const RawLayout& layout,
+                       const ReadOptions& options, ReadInfo* info = nullptr);
+FSW_API Volume readNrrd(const std::string& path, const ReadOptions& options,
+                        ReadInfo* info = nullptr);
+FSW_API Volume readNifti(const std::string& path, const ReadOptions& options,
+                         ReadInfo* info = nullptr);
+FSW_API Volume readMetaImage(const std::string& path, const ReadOptions& options,
+                             ReadInfo* info = nullptr);
+FSW_API Volume readDen(const std::string& path, const ReadOptions& options,
+                       ReadInfo* info = nullptr);
 
 // Writers used by tests and tools (NRRD attached raw encoding; raw samples).
 FSW_API void writeNrrd(const std::string& path, const Volume& v);

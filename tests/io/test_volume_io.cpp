@@ -70,6 +70,18 @@ Volume pattern(ScalarType t, const Dims& d = {5, 4, 3}, const Vec3d& sp = {1, 1,
             case ScalarType::Float32:
                 x = double(i) * 0.37 - 9.5;
                 break;
+            case ScalarType::Int8:
+                x = double((i * 37) % 256) - 128;
+                break;
+            case ScalarType::Int32:
+                x = double((i * 2731) % 65536) * 40000.0 - 2.0e9;
+                break;
+            case ScalarType::UInt32:
+                x = double((i * 4099) % 65536) * 65000.0 + 7;
+                break;
+            case ScalarType::Float64:
+                x = double(i) * 0.123456789012345 - 1e10;
+                break;
         }
         v.setValueAt(i, x);
     }
@@ -110,6 +122,14 @@ const char* nrrdType(ScalarType t) {
             return "int16";
         case ScalarType::Float32:
             return "float";
+        case ScalarType::Int8:
+            return "int8";
+        case ScalarType::Int32:
+            return "int32";
+        case ScalarType::UInt32:
+            return "uint32";
+        case ScalarType::Float64:
+            return "double";
     }
     return "?";
 }
@@ -168,6 +188,14 @@ std::string niftiFile(const Volume& v) {
             return niftiFile(v, DT_INT16, 16, bytesOf(v));
         case ScalarType::Float32:
             return niftiFile(v, DT_FLOAT32, 32, bytesOf(v));
+        case ScalarType::Int8:
+            return niftiFile(v, DT_INT8, 8, bytesOf(v));
+        case ScalarType::Int32:
+            return niftiFile(v, DT_INT32, 32, bytesOf(v));
+        case ScalarType::UInt32:
+            return niftiFile(v, DT_UINT32, 32, bytesOf(v));
+        case ScalarType::Float64:
+            return niftiFile(v, DT_FLOAT64, 64, bytesOf(v));
     }
     return "";
 }
@@ -182,6 +210,14 @@ const char* metType(ScalarType t) {
             return "MET_SHORT";
         case ScalarType::Float32:
             return "MET_FLOAT";
+        case ScalarType::Int8:
+            return "MET_CHAR";
+        case ScalarType::Int32:
+            return "MET_INT";
+        case ScalarType::UInt32:
+            return "MET_UINT";
+        case ScalarType::Float64:
+            return "MET_DOUBLE";
     }
     return "?";
 }
@@ -223,8 +259,15 @@ std::string sharedData(const std::string& name) {
     return (fs::path(FSW_SHARED_DATA_DIR) / name).string();
 }
 
-const ScalarType kAllTypes[] = {ScalarType::UInt8, ScalarType::UInt16, ScalarType::Int16,
-                                ScalarType::Float32};
+const ScalarType kAllTypes[] = {ScalarType::UInt8,  ScalarType::UInt16, ScalarType::Int16,
+                                ScalarType::Float32, ScalarType::Int8,   ScalarType::Int32,
+                                ScalarType::UInt32, ScalarType::Float64};
+
+ReadOptions refuseNan() {
+    ReadOptions o;
+    o.nan = NanPolicy::Refuse;
+    return o;
+}
 
 }  // namespace
 
@@ -301,7 +344,8 @@ TEST_F(VolumeIORaw, RefusesNanAndInfWithTheVoxelPosition) {
     RawLayout layout;
     layout.dims = v.dims();
     layout.type = ScalarType::Float32;
-    expectInputError([&] { readVolume(p, &layout); }, {"nan.raw: ", "NaN", "(2, 1, 0)"});
+    expectInputError([&] { readVolume(p, &layout, refuseNan()); },
+                     {"nan.raw: ", "NaN", "(2, 1, 0)"});
     v.setValueAt(v.index(2, 1, 0), std::numeric_limits<double>::infinity());
     writeRaw(p, v);
     expectInputError([&] { readVolume(p, &layout); }, {"nan.raw: ", "Inf"});
@@ -359,11 +403,11 @@ TEST_F(VolumeIONrrd, DetachedHeaderWithSpaceDirections) {
     expectSameVolume(readVolume(path("detached.nhdr")), v);
 }
 
-TEST_F(VolumeIONrrd, ConvertsSignedCharAndDouble) {
+TEST_F(VolumeIONrrd, ReadsSignedCharAndDoubleNatively) {
     std::string hdr = "NRRD0005\ntype: signed char\ndimension: 3\nsizes: 2 2 1\nencoding: raw\n\n";
     writeFile(path("c.nrrd"), hdr + std::string("\x80\xff\x00\x7f", 4));
     Volume c = readNrrd(path("c.nrrd"));
-    EXPECT_EQ(c.type(), ScalarType::Int16);
+    EXPECT_EQ(c.type(), ScalarType::Int8);
     EXPECT_EQ(c.valueAt(0), -128);
     EXPECT_EQ(c.valueAt(1), -1);
     EXPECT_EQ(c.valueAt(3), 127);
@@ -374,9 +418,10 @@ TEST_F(VolumeIONrrd, ConvertsSignedCharAndDouble) {
         "encoding: raw\n\n";
     writeFile(path("d.nrrd"), hdr + bytesOf(d, sizeof d));
     Volume f = readNrrd(path("d.nrrd"));
-    EXPECT_EQ(f.type(), ScalarType::Float32);
+    EXPECT_EQ(f.type(), ScalarType::Float64);
     EXPECT_EQ(f.valueAt(1), -2.25);
-    EXPECT_FLOAT_EQ(float(f.valueAt(2)), 1e30f);
+    EXPECT_EQ(f.valueAt(2), 1e30);
+    EXPECT_EQ(f.rangeMax(), 1e30);
     EXPECT_EQ(f.spacing()[1], 2);
 }
 
@@ -408,8 +453,8 @@ TEST_F(VolumeIONrrd, RefusesBadHeaders) {
           {"unknown type", "quaternion"});
     check("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: fancy\n\n" + body,
           {"encoding", "fancy"});
-    check("NRRD0004\ntype: uchar\ndimension: 4\nsizes: 3 5 4 3\nencoding: raw\n\n" + body,
-          {"dimension", "4D"});
+    check("NRRD0004\ntype: uchar\ndimension: 6\nsizes: 1 1 3 5 4 3\nencoding: raw\n\n" + body,
+          {"dimension is 6", "expected 3"});
     check("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4\nencoding: raw\n\n" + body,
           {"sizes", "expected 3"});
 }
@@ -444,7 +489,8 @@ TEST_F(VolumeIONrrd, RefusesNan) {
     Volume v = pattern(ScalarType::Float32);
     v.setValueAt(v.index(1, 2, 2), std::nan(""));
     writeNrrd(path("nan.nrrd"), v);
-    expectInputError([&] { readVolume(path("nan.nrrd")); }, {"nan.nrrd: ", "NaN", "(1, 2, 2)"});
+    expectInputError([&] { readVolume(path("nan.nrrd"), nullptr, refuseNan()); },
+                     {"nan.nrrd: ", "NaN", "(1, 2, 2)"});
 }
 
 // ================================= NIfTI =================================
@@ -476,8 +522,6 @@ TEST_F(VolumeIONifti, BigEndianAndSingleTimePoint) {
     const Volume v = pattern(ScalarType::Int16, {5, 3, 4}, {1, 1, 3});
     writeFile(path("be.nii"), niftiFile(v, DT_INT16, 16, swapped(v), 0, 0, 1, true));
     expectSameVolume(readVolume(path("be.nii")), v);
-    writeFile(path("t2.nii"), niftiFile(v, DT_INT16, 16, bytesOf(v) + bytesOf(v), 0, 0, 2));
-    expectInputError([&] { readVolume(path("t2.nii")); }, {"t2.nii: ", "dim[4]", "expected 1"});
 }
 
 TEST_F(VolumeIONifti, AppliesSlopeAndInterceptAsFloat) {
@@ -502,9 +546,10 @@ TEST_F(VolumeIONifti, RefusesBadFiles) {
     writeFile(path("hdr.nii"), full.substr(0, 200));
     expectInputError([&] { readVolume(path("hdr.nii")); }, {"hdr.nii: ", "truncated"});
 
-    writeFile(path("int32.nii"), niftiFile(v, DT_INT32, 32, bytesOf(v) + bytesOf(v)));
-    expectInputError([&] { readVolume(path("int32.nii")); },
-                     {"int32.nii: ", "datatype", "INT32", "DT_UINT8"});
+    writeFile(path("int64.nii"), niftiFile(v, DT_INT64, 64, bytesOf(v) + bytesOf(v) +
+                                                                bytesOf(v) + bytesOf(v)));
+    expectInputError([&] { readVolume(path("int64.nii")); },
+                     {"int64.nii: ", "datatype", "INT64", "DT_UINT8", "DT_FLOAT64"});
 
     std::string bad = full;
     std::memcpy(&bad[344], "abc", 3);
@@ -516,7 +561,8 @@ TEST_F(VolumeIONifti, RefusesBadFiles) {
     Volume f = pattern(ScalarType::Float32);
     f.setValueAt(3, std::nan(""));
     writeFile(path("nan.nii.gz"), gzip(niftiFile(f)));
-    expectInputError([&] { readVolume(path("nan.nii.gz")); }, {"nan.nii.gz: ", "NaN"});
+    expectInputError([&] { readVolume(path("nan.nii.gz"), nullptr, refuseNan()); },
+                     {"nan.nii.gz: ", "NaN"});
 }
 
 // ================================= MetaImage =================================
