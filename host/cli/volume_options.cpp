@@ -1,6 +1,7 @@
 // Volume loading for the command-line tool.
 #include "volume_options.hpp"
 
+#include <iostream>
 #include <sstream>
 
 #include "fsw/error.hpp"
@@ -26,11 +27,29 @@ void VolumeOptions::add(CLI::App& app, bool optionalPath) {
                    "Voxel spacing X Y Z (overrides the file's; raw files default to 1 1 1)")
         ->expected(3);
     app.add_option("--header-bytes", headerBytes, "Raw volumes: bytes to skip before the data");
+    app.add_option("--frame", frame,
+                   "4D files (NRRD, NIfTI dim[4], MetaImage NDims 4): the frame to read (default 0)");
+    app.add_option("--component", component,
+                   "Vector files (NRRD vector/list axis, NIfTI dim[5], MetaImage channels): the "
+                   "component to read (default 0)");
+    app.add_option("--nan", nan,
+                   "Float data holding NaN: transparent (NaN voxels take the minimum, which "
+                   "renders empty where the transfer function is transparent at 0) or refuse")
+        ->check(CLI::IsMember({"transparent", "refuse"}))
+        ->capture_default_str();
 }
 
 Volume VolumeOptions::load() const {
     Volume v;
+    ReadOptions options;
+    options.frame = frame < 0 ? 0 : frame;
+    options.component = component < 0 ? 0 : component;
+    options.nan = nan == "refuse" ? NanPolicy::Refuse : NanPolicy::Transparent;
+    ReadInfo info;
     if (path.empty()) {
+        if (frame > 0 || component > 0)
+            throw InputError("--frame/--component: the built-in volume has one frame of one "
+                             "component (expected 0)");
         v = MarschnerLobbField::standard(41).sample();
     } else if (!dims.empty()) {
         RawLayout raw;
@@ -38,10 +57,21 @@ Volume VolumeOptions::load() const {
         raw.type = parseScalarType(type, "--type");
         raw.endian = endian == "big" ? Endian::Big : Endian::Little;
         raw.headerBytes = headerBytes;
-        v = readVolume(path, &raw);
+        v = readVolume(path, &raw, options, &info);
     } else {
-        v = readVolume(path);
+        v = readVolume(path, nullptr, options, &info);
     }
+    if (frame < 0 && info.frames > 1)
+        std::cerr << "note: " << path << " has " << info.frames
+                  << " frames; frame 0 was read (--frame N reads another)\n";
+    if (component < 0 && info.components > 1)
+        std::cerr << "note: " << path << " has " << info.components
+                  << " components per voxel; component 0 was read (--component N reads another)\n";
+    if (info.nanVoxels > 0)
+        std::cerr << "warning: " << path << ": " << info.nanVoxels << " NaN voxel"
+                  << (info.nanVoxels == 1 ? "" : "s") << " of " << v.voxelCount()
+                  << " taken as no data: filled with the minimum " << v.rangeMin()
+                  << " (transparent where the transfer function is; --nan refuse refuses them)\n";
     if (!spacing.empty()) {
         for (int a = 0; a < 3; ++a) {
             if (!(spacing[a] >= 1e-6 && spacing[a] <= 1e6)) {

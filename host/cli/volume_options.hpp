@@ -1,5 +1,6 @@
 // Command-line options shared by every command that reads a volume: the path (or the
-// built-in dataset) and the layout of raw files.
+// built-in dataset), the layout of raw files, the frame and component of 4D and vector files
+// and how NaN is taken.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <string>
@@ -16,10 +17,14 @@ struct VolumeOptions {
     std::string endian = "little";
     std::vector<double> spacing;
     uint64_t headerBytes = 0;
+    int64_t frame = -1;      // -1: not given (frame 0, with a note when the file has more)
+    int64_t component = -1;  // -1: not given (component 0, with a note)
+    std::string nan = "transparent";
 
     void add(CLI::App& app, bool optionalPath);
     bool builtIn() const { return path.empty(); }
-    // Loads the volume (throws InputError on bad input).
+    // Loads the volume (throws InputError on bad input). Notes on stderr: a file of several
+    // frames or components read without --frame/--component, NaN voxels made transparent.
     Volume load() const;
     std::string describe() const;
 };

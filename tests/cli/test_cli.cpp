@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,11 @@ using fsw::test::runCli;
 
 fs::path tempDir() {
     return fsw::test::tempDir("fsw-cli-test-");
+}
+
+bool littleEndian() {
+    const uint16_t one = 1;
+    return *reinterpret_cast<const uint8_t*>(&one) == 1;
 }
 
 }  // namespace
@@ -275,4 +282,75 @@ TEST(Cli, Issue19AFrameThatCannotFitExitsTwoNamingTheSize) {
                     output.c_str());
     }
     EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, FramesComponentsAndNanOnEveryCommandThatReadsAVolume) {
+    const fs::path dir = tempDir();
+    // A 4D NRRD: three 8^3 float frames, frame f holding f + 1 (frame 1 also a NaN block).
+    std::string data;
+    for (int f = 0; f < 3; ++f)
+        for (int i = 0; i < 512; ++i) {
+            float v = float(f + 1) + float(i % 8) * 0.1f;
+            if (f == 1 && i < 64) v = std::nanf("");
+            data.append(reinterpret_cast<const char*>(&v), 4);
+        }
+    const fs::path series = dir / "series.nrrd";
+    {
+        std::ofstream o(series, std::ios::binary);
+        o << "NRRD0004\ntype: float\ndimension: 4\nsizes: 8 8 8 3\nendian: "
+          << (littleEndian() ? "little" : "big") << "\nencoding: raw\n\n"
+          << data;
+    }
+    const std::string s = series.string();
+    // Without --frame: frame 0 and a note saying how many there are.
+    Result r = runCli("info " + s);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("has 3 frames; frame 0 was read"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("range:   [1, 1.7]"), std::string::npos) << r.output;
+    // --frame 2: no note.
+    r = runCli("info " + s + " --frame 2");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("note:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("range:   [3, 3.7]"), std::string::npos) << r.output;
+    // Frame 1 holds 64 NaN voxels: a warning with the count, rendered; --nan refuse exits 2.
+    r = runCli("info " + s + " --frame 1");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("64 NaN voxels of 512"), std::string::npos) << r.output;
+    const fs::path out = dir / "nan.png";
+    r = runCli("render " + s + " --frame 1 --size 32x32 -q -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("64 NaN voxels"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(out));
+    r = runCli("render " + s + " --frame 1 --nan refuse --size 32x32 -o " + out.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("NaN at voxel (0, 0, 0)"), std::string::npos) << r.output;
+    // Out of range: exit 2 naming the file, the count and the index; bad --nan values.
+    for (const std::string& cmd :
+         {"info " + s + " --frame 3", "render " + s + " --frame 3 -o " + out.string(),
+          "view " + s + " --frame 3"}) {
+        r = runCli(cmd);
+        EXPECT_EQ(r.code, 2) << cmd << "\n" << r.output;
+        EXPECT_NE(r.output.find("series.nrrd: frame 3 is out of range: the file has 3 frames"),
+                  std::string::npos)
+            << r.output;
+    }
+    r = runCli("info " + s + " --component 1");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("component 1"), std::string::npos) << r.output;
+    r = runCli("info " + s + " --nan sometimes");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--nan"), std::string::npos) << r.output;
+    // Raw files take the new types by --type.
+    const fs::path raw = dir / "i32.raw";
+    {
+        std::ofstream o(raw, std::ios::binary);
+        for (int32_t i = 0; i < 27; ++i) {
+            const int32_t v = i * 1000000 - 5;
+            o.write(reinterpret_cast<const char*>(&v), 4);
+        }
+    }
+    r = runCli("info " + raw.string() + " --dims 3 3 3 --type int32");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("type:    int32"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("range:   [-5, 2.6e+07]"), std::string::npos) << r.output;
 }
