@@ -102,6 +102,7 @@ VolumeView::VolumeView(const void* data, ScalarType type, const Dims& dims, cons
         range_ = *range;
     } else {
         range_ = computeRange(*this);
+        checkRange(range_);  // float64 data spanning more than a double holds
     }
 }
 

@@ -37,7 +37,8 @@ class FSW_API VolumeView {
     // positive or overflow (kMaxVoxels), strides that are not positive or reach past 2^62
     // bytes, a spacing that is not positive and finite, or a given range that is not finite
     // with lo <= hi. When `range` is not given it is computed from the data (min, max), and
-    // float data holding NaN or Inf is refused naming the first bad voxel (x, y, z). The fourth
+    // float data holding NaN or Inf is refused naming the first bad voxel (x, y, z); so is a
+    // span hi - lo that overflows a double (float64 data near +-1.8e308). The fourth
     // argument is always the strides: a dense view with a spacing or range passes
     // denseStrides(dims).
     VolumeView(const void* data, ScalarType type, const Dims& dims, const Strides& strides,

@@ -565,6 +565,11 @@ TEST(VolumeView, Int8Int32UInt32AndFloat64RenderAsTheFloat32OfTheSameValues) {
             for (int z = 0; z < kZ; ++z)
                 xs[std::size_t((x * kY + y) * kZ + z)] = f64[std::size_t((z * kY + y) * kX + x)];
     const VolumeView strided(xs.data(), ScalarType::Float64, kDims, Strides{kY * kZ, kZ, 1});
+    // A computed span beyond what a double holds is refused, as a given one is.
+    std::vector<double> wide = f64;
+    wide[0] = -1.7e308;
+    wide[1] = 1.7e308;
+    EXPECT_THROW(VolumeView(wide.data(), ScalarType::Float64, kDims), InputError);
     EXPECT_TRUE(sameImage(makeRenderer(ref, optionsFor(Method::Classic))->render(rampTF(), smallView()),
                           makeRenderer(strided, optionsFor(Method::Classic))
                               ->render(rampTF(), smallView())));
