@@ -24,6 +24,7 @@ struct PyVolume {
     bool copied = false;      // the array was copied (dtype, byte order, strides)
     bool rangeGiven = false;  // value_range given by the caller
     std::string source;       // what it is, for repr
+    fsw::ReadInfo info;       // loaded volumes: frames, components, NaN voxels filled
 
     // Recomputes the value range from the data (after the data changed).
     void updateRange();

@@ -15,8 +15,8 @@ void inputError(const std::string& message) {
 namespace {
 
 const char* kAccepted =
-    "accepted without a copy: uint8, uint16, int16, float32; converted with a copy: "
-    "float64 and float16 -> float32, int8 -> int16, bool -> uint8";
+    "accepted without a copy: uint8, int8, uint16, int16, uint32, int32, float32, float64; "
+    "converted with a copy: float16 -> float32, bool -> uint8";
 
 py::module_ numpy() {
     return py::module_::import("numpy");
@@ -36,6 +36,14 @@ py::dtype numpyDtype(fsw::ScalarType t) {
             return py::dtype::of<int16_t>();
         case fsw::ScalarType::Float32:
             return py::dtype::of<float>();
+        case fsw::ScalarType::Int8:
+            return py::dtype::of<int8_t>();
+        case fsw::ScalarType::Int32:
+            return py::dtype::of<int32_t>();
+        case fsw::ScalarType::UInt32:
+            return py::dtype::of<uint32_t>();
+        case fsw::ScalarType::Float64:
+            return py::dtype::of<double>();
     }
     return py::dtype::of<float>();
 }
@@ -87,10 +95,16 @@ bool scalarTypeOf(const py::dtype& dt, fsw::ScalarType& type, py::object& conver
         type = fsw::ScalarType::Int16;
     else if (kind == 'f' && size == 4)
         type = fsw::ScalarType::Float32;
-    else if (kind == 'f' && (size == 8 || size == 2))
-        convertTo = numpy().attr("float32");
     else if (kind == 'i' && size == 1)
-        convertTo = numpy().attr("int16");
+        type = fsw::ScalarType::Int8;
+    else if (kind == 'i' && size == 4)
+        type = fsw::ScalarType::Int32;
+    else if (kind == 'u' && size == 4)
+        type = fsw::ScalarType::UInt32;
+    else if (kind == 'f' && size == 8)
+        type = fsw::ScalarType::Float64;
+    else if (kind == 'f' && size == 2)
+        convertTo = numpy().attr("float32");
     else if (kind == 'b')
         convertTo = numpy().attr("uint8");
     else
@@ -106,8 +120,14 @@ std::string shapeText(const py::array& a) {
     return s.str();
 }
 
+fsw::NanPolicy toNanPolicy(const std::string& nan) {
+    if (nan == "transparent") return fsw::NanPolicy::Transparent;
+    if (nan != "refuse") inputError("nan: '" + nan + "' (expected 'transparent' or 'refuse')");
+    return fsw::NanPolicy::Refuse;
+}
+
 std::shared_ptr<PyVolume> makeVolume(const py::handle& obj, const py::handle& spacing,
-                                     const py::handle& valueRange) {
+                                     const py::handle& valueRange, const std::string& nan) {
     auto v = std::make_shared<PyVolume>();
     py::array a;
     if (py::isinstance<py::array>(obj)) {
@@ -157,11 +177,12 @@ std::shared_ptr<PyVolume> makeVolume(const py::handle& obj, const py::handle& sp
     }
     const fsw::Vec3d sp = toSpacing(spacing, "spacing");
     const auto range = toRange(valueRange);
+    const fsw::NanPolicy policy = toNanPolicy(nan);
     v->rangeGiven = range.has_value();
     const void* data = a.data();
     {
         py::gil_scoped_release release;  // the range is a pass over the data
-        v->view = fsw::VolumeView(data, type, dims, strides, sp, range);
+        v->view = fsw::VolumeView(data, type, dims, strides, sp, range, policy);
     }
     v->array = a;
     v->source = "array";
@@ -179,8 +200,14 @@ std::shared_ptr<PyVolume> ownVolume(fsw::Volume&& volume, const std::string& sou
 
 std::shared_ptr<PyVolume> loadVolume(const std::string& path, const py::handle& dims,
                                      const py::handle& dtype, const py::handle& endian,
-                                     const py::handle& spacing, uint64_t headerBytes) {
+                                     const py::handle& spacing, uint64_t headerBytes,
+                                     int64_t frame, int64_t component, const std::string& nan) {
     fsw::Volume vol;
+    fsw::ReadOptions options;
+    options.frame = frame;
+    options.component = component;
+    options.nan = toNanPolicy(nan);
+    fsw::ReadInfo info;
     if (!dims.is_none()) {
         fsw::RawLayout raw;
         std::vector<int64_t> d;
@@ -206,16 +233,18 @@ std::shared_ptr<PyVolume> loadVolume(const std::string& path, const py::handle& 
         }
         raw.headerBytes = headerBytes;
         py::gil_scoped_release release;
-        vol = fsw::readVolume(path, &raw);
+        vol = fsw::readVolume(path, &raw, options, &info);
     } else {
         if (!dtype.is_none() || !endian.is_none() || headerBytes != 0)
             inputError("dtype, endian and header_bytes describe raw files: give dims too (" + path +
                        ")");
         py::gil_scoped_release release;
-        vol = fsw::readVolume(path);
+        vol = fsw::readVolume(path, nullptr, options, &info);
     }
     if (!spacing.is_none()) vol.setSpacing(toSpacing(spacing, "spacing"));
-    return ownVolume(std::move(vol), path);
+    auto v = ownVolume(std::move(vol), path);
+    v->info = info;
+    return v;
 }
 
 py::object arrayOf(const std::shared_ptr<PyVolume>& v, const py::handle& self) {
@@ -231,13 +260,14 @@ py::object arrayOf(const std::shared_ptr<PyVolume>& v, const py::handle& self) {
 void PyVolume::updateRange() {
     const fsw::VolumeView o = view;
     py::gil_scoped_release release;
-    view = fsw::VolumeView(o.data(), o.type(), o.dims(), o.strides(), o.spacing(), std::nullopt);
+    view = fsw::VolumeView(o.data(), o.type(), o.dims(), o.strides(), o.spacing(), std::nullopt,
+                           o.nanPolicy());
     rangeGiven = false;
 }
 
 std::shared_ptr<PyVolume> toVolume(const py::handle& obj) {
     if (py::isinstance<PyVolume>(obj)) return obj.cast<std::shared_ptr<PyVolume>>();
-    return makeVolume(obj, py::float_(1.0), py::none());
+    return makeVolume(obj, py::float_(1.0), py::none(), "refuse");
 }
 
 void bindVolume(py::module_& m) {
@@ -285,7 +315,20 @@ when the volume is made; call update_range() after a change that alters it.)doc"
             "(lo, hi): the data values that map to 0 and 1 of the transfer function's axis.")
         .def_property_readonly(
             "dtype", [](const PyVolume& v) { return numpyDtype(v.view.type()); },
-            "The scalar type as a numpy dtype (uint8, uint16, int16 or float32).")
+            "The scalar type as a numpy dtype (uint8, int8, uint16, int16, uint32, int32, "
+            "float32 or float64).")
+        .def_property_readonly(
+            "nan_count",
+            [](const PyVolume& v) { return v.owned ? v.info.nanVoxels : v.view.nanCount(); },
+            "NaN voxels taken as no data: for fsw.volume(nan='transparent') those of the array "
+            "(rendered as the range's low end), for fsw.load those filled with the minimum; 0 "
+            "otherwise.")
+        .def_property_readonly(
+            "frames", [](const PyVolume& v) { return v.info.frames; },
+            "Frames in the file a loaded volume came from (it is one of them); 1 otherwise.")
+        .def_property_readonly(
+            "components", [](const PyVolume& v) { return v.info.components; },
+            "Components per voxel in the file a loaded volume came from; 1 otherwise.")
         .def_property_readonly(
             "copied", [](const PyVolume& v) { return v.copied; },
             "True when fsw.volume() had to copy the array (dtype, byte order or strides; see "
@@ -308,38 +351,51 @@ when the volume is made; call update_range() after a change that alters it.)doc"
         });
 
     m.def("volume", &makeVolume, py::arg("array"), py::arg("spacing") = py::make_tuple(1, 1, 1),
-          py::arg("value_range") = py::none(), R"doc(
+          py::arg("value_range") = py::none(), py::arg("nan") = "refuse", R"doc(
 A volume over a numpy array, without copying it (the Volume keeps the array alive).
 
 array: a 3-D array indexed a[z, y, x]: x is fsw's fastest axis in C order, so
     dims = (shape[2], shape[1], shape[0]) and the strides are reversed and converted from
     bytes to elements. C order, Fortran order and any positive strides (slices, transposes)
     are read in place.
-    dtypes read in place: uint8, uint16, int16, float32 (native byte order).
-    Converted with a copy: float64 and float16 -> float32, int8 -> int16, bool -> uint8,
+    dtypes read in place: uint8, int8, uint16, int16, uint32, int32, float32, float64
+    (native byte order).
+    Converted with a copy: float16 -> float32, bool -> uint8,
     byte-swapped arrays of the types above -> native order; also arrays with negative or
     zero strides (e.g. a[::-1], np.broadcast_to) -> a C-order copy, and objects that are not
     arrays (np.asarray). Volume.copied tells whether a copy was made.
-    Refused (fsw.InputError naming the dtype): every other dtype (int32, int64, uint32,
-    complex, object, ...): convert it first, e.g. a.astype(np.float32).
+    Refused (fsw.InputError naming the dtype): every other dtype (int64, uint64, complex,
+    object, ...): convert it first, e.g. a.astype(np.float32).
 spacing: physical voxel spacing (x, y, z), or one number for all axes; positive, finite.
 value_range: (lo, hi), the data values mapped to 0 and 1 of the transfer function; None
     computes (min, max) from the data, refusing NaN and Inf with the voxel position (x, y, z).
+nan: "refuse" (default): NaN in float data raises fsw.InputError naming the voxel;
+    "transparent": NaN voxels are "no data": left out of the computed range and rendered as
+    the range's low end (normalized 0), empty where the transfer function's opacity at 0 is 0;
+    Volume.nan_count counts them. Inf is always refused.
 
 Raises fsw.InputError for an array that is not 3-D, empty, or of a refused dtype, a bad
 spacing or range, NaN or Inf.)doc");
 
     m.def("load", &loadVolume, py::arg("path"), py::arg("dims") = py::none(),
           py::arg("dtype") = py::none(), py::arg("endian") = py::none(),
-          py::arg("spacing") = py::none(), py::arg("header_bytes") = 0, R"doc(
+          py::arg("spacing") = py::none(), py::arg("header_bytes") = 0, py::arg("frame") = 0,
+          py::arg("component") = 0, py::arg("nan") = "transparent", R"doc(
 Reads a volume file: .nrrd/.nhdr, .nii/.nii.gz, .mhd/.mha, .den (VolPack), or headerless raw.
 
 path: the file; the reader is chosen by extension and the content is checked.
 dims: (nx, ny, nz) for a raw file (x fastest in the file); required to read a file as raw.
-dtype: raw files: "uint8" (default), "uint16", "int16", "float32" or a numpy dtype.
+dtype: raw files: "uint8" (default), "int8", "uint16", "int16", "uint32", "int32",
+    "float32", "float64" or a numpy dtype.
 endian: raw files: "little" (default) or "big".
 spacing: (x, y, z) overriding the file's spacing (raw files default to 1, 1, 1).
 header_bytes: raw files: bytes to skip before the samples.
+frame: the frame of a 4D file (NRRD time axis, NIfTI dim[4], MetaImage NDims = 4); 0 first.
+component: the component of a vector file (NRRD vector/list axis, NIfTI dim[5], MetaImage
+    ElementNumberOfChannels). Out of range raises fsw.InputError naming the count.
+    Volume.frames and Volume.components tell what the file holds.
+nan: "transparent" (default): NaN samples of float data are filled with the minimum of the
+    finite ones (Volume.nan_count counts them); "refuse": fsw.InputError naming the voxel.
 
 Returns an fsw.Volume that owns its memory (Volume.array views it). Raises fsw.InputError
 naming the file and the problem.)doc");

@@ -91,10 +91,11 @@ def layouts(a):
         yield "list", a.tolist(), True
 
 
-@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.int16, np.float32])
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.int16, np.float32, np.int8, np.int32,
+                                   np.uint32, np.float64])
 @pytest.mark.parametrize("method", ["classic", "fourier"])
 def test_layouts_render_bit_for_bit(dtype, method):
-    a = cube(24, dtype)
+    a = cube(24, dtype, value=100)  # int8 holds it
     ref_vol = fsw.volume(a)
     assert not ref_vol.copied
     ref = render(ref_vol, method)
@@ -106,8 +107,7 @@ def test_layouts_render_bit_for_bit(dtype, method):
         assert np.array_equal(render(v, method), ref), f"{np.dtype(dtype).name} {name}"
 
 
-@pytest.mark.parametrize("src,dst", [(np.float64, np.float32), (np.float16, np.float32),
-                                     (np.int8, np.int16), (np.bool_, np.uint8)])
+@pytest.mark.parametrize("src,dst", [(np.float16, np.float32), (np.bool_, np.uint8)])
 def test_converted_dtypes(src, dst):
     a = cube(24, np.uint8, value=1 if src is np.bool_ else 100).astype(src)
     v = fsw.volume(a)
@@ -117,7 +117,8 @@ def test_converted_dtypes(src, dst):
 
 def test_dtypes_agree():
     """Integer data of the same values renders the same in every accepted dtype."""
-    imgs = [render(fsw.volume(cube(24, t))) for t in (np.uint8, np.uint16, np.int16, np.float32)]
+    imgs = [render(fsw.volume(cube(24, t, value=100))) for t in (np.uint8, np.uint16, np.int16, np.float32,
+                                                      np.int8, np.int32, np.uint32, np.float64)]
     for img in imgs[1:]:
         np.testing.assert_allclose(img, imgs[0], atol=1e-6)
 
@@ -126,8 +127,9 @@ def test_dtypes_agree():
     (np.zeros((4, 4), np.uint8), ["2 dimensions", "(4, 4)"]),
     (np.zeros((2, 2, 2, 2), np.uint8), ["4 dimensions"]),
     (np.zeros((0, 4, 4), np.uint8), ["empty"]),
-    (np.zeros((2, 2, 2), object), ["dtype object", "uint8, uint16, int16, float32"]),
-    (np.zeros((2, 2, 2), np.int32), ["dtype int32", "astype"]),
+    (np.zeros((2, 2, 2), object), ["dtype object", "uint8, int8, uint16, int16, uint32, int32"]),
+    (np.zeros((2, 2, 2), np.int64), ["dtype int64", "astype"]),
+    (np.zeros((2, 2, 2), np.uint64), ["dtype uint64"]),
     (np.zeros((2, 2, 2), np.complex64), ["dtype complex64"]),
 ])
 def test_bad_arrays(bad, words):
@@ -146,6 +148,65 @@ def test_nan_and_inf_name_the_voxel():
     with pytest.raises(fsw.InputError, match="3, 1, 2"):
         fsw.volume(a)
     fsw.volume(a, value_range=(0, 1))  # a given range skips the scan
+
+
+@pytest.mark.parametrize("dtype", [np.int8, np.int32, np.uint32, np.float64])
+def test_new_dtypes_read_in_place_and_round_trip(dtype):
+    info = np.iinfo(dtype) if np.dtype(dtype).kind in "iu" else np.finfo(dtype)
+    lo, hi = (info.min, info.max) if np.dtype(dtype).kind in "iu" else (-1e300, 1e300)
+    a = np.zeros((3, 4, 5), dtype)
+    a[0, 0, 0], a[2, 3, 4] = lo, hi
+    v = fsw.volume(a)
+    assert not v.copied and v.dtype == dtype and v.array is a
+    assert v.value_range == (float(lo), float(hi))
+    with tempfile.TemporaryDirectory() as d:
+        raw = os.path.join(d, "v.raw")
+        a.tofile(raw)
+        w = fsw.load(raw, dims=(5, 4, 3), dtype=np.dtype(dtype).name)
+        assert w.dtype == dtype and np.array_equal(w.array, a)
+        assert w.frames == 1 and w.components == 1 and w.nan_count == 0
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_nan_transparent_renders_as_the_minimum(dtype):
+    a = cube(24, dtype, value=100).astype(dtype) + 10
+    b = a.copy()
+    a[:8, :, 12:] = np.nan
+    b[:8, :, 12:] = np.nanmin(a)
+    with pytest.raises(fsw.InputError, match="NaN"):
+        fsw.volume(a)  # refused by default
+    v = fsw.volume(a, nan="transparent")
+    count = int(np.isnan(a).sum())
+    assert count > 1000 and v.nan_count == count
+    assert v.value_range == fsw.volume(b).value_range
+    for method in ("classic", "fourier", "preintegrated", "spatial"):
+        assert np.array_equal(render(v, method), render(fsw.volume(b), method)), method
+    with pytest.raises(fsw.InputError, match="nan"):
+        fsw.volume(a, nan="maybe")
+    with tempfile.TemporaryDirectory() as d:
+        raw = os.path.join(d, "nan.raw")
+        a.tofile(raw)
+        nz, ny, nx = a.shape
+        w = fsw.load(raw, dims=(nx, ny, nz), dtype=np.dtype(dtype).name)
+        assert w.nan_count == count and np.array_equal(w.array, b)
+        with pytest.raises(fsw.InputError, match="NaN"):
+            fsw.load(raw, dims=(nx, ny, nz), dtype=np.dtype(dtype).name, nan="refuse")
+
+
+def test_load_one_frame_of_a_4d_nrrd():
+    frames = np.stack([cube(8, np.int16, value=10 * (f + 1)) for f in range(3)])  # [t, z, y, x]
+    with tempfile.TemporaryDirectory() as d:
+        p = os.path.join(d, "t.nrrd")
+        with open(p, "wb") as f:
+            nz, ny, nx = frames.shape[1:]
+            f.write(f"NRRD0004\ntype: short\ndimension: 4\nsizes: {nx} {ny} {nz} 3\n"
+                    "endian: little\nencoding: raw\n\n".encode())
+            f.write(frames.astype("<i2").tobytes())
+        for t in range(3):
+            v = fsw.load(p, frame=t)
+            assert v.frames == 3 and np.array_equal(v.array, frames[t])
+        with pytest.raises(fsw.InputError, match="frame 3 is out of range: the file has 3 frames"):
+            fsw.load(p, frame=3)
 
 
 @pytest.mark.parametrize("spacing", [(-1, 1, 1), (1, 0, 1), (1, 1, float("nan")), (1, 2), "x"])
