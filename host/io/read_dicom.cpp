@@ -523,6 +523,11 @@ ScalarType outputType(const Series& series) {
 }  // namespace
 
 Volume readDicom(const std::string& path) {
+    return readDicom(path, ReadOptions{});
+}
+
+Volume readDicom(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+    io::checkFrame(path, options, 1, 1, info);
     quietGdcm();
     std::error_code ec;
     const bool isDir = fs::is_directory(path, ec);
@@ -565,7 +570,7 @@ Volume readDicom(const std::string& path) {
     for (std::size_t i = 0; i < series.files.size(); ++i)
         withGdcm(series.files[i].path,
                  [&] { readPixels(series.files[i], zOf[i], series.slices, v); });
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 

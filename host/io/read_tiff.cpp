@@ -176,6 +176,11 @@ void readPage(const Page& p, bool multiPage, OIIO::ImageInput& in, void* dst) {
 }  // namespace
 
 Volume readTiffStack(const std::string& path) {
+    return readTiffStack(path, ReadOptions{});
+}
+
+Volume readTiffStack(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+    io::checkFrame(path, options, 1, 1, info);
     std::error_code ec;
     const bool folder = fs::is_directory(path, ec);
     const std::vector<Page> pages = stackPages(path, folder);
@@ -193,7 +198,7 @@ Volume readTiffStack(const std::string& path) {
         if (!in || folder) in = openTiff(pages[z].path);
         readPage(pages[z], multiPage, *in, v.bytes() + z * sliceBytes);
     }
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 

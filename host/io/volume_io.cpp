@@ -26,7 +26,7 @@ std::string extensionForMessage(const std::string& path) {
 }
 
 // A folder: a DICOM series or a TIFF stack, by the files it holds.
-Volume readFolder(const std::string& path) {
+Volume readFolder(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     std::size_t dicom = 0, tiff = 0, other = 0;
     std::string firstDicom, firstTiff, firstOther;
     std::error_code ec;
@@ -44,8 +44,8 @@ Volume readFolder(const std::string& path) {
         }
     }
     if (ec) io::fail(path, "cannot list the folder (" + ec.message() + ")");
-    if (dicom && !tiff) return readDicom(path);
-    if (tiff && !dicom) return readTiffStack(path);
+    if (dicom && !tiff) return readDicom(path, options, info);
+    if (tiff && !dicom) return readTiffStack(path, options, info);
     std::ostringstream s;
     if (dicom)
         s << "a directory holding both DICOM files (" << dicom << ", e.g. " << firstDicom
@@ -62,31 +62,45 @@ Volume readFolder(const std::string& path) {
 }  // namespace
 
 Volume readVolume(const std::string& path, const RawLayout* raw) {
+    return readVolume(path, raw, ReadOptions{});
+}
+
+Volume readVolume(const std::string& path, const RawLayout* raw, const ReadOptions& options,
+                  ReadInfo* info) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return readFolder(path);
+    if (fs::is_directory(path, ec)) return readFolder(path, options, info);
     io::fileSize(path);  // "file not found" before anything else
-    if (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr")) return readNrrd(path);
-    if (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz")) return readNifti(path);
-    if (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha")) return readMetaImage(path);
-    if (io::hasSuffix(path, ".den")) return readDen(path);
-    if (io::isTiffFile(path)) return readTiffStack(path);
+    if (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr"))
+        return readNrrd(path, options, info);
+    if (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz"))
+        return readNifti(path, options, info);
+    if (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha"))
+        return readMetaImage(path, options, info);
+    if (io::hasSuffix(path, ".den")) return readDen(path, options, info);
+    if (io::isTiffFile(path)) return readTiffStack(path, options, info);
     if (io::hasSuffix(path, ".raw")) {
         if (!raw)
             io::fail(path,
                      "a .raw file has no header: its layout must be given (RawLayout: dims and "
                      "type, optionally endian, header bytes and spacing)");
-        return readRaw(path, *raw);
+        return readRaw(path, *raw, options, info);
     }
     // Any other extension is read as raw when a layout is given, else as DICOM when it has
     // the DICM magic (or .dcm).
-    if (raw) return readRaw(path, *raw);
-    if (io::isDicomFile(path)) return readDicom(path);
+    if (raw) return readRaw(path, *raw, options, info);
+    if (io::isDicomFile(path)) return readDicom(path, options, info);
     io::fail(path, "unknown extension " + extensionForMessage(path) + " (expected " +
                        kKnownExtensions + "; give a RawLayout (dims and type) to read it as raw)");
 }
 
 Volume readRaw(const std::string& path, const RawLayout& layout) {
+    return readRaw(path, layout, ReadOptions{});
+}
+
+Volume readRaw(const std::string& path, const RawLayout& layout, const ReadOptions& options,
+               ReadInfo* info) {
     const uint64_t size = io::fileSize(path);
+    io::checkFrame(path, options, 1, 1, info);
     const std::size_t elem = scalarSize(layout.type);
     checkVolumeSize(layout.dims, elem, path);
     for (int a = 0; a < 3; ++a) {
@@ -113,7 +127,7 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
     Volume v(layout.dims, layout.type, layout.spacing);
     io::readExact(path, layout.headerBytes, v.bytes(), v.byteSize());
     io::toNative(v.bytes(), std::size_t(v.voxelCount()), elem, layout.endian);
-    io::finishVolume(v, path);
+    io::finishVolume(v, path, options, info);
     return v;
 }
 
@@ -127,6 +141,14 @@ static const char* nrrdTypeName(ScalarType t) {
             return "short";
         case ScalarType::Float32:
             return "float";
+        case ScalarType::Int8:
+            return "signed char";
+        case ScalarType::Int32:
+            return "int";
+        case ScalarType::UInt32:
+            return "uint";
+        case ScalarType::Float64:
+            return "double";
     }
     return "uchar";
 }
