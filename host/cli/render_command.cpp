@@ -14,38 +14,12 @@
 #include "fsw/error.hpp"
 #include "fsw/render.hpp"
 #include "fsw/renderer.hpp"
+#include "render_args.hpp"
 #include "volume_options.hpp"
 
 namespace fsw::cli {
 
 namespace {
-
-struct RenderArgs {
-    VolumeOptions volume;
-    std::string output = "fsw-render.png";
-    std::string method = "fourier";
-    std::string size = "512x512";
-    double azimuth = 30, elevation = 20, roll = 0, magnify = 1;
-    FourierOptions fourier;
-    std::string window = "none";
-    std::string precision = "float";
-    std::string lookup = "nearest", buffer = "slice", opacityCorrection = "on";
-    int tableSize = 256;
-    std::string classify = "point";
-    std::string filter;  // spatial only; empty: do-c3-4ef
-    double iso = 0;
-    CLI::Option* isoOption = nullptr;  // given when count() > 0
-    std::string tf;                    // preset or file; default depends on the volume
-    bool shading = false;
-    int threads = 0;
-    std::string warp = "catmull-rom";
-    double ert = 0.99;
-    std::string background = "0,0,0";
-    bool noSkip = false;
-    bool quiet = false;
-    std::string backend;  // empty: FSW_BACKEND, else cpu
-    int device = -1;      // -1: FSW_DEVICE, else 0
-};
 
 // -o: a path that cannot be written (missing folder, read-only or virtual file system, name
 // too long) is bad input, refused before the volume is loaded. writeImage writes
@@ -136,142 +110,155 @@ class ProgressBar {
 
 }  // namespace
 
-std::function<int()> addRenderCommand(CLI::App& app) {
-    auto a = std::make_shared<RenderArgs>();
-    CLI::App* sub = app.add_subcommand("render", "Render a volume to an image (PNG, EXR, TIFF)");
-    a->volume.add(*sub, true);
-    sub->add_option("-o,--output", a->output,
-                    "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
+void addRenderOptions(CLI::App& sub, RenderArgs& a) {
+    a.volume.add(sub, true);
+    sub.add_option("-o,--output", a.output,
+                   "Output image: .png (8-bit), .exr (float), .tif (16-bit)")
         ->capture_default_str();
-    sub->add_option("--method", a->method,
-                    "Renderer: fourier, classic, preintegrated or spatial (the Fourier "
-                    "pipeline with spatial filters, --filter)")
+    sub.add_option("--method", a.method,
+                   "Renderer: fourier, classic, preintegrated or spatial (the Fourier "
+                   "pipeline with spatial filters, --filter)")
         ->capture_default_str();
-    sub->add_option("--size", a->size, "Output size WxH")->capture_default_str();
-    sub->add_option("--azimuth", a->azimuth, "Rotation about the vertical axis, degrees")
+    sub.add_option("--size", a.size, "Output size WxH")->capture_default_str();
+    sub.add_option("--azimuth", a.azimuth, "Rotation about the vertical axis, degrees")
         ->capture_default_str();
-    sub->add_option("--elevation", a->elevation, "Rotation about the horizontal axis, degrees")
+    sub.add_option("--elevation", a.elevation, "Rotation about the horizontal axis, degrees")
         ->capture_default_str();
-    sub->add_option("--roll", a->roll, "Rotation about the viewing axis, degrees")
+    sub.add_option("--roll", a.roll, "Rotation about the viewing axis, degrees")
         ->capture_default_str();
-    sub->add_option("--magnify", a->magnify, "1: the volume's bounding sphere fits the image")
+    sub.add_option("--magnify", a.magnify, "1: the volume's bounding sphere fits the image")
         ->capture_default_str();
-    sub->add_option("--step", a->fourier.step,
-                    "fourier: ray sampling distance in voxels (any view direction)")
+    sub.add_option("--step", a.fourier.step,
+                   "fourier: ray sampling distance in voxels (any view direction)")
         ->capture_default_str();
-    sub->add_option("--zoom", a->fourier.zoom,
-                    "fourier: intermediate-image pixels per voxel (zero-padding zoom, 1..64; "
-                    "0: the output's pixels per voxel, 1..8)")
+    sub.add_option("--zoom", a.fourier.zoom,
+                   "fourier: intermediate-image pixels per voxel (zero-padding zoom, 1..64; "
+                   "0: the output's pixels per voxel, 1..8)")
         ->capture_default_str();
-    sub->add_option("--window", a->window,
-                    "fourier: spectral window none, bartlett, hann or hamming")
+    sub.add_option("--window", a.window, "fourier: spectral window none, bartlett, hann or hamming")
         ->capture_default_str();
-    sub->add_option("--border", a->fourier.border,
-                    "fourier: zero border in voxels around the volume before the FFT")
+    sub.add_option("--border", a.fourier.border,
+                   "fourier: zero border in voxels around the volume before the FFT")
         ->capture_default_str();
-    sub->add_option("--precision", a->precision, "fourier: float, or double (the reference path)")
+    sub.add_option("--precision", a.precision, "fourier: float, or double (the reference path)")
         ->capture_default_str();
-    sub->add_option("--classify", a->classify,
-                    "fourier: point (transfer function at each sample) or preintegrated (table "
-                    "of the slab between consecutive slices)")
+    sub.add_option("--classify", a.classify,
+                   "fourier: point (transfer function at each sample) or preintegrated (table "
+                   "of the slab between consecutive slices)")
         ->capture_default_str();
-    sub->add_option("--filter", a->filter,
-                    "spatial: reconstruction filter do-c0-1ef (linear), do-c1-3ef (catmull-rom), "
-                    "dn-c2-2ef (b-spline), do-c2-2ef, do-c3-4ef (default) or dn-c3-4ef");
-    sub->add_option("--lookup", a->lookup, "preintegrated: table lookup nearest or bilinear")
+    sub.add_option("--filter", a.filter,
+                   "spatial: reconstruction filter do-c0-1ef (linear), do-c1-3ef (catmull-rom), "
+                   "dn-c2-2ef (b-spline), do-c2-2ef, do-c3-4ef (default) or dn-c3-4ef");
+    sub.add_option("--lookup", a.lookup, "preintegrated: table lookup nearest or bilinear")
         ->capture_default_str();
-    sub->add_option("--buffer", a->buffer,
-                    "preintegrated: buffer slices, slice (two slice-sized) or image (one "
-                    "intermediate-image-sized); the same image")
+    sub.add_option("--buffer", a.buffer,
+                   "preintegrated: buffer slices, slice (two slice-sized) or image (one "
+                   "intermediate-image-sized); the same image")
         ->capture_default_str();
-    sub->add_option("--opacity-correction", a->opacityCorrection,
-                    "preintegrated: on (table corrected to the view's slab length) or off")
+    sub.add_option("--opacity-correction", a.opacityCorrection,
+                   "preintegrated: on (table corrected to the view's slab length) or off")
         ->capture_default_str();
-    sub->add_option("--table-size", a->tableSize,
-                    "preintegrated: pre-integration table entries per axis (2..4096)")
+    sub.add_option("--table-size", a.tableSize,
+                   "preintegrated: pre-integration table entries per axis (2..4096)")
         ->check(CLI::Range(2, 4096))
         ->capture_default_str();
-    a->isoOption =
-        sub->add_option("--iso", a->iso,
-                        "Iso-surface at this data value (a solid: opaque from the value up); "
-                        "overrides --tf");
-    sub->add_option(
-        "--tf", a->tf,
+    a.isoOption =
+        sub.add_option("--iso", a.iso,
+                       "Iso-surface at this data value (a solid: opaque from the value up); "
+                       "overrides --tf");
+    sub.add_option(
+        "--tf", a.tf,
         "Transfer function: a JSON file or a preset (grey-ramp, ct-bone, iso-peak, "
         "ml-iso, iso-solid); default iso-solid for the built-in volume, grey-ramp otherwise");
-    sub->add_flag("--shading", a->shading, "Blinn-Phong shading (headlight) from gradients");
-    sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")
-        ->capture_default_str();
-    sub->add_option("--warp", a->warp, "Warp filter: bilinear or catmull-rom")
-        ->capture_default_str();
-    sub->add_option("--ert", a->ert, "Early ray termination opacity (1 = off)")
+    sub.add_flag("--shading", a.shading, "Blinn-Phong shading (headlight) from gradients");
+    sub.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->capture_default_str();
+    sub.add_option("--warp", a.warp, "Warp filter: bilinear or catmull-rom")->capture_default_str();
+    sub.add_option("--ert", a.ert, "Early ray termination opacity (1 = off)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    sub->add_option("--background", a->background,
-                    "Background R,G,B in [0,1], or none (keep alpha)")
+    sub.add_option("--background", a.background, "Background R,G,B in [0,1], or none (keep alpha)")
         ->capture_default_str();
-    sub->add_flag("--no-skip", a->noSkip, "Disable empty-space skipping (same image, slower)");
-    sub->add_option("--backend", a->backend,
-                    "Compute backend: cpu or opencl (default: $FSW_BACKEND, else cpu)");
-    sub->add_option("--device", a->device,
-                    "OpenCL device index, see `fsw devices` (default: $FSW_DEVICE, else 0)")
+    sub.add_flag("--no-skip", a.noSkip, "Disable empty-space skipping (same image, slower)");
+    sub.add_option("--backend", a.backend,
+                   "Compute backend: cpu or opencl (default: $FSW_BACKEND, else cpu)");
+    sub.add_option("--device", a.device,
+                   "OpenCL device index, see `fsw devices` (default: $FSW_DEVICE, else 0)")
         ->check(CLI::NonNegativeNumber);
-    sub->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
-    return [a]() {
-        RenderOptions o;
-        o.method = parseMethod(a->method);
-        o.warp = parseWarpFilter(a->warp);
-        o.shading.enabled = a->shading;
-        o.threads = a->threads;
-        o.ertThreshold = a->ert;
-        o.skipEmpty = !a->noSkip;
-        o.fourier = a->fourier;
-        o.fourier.window = parseSpectralWindow(a->window);
-        if (a->precision != "float" && a->precision != "double")
-            throw InputError("--precision: '" + a->precision + "' (expected float or double)");
-        o.fourier.doublePrecision = a->precision == "double";
-        if (a->classify != "point" && a->classify != "preintegrated")
-            throw InputError("--classify: '" + a->classify + "' (expected point or preintegrated)");
-        o.fourier.classify = a->classify == "preintegrated"
-                                 ? FourierOptions::Classify::Preintegrated
-                                 : FourierOptions::Classify::Point;
-        if (!a->filter.empty()) {
-            if (o.method != Method::Spatial)
-                throw InputError("--filter " + a->filter + ": only for --method spatial");
-            o.fourier.filter = parseFilter(a->filter);
-        }
-        if (a->lookup != "nearest" && a->lookup != "bilinear")
-            throw InputError("--lookup: '" + a->lookup + "' (expected nearest or bilinear)");
-        o.preintegrated.lookup =
-            a->lookup == "bilinear" ? TableLookup::Bilinear : TableLookup::Nearest;
-        if (a->buffer != "slice" && a->buffer != "image")
-            throw InputError("--buffer: '" + a->buffer + "' (expected slice or image)");
-        o.preintegrated.buffer = a->buffer == "image" ? PreintegratedOptions::Buffer::Image
-                                                      : PreintegratedOptions::Buffer::Slice;
-        if (a->opacityCorrection != "on" && a->opacityCorrection != "off")
-            throw InputError("--opacity-correction: '" + a->opacityCorrection +
-                             "' (expected on or off)");
-        o.preintegrated.opacityCorrection = a->opacityCorrection == "on";
-        o.preintegrated.tableSize = a->tableSize;
-        o.backend = a->backend.empty() ? backendFromEnv() : parseBackend(a->backend);
-        std::string where = "cpu";
-        if (o.backend == Backend::OpenCL) {
+    sub.add_flag("-q,--quiet", a.quiet, "Print nothing on success");
+}
+
+RenderPlan planRender(const RenderArgs& a, bool resolveDevice) {
+    RenderPlan p;
+    RenderOptions& o = p.options;
+    o.method = parseMethod(a.method);
+    o.warp = parseWarpFilter(a.warp);
+    o.shading.enabled = a.shading;
+    o.threads = a.threads;
+    o.ertThreshold = a.ert;
+    o.skipEmpty = !a.noSkip;
+    o.fourier = a.fourier;
+    o.fourier.window = parseSpectralWindow(a.window);
+    if (a.precision != "float" && a.precision != "double")
+        throw InputError("--precision: '" + a.precision + "' (expected float or double)");
+    o.fourier.doublePrecision = a.precision == "double";
+    if (a.classify != "point" && a.classify != "preintegrated")
+        throw InputError("--classify: '" + a.classify + "' (expected point or preintegrated)");
+    o.fourier.classify = a.classify == "preintegrated" ? FourierOptions::Classify::Preintegrated
+                                                       : FourierOptions::Classify::Point;
+    if (!a.filter.empty()) {
+        if (o.method != Method::Spatial)
+            throw InputError("--filter " + a.filter + ": only for --method spatial");
+        o.fourier.filter = parseFilter(a.filter);
+    }
+    if (a.lookup != "nearest" && a.lookup != "bilinear")
+        throw InputError("--lookup: '" + a.lookup + "' (expected nearest or bilinear)");
+    o.preintegrated.lookup = a.lookup == "bilinear" ? TableLookup::Bilinear : TableLookup::Nearest;
+    if (a.buffer != "slice" && a.buffer != "image")
+        throw InputError("--buffer: '" + a.buffer + "' (expected slice or image)");
+    o.preintegrated.buffer = a.buffer == "image" ? PreintegratedOptions::Buffer::Image
+                                                 : PreintegratedOptions::Buffer::Slice;
+    if (a.opacityCorrection != "on" && a.opacityCorrection != "off")
+        throw InputError("--opacity-correction: '" + a.opacityCorrection +
+                         "' (expected on or off)");
+    o.preintegrated.opacityCorrection = a.opacityCorrection == "on";
+    o.preintegrated.tableSize = a.tableSize;
+    o.backend = a.backend.empty() ? backendFromEnv() : parseBackend(a.backend);
+    if (o.backend == Backend::OpenCL) {
+        o.device = a.device;
+        if (resolveDevice) {
             // Fails early (before loading the volume) when there is no such device.
-            o.device = resolveOpenCLDevice(a->device);
-            where = "opencl device " + std::to_string(o.device) + ": " +
-                    listOpenCLDevices()[std::size_t(o.device)].name;
+            o.device = resolveOpenCLDevice(a.device);
+            p.where = "opencl device " + std::to_string(o.device) + ": " +
+                      listOpenCLDevices()[std::size_t(o.device)].name;
+        } else {
+            p.where = "opencl";
         }
-        View view;
-        std::tie(view.width, view.height) = parseSize(a->size);
-        view.azimuth = a->azimuth;
-        view.elevation = a->elevation;
-        view.roll = a->roll;
-        view.zoom = a->magnify;
-        if (!(a->magnify > 0 && a->magnify <= 1000))
-            throw InputError("--magnify: " + std::to_string(a->magnify) +
-                             " (expected a number in (0, 1000])");
-        std::array<float, 3> bg{0, 0, 0};
-        const bool opaque = parseBackground(a->background, bg);
+    }
+    View& view = p.view;
+    std::tie(view.width, view.height) = parseSize(a.size);
+    view.azimuth = a.azimuth;
+    view.elevation = a.elevation;
+    view.roll = a.roll;
+    view.zoom = a.magnify;
+    if (!(a.magnify > 0 && a.magnify <= 1000))
+        throw InputError("--magnify: " + std::to_string(a.magnify) +
+                         " (expected a number in (0, 1000])");
+    p.opaque = parseBackground(a.background, p.background);
+    return p;
+}
+
+uint64_t imageCopyBytes(const RenderPlan& plan) {
+    const uint64_t pixels = uint64_t(plan.view.width) * uint64_t(plan.view.height);
+    return (plan.opaque ? pixels * 4 * sizeof(float) : 0) + pixels * 16;
+}
+
+std::function<int()> addRenderCommand(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    addRenderOptions(*app.add_subcommand("render", "Render a volume to an image (PNG, EXR, TIFF)"),
+                     *a);
+    return [a]() {
+        const RenderPlan plan = planRender(*a);
+        const View& view = plan.view;
         checkOutputPath(a->output);
         const Volume vol = a->volume.load();
         std::string tfSpec =
@@ -288,22 +275,19 @@ std::function<int()> addRenderCommand(CLI::App& app) {
             tfSpec = "iso " + std::to_string(a->iso);
         }
         RenderStats stats;
-        std::unique_ptr<Renderer> renderer = makeRenderer(vol, o);
-        // Beyond the frame: the copy over the background, the quantized pixels and the image
-        // writer's own copy of them.
-        const uint64_t pixels = uint64_t(view.width) * uint64_t(view.height);
-        renderer->checkFrameMemory(view, (opaque ? pixels * 4 * sizeof(float) : 0) + pixels * 16);
+        std::unique_ptr<Renderer> renderer = makeRenderer(vol, plan.options);
+        renderer->checkFrameMemory(view, imageCopyBytes(plan));
         ProgressBar bar(a->method, !a->quiet);
         RenderControl control;
         control.progress = [&bar](double f) { bar.update(f); };
         Image img = renderer->render(tf, view, &stats, &control);
         bar.finish();
-        if (opaque) img = overBackground(img, bg);
+        if (plan.opaque) img = overBackground(img, plan.background);
         writeImage(a->output, img);
         if (!a->quiet)
             std::printf("fsw: rendered %s (%s, %dx%d, %s, %s) in %.1f ms -> wrote %s\n",
                         a->volume.describe().c_str(), a->method.c_str(), view.width, view.height,
-                        tfSpec.c_str(), where.c_str(), stats.totalMs, a->output.c_str());
+                        tfSpec.c_str(), plan.where.c_str(), stats.totalMs, a->output.c_str());
         return 0;
     };
 }
