@@ -1,0 +1,9 @@
+// readNrrd of an attached NRRD file (.nrrd): the input is the file.
+#include "fsw/volume_io.hpp"
+#include "fuzz_common.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+    const std::string path = fsw::fuzz::writeScratch("volume.nrrd", data, size);
+    fsw::fuzz::expectFswErrorsOnly([&] { fsw::readNrrd(path); });
+    return 0;
+}
