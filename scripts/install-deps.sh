@@ -13,6 +13,7 @@ packages=(
   ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd clinfo
   libclfft-dev
   python3-matplotlib pybind11-dev python3-pytest python3-openimageio
+  clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: libFuzzer and the sanitizers' runtimes
 )
 
 missing=()
