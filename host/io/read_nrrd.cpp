@@ -88,15 +88,20 @@ NrrdHeader preParse(const std::string& path) {
     const uint64_t fsize = io::fileSize(path);
     const std::vector<uint8_t> buf = io::readUpTo(path, 0, kMaxHeaderBytes);
     const std::string text(buf.begin(), buf.end());
-    const bool magicOk =
-        text.size() >= 8 && text.compare(0, 7, "NRRD000") == 0 && text[7] >= '1' && text[7] <= '9';
+    // The magic must be the whole first line: Teem reads the file as NRRD only then, and
+    // otherwise tries its other formats (plain text, PNM, VTK), whose readers fsw does not
+    // use (Teem's text reader leaks on a malformed line).
+    std::string first = text.substr(0, text.find('\n'));
+    if (!first.empty() && first.back() == '\r') first.pop_back();
+    const bool magicOk = first.size() == 8 && first.compare(0, 7, "NRRD000") == 0 &&
+                         first[7] >= '1' && first[7] <= '6';
     if (!magicOk) {
-        std::string got = text.substr(0, 8);
+        std::string got = first.substr(0, 16);
         for (char& c : got)
             if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
         io::fail(path, "not a NRRD file: bad magic '" + got +
                            "' (expected \"NRRD0001\".."
-                           "\"NRRD0005\" on the first line)");
+                           "\"NRRD0006\" alone on the first line)");
     }
     NrrdHeader h;
     std::size_t pos = text.find('\n');

@@ -233,3 +233,25 @@ TEST_F(HostileInput, Issue19DevZeroAsDataFileIsNotAFile) {
                      {"zero.nhdr: ", "/dev/zero", "not a regular file"});
     expectInputError([&] { readVolume("/dev/zero"); }, {"/dev/zero", "not a regular file"});
 }
+
+// Found by fuzzing (tests/fuzz, harness nrrd; the input is tests/fuzz/regressions/nrrd/): a
+// first line that starts with a NRRD magic but holds more passed fsw's magic check, and Teem,
+// not taking it for NRRD, read the file with its plain-text format reader, which leaked on the
+// malformed line. The magic must now be the whole first line, one Teem reads as NRRD.
+TEST_F(HostileInput, FuzzNrrdMagicLineWithTrailingTextIsRefused) {
+    const std::string rest = "type: short\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\n"
+                             "endian: little\n\n" +
+                             gzip(std::string(48, '\x01'));
+    writeFile(path("magic-text.nrrd"), "NRRD0004nanfsw nuzz seed\n" + rest);
+    expectInputError([&] { readVolume(path("magic-text.nrrd")); },
+                     {"magic-text.nrrd: ", "bad magic 'NRRD0004nanfsw n'", "alone on the first"});
+    for (const char* magic : {"NRRD0004 ", "NRRD0007", "NRRD0009"}) {
+        writeFile(path("magic.nrrd"), std::string(magic) + "\n" + rest);
+        expectInputError([&] { readVolume(path("magic.nrrd")); }, {"magic.nrrd: ", "bad magic"});
+    }
+    // Every magic Teem reads, with or without a carriage return, still reads.
+    for (const char* magic : {"NRRD0001", "NRRD0004\r", "NRRD0006"}) {
+        writeFile(path("ok.nrrd"), std::string(magic) + "\n" + rest);
+        EXPECT_EQ(readVolume(path("ok.nrrd")).dims(), (Dims{4, 3, 2})) << magic;
+    }
+}
