@@ -170,6 +170,13 @@ NrrdHeader preParse(const std::string& path) {
                                    "' is not available in this build of Teem (expected raw "
                                    "or gzip)");
         } else if (field == "data file" || field == "datafile") {
+            // Teem needs the dimension to read a file list (and leaks when it has none yet).
+            if (h.dimension < 0 && lower(value).rfind("list", 0) == 0) {
+                std::ostringstream s;
+                s << "'data file: " << value.substr(0, 60) << "' on line " << lineNo
+                  << " comes before the 'dimension' field (expected dimension first)";
+                io::fail(path, s.str());
+            }
             h.dataFile = value;
         }
     }

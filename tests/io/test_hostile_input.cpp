@@ -255,3 +255,24 @@ TEST_F(HostileInput, FuzzNrrdMagicLineWithTrailingTextIsRefused) {
         EXPECT_EQ(readVolume(path("ok.nrrd")).dims(), (Dims{4, 3, 2})) << magic;
     }
 }
+
+// Found by fuzzing (harness nrrd_detached; tests/fuzz/regressions/nrrd_detached/): a detached
+// header whose "data file: LIST" came before "dimension" made Teem fail ("don't yet have a
+// valid dimension") and leak the list it had begun. Refused before Teem sees it.
+TEST_F(HostileInput, FuzzNrrdDataFileListBeforeDimensionIsRefused) {
+    writeFile(path("data.raw"), std::string(8, '\x03'));
+    for (const char* list : {"LIST", "LIST 3", "list 2"}) {
+        writeFile(path("list.nhdr"), std::string("NRRD0004\ntype: uchar\ndata file: ") + list +
+                                         "\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                                         "data.raw\n");
+        expectInputError([&] { readVolume(path("list.nhdr")); },
+                         {"list.nhdr: ", "line 3", "comes before the 'dimension' field"});
+    }
+    // After the dimension, a list still reads.
+    writeFile(path("list.nhdr"),
+              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+              "data file: LIST 3\ndata.raw\n");
+    const Volume v = readVolume(path("list.nhdr"));
+    EXPECT_EQ(v.dims(), (Dims{2, 2, 2}));
+    EXPECT_EQ(v.valueAt(7), 3);
+}
