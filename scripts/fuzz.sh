@@ -47,6 +47,7 @@ unset FSW_BACKEND FSW_DEVICE
 
 run_one() {
   local h="$1" corpus="$build/corpus/$1" artifacts="$build/artifacts/$1/" log="$build/logs/$1.log"
+  rm -rf "$artifacts"  # what this run finds
   mkdir -p "$corpus" "$artifacts" "$build/logs"
   cp -n "$root/tests/fuzz/corpus/$h"/* "$corpus"/ 2>/dev/null || true
   local extra=()

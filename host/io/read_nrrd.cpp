@@ -182,6 +182,13 @@ NrrdHeader preParse(const std::string& path) {
     }
     if (!ended && h.dataFile.empty() && fsize > text.size())
         io::fail(path, "NRRD header is longer than 1 MiB or lacks the blank line that ends it");
+    // Teem reads past the end of its line buffer when the last name of a file list ends the
+    // file without a newline.
+    if (!ended && lower(h.dataFile).rfind("list", 0) == 0 && fsize == text.size() &&
+        !text.empty() && text.back() != '\n')
+        io::fail(path,
+                 "the data file names after 'data file: LIST' do not end with a newline "
+                 "(expected each name on a line of its own, the last one ended by a newline)");
     if (h.dimension < 0) io::fail(path, "NRRD header has no 'dimension' field (expected 3)");
     if (h.dimension != 3) {
         std::ostringstream s;

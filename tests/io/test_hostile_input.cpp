@@ -276,3 +276,23 @@ TEST_F(HostileInput, FuzzNrrdDataFileListBeforeDimensionIsRefused) {
     EXPECT_EQ(v.dims(), (Dims{2, 2, 2}));
     EXPECT_EQ(v.valueAt(7), 3);
 }
+
+// Found by fuzzing (harness nrrd_detached; tests/fuzz/regressions/nrrd_detached/): when the
+// last name of a "data file: LIST" ended the header file without a newline, Teem read past
+// its line buffer (a heap overflow under AddressSanitizer, for about one name length in
+// four). Refused before Teem sees it; the same list ended by a newline reads.
+TEST_F(HostileInput, FuzzNrrdFileListWithoutFinalNewlineIsRefused) {
+    writeFile(path("a.raw"), std::string(4, '\x01'));
+    writeFile(path("b.raw"), std::string(4, '\x02'));
+    const std::string head =
+        "NRRD0004\n# \ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: LIST\n";
+    for (int n = 1; n <= 70; ++n) {
+        writeFile(path("list.nhdr"), head + "a.raw\n" + std::string(std::size_t(n), 'b'));
+        expectInputError([&] { readVolume(path("list.nhdr")); },
+                         {"list.nhdr: ", "do not end with a newline"});
+    }
+    writeFile(path("list.nhdr"), head + "a.raw\nb.raw\n");
+    const Volume v = readVolume(path("list.nhdr"));
+    EXPECT_EQ(v.valueAt(0), 1);
+    EXPECT_EQ(v.valueAt(7), 2);
+}
