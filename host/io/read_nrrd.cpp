@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -38,6 +39,11 @@ constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
 constexpr std::size_t kMaxAsciiToken = 256;
 const char* kSupportedTypes =
     "uchar/uint8, ushort/uint16, short/int16 or float (signed char and double are converted)";
+
+// Fields with one value per axis (NRRD format spec), which must follow the dimension.
+const std::set<std::string> kPerAxisFields = {
+    "sizes",   "spacings",   "thicknesses", "axis mins", "axismins", "axis maxs",       "axismaxs",
+    "centers", "centerings", "labels",      "units",     "kinds",    "space directions"};
 
 struct NrrdHeader {
     int dimension = -1;
@@ -138,6 +144,16 @@ NrrdHeader preParse(const std::string& path) {
         }
         const std::string field = lower(trim(line.substr(0, colon)));
         const std::string value = trim(line.substr(colon + 2));
+        // Per-axis fields and a file list need the dimension: Teem refuses them before it,
+        // leaking what it had begun to parse.
+        if (h.dimension < 0 &&
+            (kPerAxisFields.count(field) || ((field == "data file" || field == "datafile") &&
+                                             lower(value).rfind("list", 0) == 0))) {
+            std::ostringstream s;
+            s << "'" << line.substr(0, 60) << "' on line " << lineNo
+              << " comes before the 'dimension' field (expected dimension first)";
+            io::fail(path, s.str());
+        }
         if (field == "dimension") {
             char* end = nullptr;
             const long d = std::strtol(value.c_str(), &end, 10);
@@ -170,13 +186,6 @@ NrrdHeader preParse(const std::string& path) {
                                    "' is not available in this build of Teem (expected raw "
                                    "or gzip)");
         } else if (field == "data file" || field == "datafile") {
-            // Teem needs the dimension to read a file list (and leaks when it has none yet).
-            if (h.dimension < 0 && lower(value).rfind("list", 0) == 0) {
-                std::ostringstream s;
-                s << "'data file: " << value.substr(0, 60) << "' on line " << lineNo
-                  << " comes before the 'dimension' field (expected dimension first)";
-                io::fail(path, s.str());
-            }
             h.dataFile = value;
         }
     }

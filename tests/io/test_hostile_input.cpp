@@ -239,9 +239,10 @@ TEST_F(HostileInput, Issue19DevZeroAsDataFileIsNotAFile) {
 // not taking it for NRRD, read the file with its plain-text format reader, which leaked on the
 // malformed line. The magic must now be the whole first line, one Teem reads as NRRD.
 TEST_F(HostileInput, FuzzNrrdMagicLineWithTrailingTextIsRefused) {
-    const std::string rest = "type: short\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\n"
-                             "endian: little\n\n" +
-                             gzip(std::string(48, '\x01'));
+    const std::string rest =
+        "type: short\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\n"
+        "endian: little\n\n" +
+        gzip(std::string(48, '\x01'));
     writeFile(path("magic-text.nrrd"), "NRRD0004nanfsw nuzz seed\n" + rest);
     expectInputError([&] { readVolume(path("magic-text.nrrd")); },
                      {"magic-text.nrrd: ", "bad magic 'NRRD0004nanfsw n'", "alone on the first"});
@@ -256,10 +257,11 @@ TEST_F(HostileInput, FuzzNrrdMagicLineWithTrailingTextIsRefused) {
     }
 }
 
-// Found by fuzzing (harness nrrd_detached; tests/fuzz/regressions/nrrd_detached/): a detached
-// header whose "data file: LIST" came before "dimension" made Teem fail ("don't yet have a
-// valid dimension") and leak the list it had begun. Refused before Teem sees it.
-TEST_F(HostileInput, FuzzNrrdDataFileListBeforeDimensionIsRefused) {
+// Found by fuzzing (harnesses nrrd_detached and nrrd; tests/fuzz/regressions/): a
+// "data file: LIST" or a per-axis field (kinds, sizes, ...) before "dimension" made Teem fail
+// ("don't yet have a valid dimension") and leak what it had begun to parse. Refused before
+// Teem sees it.
+TEST_F(HostileInput, FuzzNrrdPerAxisFieldOrFileListBeforeDimensionIsRefused) {
     writeFile(path("data.raw"), std::string(8, '\x03'));
     for (const char* list : {"LIST", "LIST 3", "list 2"}) {
         writeFile(path("list.nhdr"), std::string("NRRD0004\ntype: uchar\ndata file: ") + list +
@@ -268,10 +270,19 @@ TEST_F(HostileInput, FuzzNrrdDataFileListBeforeDimensionIsRefused) {
         expectInputError([&] { readVolume(path("list.nhdr")); },
                          {"list.nhdr: ", "line 3", "comes before the 'dimension' field"});
     }
-    // After the dimension, a list still reads.
+    for (const char* field : {"kinds: domain domain domain", "sizes: 2 2 2", "spacings: 1 1 1",
+                              "space directions: (1,0,0) (0,1,0) (0,0,1)", "centers: cell"}) {
+        writeFile(path("axis.nrrd"), std::string("NRRD0004\n") + field +
+                                         "\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n"
+                                         "encoding: raw\n\n" +
+                                         std::string(8, '\x03'));
+        expectInputError([&] { readVolume(path("axis.nrrd")); },
+                         {"axis.nrrd: ", "line 2", "comes before the 'dimension' field"});
+    }
+    // After the dimension, a list and the per-axis fields still read.
     writeFile(path("list.nhdr"),
-              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
-              "data file: LIST 3\ndata.raw\n");
+              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nkinds: domain domain domain\n"
+              "encoding: raw\ndata file: LIST 3\ndata.raw\n");
     const Volume v = readVolume(path("list.nhdr"));
     EXPECT_EQ(v.dims(), (Dims{2, 2, 2}));
     EXPECT_EQ(v.valueAt(7), 3);
