@@ -15,6 +15,7 @@ packages=(
   python3-matplotlib pybind11-dev python3-pytest python3-openimageio
   libboost-dev libturbojpeg0-dev libpng-dev
   chromium
+  clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: libFuzzer and the sanitizers' runtimes
 )
 # The browser test's driver (puppeteer-core, tests/browser/package-lock.json) runs on Node.js:
 # Debian's nodejs and npm unless a node is already installed (e.g. NodeSource's, with its own

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -45,6 +46,11 @@ constexpr std::size_t kMaxAsciiToken = 256;
 const char* kSupportedTypes =
     "uchar/uint8, signed char/int8, ushort/uint16, short/int16, uint/uint32, int/int32, float "
     "or double";
+
+// Fields with one value per axis (NRRD format spec), which must follow the dimension.
+const std::set<std::string> kPerAxisFields = {
+    "sizes",   "spacings",   "thicknesses", "axis mins", "axismins", "axis maxs",       "axismaxs",
+    "centers", "centerings", "labels",      "units",     "kinds",    "space directions"};
 
 struct NrrdHeader {
     int dimension = -1;
@@ -95,15 +101,20 @@ NrrdHeader preParse(const std::string& path) {
     const uint64_t fsize = io::fileSize(path);
     const std::vector<uint8_t> buf = io::readUpTo(path, 0, kMaxHeaderBytes);
     const std::string text(buf.begin(), buf.end());
-    const bool magicOk =
-        text.size() >= 8 && text.compare(0, 7, "NRRD000") == 0 && text[7] >= '1' && text[7] <= '9';
+    // The magic must be the whole first line: Teem reads the file as NRRD only then, and
+    // otherwise tries its other formats (plain text, PNM, VTK), whose readers fsw does not
+    // use (Teem's text reader leaks on a malformed line).
+    std::string first = text.substr(0, text.find('\n'));
+    if (!first.empty() && first.back() == '\r') first.pop_back();
+    const bool magicOk = first.size() == 8 && first.compare(0, 7, "NRRD000") == 0 &&
+                         first[7] >= '1' && first[7] <= '6';
     if (!magicOk) {
-        std::string got = text.substr(0, 8);
+        std::string got = first.substr(0, 16);
         for (char& c : got)
             if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
         io::fail(path, "not a NRRD file: bad magic '" + got +
                            "' (expected \"NRRD0001\".."
-                           "\"NRRD0005\" on the first line)");
+                           "\"NRRD0006\" alone on the first line)");
     }
     NrrdHeader h;
     std::size_t pos = text.find('\n');
@@ -140,6 +151,16 @@ NrrdHeader preParse(const std::string& path) {
         }
         const std::string field = lower(trim(line.substr(0, colon)));
         const std::string value = trim(line.substr(colon + 2));
+        // Per-axis fields and a file list need the dimension: Teem refuses them before it,
+        // leaking what it had begun to parse.
+        if (h.dimension < 0 &&
+            (kPerAxisFields.count(field) || ((field == "data file" || field == "datafile") &&
+                                             lower(value).rfind("list", 0) == 0))) {
+            std::ostringstream s;
+            s << "'" << line.substr(0, 60) << "' on line " << lineNo
+              << " comes before the 'dimension' field (expected dimension first)";
+            io::fail(path, s.str());
+        }
         if (field == "dimension") {
             char* end = nullptr;
             const long d = std::strtol(value.c_str(), &end, 10);
@@ -177,6 +198,13 @@ NrrdHeader preParse(const std::string& path) {
     }
     if (!ended && h.dataFile.empty() && fsize > text.size())
         io::fail(path, "NRRD header is longer than 1 MiB or lacks the blank line that ends it");
+    // Teem reads past the end of its line buffer when the last name of a file list ends the
+    // file without a newline.
+    if (!ended && lower(h.dataFile).rfind("list", 0) == 0 && fsize == text.size() &&
+        !text.empty() && text.back() != '\n')
+        io::fail(path,
+                 "the data file names after 'data file: LIST' do not end with a newline "
+                 "(expected each name on a line of its own, the last one ended by a newline)");
     if (h.dimension < 0) io::fail(path, "NRRD header has no 'dimension' field (expected 3)");
     if (h.dimension < 3 || h.dimension > 5) {
         std::ostringstream s;

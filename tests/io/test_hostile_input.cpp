@@ -233,3 +233,77 @@ TEST_F(HostileInput, Issue19DevZeroAsDataFileIsNotAFile) {
                      {"zero.nhdr: ", "/dev/zero", "not a regular file"});
     expectInputError([&] { readVolume("/dev/zero"); }, {"/dev/zero", "not a regular file"});
 }
+
+// Found by fuzzing (tests/fuzz, harness nrrd; the input is tests/fuzz/regressions/nrrd/): a
+// first line that starts with a NRRD magic but holds more passed fsw's magic check, and Teem,
+// not taking it for NRRD, read the file with its plain-text format reader, which leaked on the
+// malformed line. The magic must now be the whole first line, one Teem reads as NRRD.
+TEST_F(HostileInput, FuzzNrrdMagicLineWithTrailingTextIsRefused) {
+    const std::string rest =
+        "type: short\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\n"
+        "endian: little\n\n" +
+        gzip(std::string(48, '\x01'));
+    writeFile(path("magic-text.nrrd"), "NRRD0004nanfsw nuzz seed\n" + rest);
+    expectInputError([&] { readVolume(path("magic-text.nrrd")); },
+                     {"magic-text.nrrd: ", "bad magic 'NRRD0004nanfsw n'", "alone on the first"});
+    for (const char* magic : {"NRRD0004 ", "NRRD0007", "NRRD0009"}) {
+        writeFile(path("magic.nrrd"), std::string(magic) + "\n" + rest);
+        expectInputError([&] { readVolume(path("magic.nrrd")); }, {"magic.nrrd: ", "bad magic"});
+    }
+    // Every magic Teem reads, with or without a carriage return, still reads.
+    for (const char* magic : {"NRRD0001", "NRRD0004\r", "NRRD0006"}) {
+        writeFile(path("ok.nrrd"), std::string(magic) + "\n" + rest);
+        EXPECT_EQ(readVolume(path("ok.nrrd")).dims(), (Dims{4, 3, 2})) << magic;
+    }
+}
+
+// Found by fuzzing (harnesses nrrd_detached and nrrd; tests/fuzz/regressions/): a
+// "data file: LIST" or a per-axis field (kinds, sizes, ...) before "dimension" made Teem fail
+// ("don't yet have a valid dimension") and leak what it had begun to parse. Refused before
+// Teem sees it.
+TEST_F(HostileInput, FuzzNrrdPerAxisFieldOrFileListBeforeDimensionIsRefused) {
+    writeFile(path("data.raw"), std::string(8, '\x03'));
+    for (const char* list : {"LIST", "LIST 3", "list 2"}) {
+        writeFile(path("list.nhdr"), std::string("NRRD0004\ntype: uchar\ndata file: ") + list +
+                                         "\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                                         "data.raw\n");
+        expectInputError([&] { readVolume(path("list.nhdr")); },
+                         {"list.nhdr: ", "line 3", "comes before the 'dimension' field"});
+    }
+    for (const char* field : {"kinds: domain domain domain", "sizes: 2 2 2", "spacings: 1 1 1",
+                              "space directions: (1,0,0) (0,1,0) (0,0,1)", "centers: cell"}) {
+        writeFile(path("axis.nrrd"), std::string("NRRD0004\n") + field +
+                                         "\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n"
+                                         "encoding: raw\n\n" +
+                                         std::string(8, '\x03'));
+        expectInputError([&] { readVolume(path("axis.nrrd")); },
+                         {"axis.nrrd: ", "line 2", "comes before the 'dimension' field"});
+    }
+    // After the dimension, a list and the per-axis fields still read.
+    writeFile(path("list.nhdr"),
+              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nkinds: domain domain domain\n"
+              "encoding: raw\ndata file: LIST 3\ndata.raw\n");
+    const Volume v = readVolume(path("list.nhdr"));
+    EXPECT_EQ(v.dims(), (Dims{2, 2, 2}));
+    EXPECT_EQ(v.valueAt(7), 3);
+}
+
+// Found by fuzzing (harness nrrd_detached; tests/fuzz/regressions/nrrd_detached/): when the
+// last name of a "data file: LIST" ended the header file without a newline, Teem read past
+// its line buffer (a heap overflow under AddressSanitizer, for about one name length in
+// four). Refused before Teem sees it; the same list ended by a newline reads.
+TEST_F(HostileInput, FuzzNrrdFileListWithoutFinalNewlineIsRefused) {
+    writeFile(path("a.raw"), std::string(4, '\x01'));
+    writeFile(path("b.raw"), std::string(4, '\x02'));
+    const std::string head =
+        "NRRD0004\n# \ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: LIST\n";
+    for (int n = 1; n <= 70; ++n) {
+        writeFile(path("list.nhdr"), head + "a.raw\n" + std::string(std::size_t(n), 'b'));
+        expectInputError([&] { readVolume(path("list.nhdr")); },
+                         {"list.nhdr: ", "do not end with a newline"});
+    }
+    writeFile(path("list.nhdr"), head + "a.raw\nb.raw\n");
+    const Volume v = readVolume(path("list.nhdr"));
+    EXPECT_EQ(v.valueAt(0), 1);
+    EXPECT_EQ(v.valueAt(7), 2);
+}
