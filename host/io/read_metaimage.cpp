@@ -335,7 +335,8 @@ Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadIn
         io::readExact(dataPath, offset + frameOffset, v.bytes(), v.byteSize());
     } else {
         if (volumes > 1) checkVolumeSize(dims, elem * std::size_t(volumes + 1), path);
-        std::vector<uint8_t> all;
+        // Every frame and channel; zero pages until read or inflated (see fsw/volume.hpp).
+        std::vector<uint8_t, detail::ZeroPageAllocator<uint8_t>> all;
         uint8_t* dst = v.bytes();
         if (volumes > 1) {
             all.resize(std::size_t(dataBytes));

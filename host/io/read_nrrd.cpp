@@ -475,7 +475,8 @@ Volume readNrrd(const std::string& path, const ReadOptions& options, ReadInfo* i
     const std::size_t elem = scalarSize(out);
 
     // The samples in the file's type, native byte order.
-    std::vector<uint8_t> buffer;
+    // All frames of a 4D gzip stream; zero pages until inflated (see fsw/volume.hpp).
+    std::vector<uint8_t, detail::ZeroPageAllocator<uint8_t>> buffer;
     const void* src = nrrd->data;
     if (ownGzip) {
         const std::string& dataPath = h.singleDataPath;

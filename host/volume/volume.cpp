@@ -102,7 +102,7 @@ void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::str
 Volume::Volume(const Dims& dims, ScalarType type, const Vec3d& spacing) : dims_(dims), type_(type) {
     checkVolumeSize(dims, scalarSize(type), "volume");
     setSpacing(spacing);
-    data_.assign(std::size_t(voxelCount()) * scalarSize(type), 0);
+    data_.resize(std::size_t(voxelCount()) * scalarSize(type));  // zero pages, untouched
 }
 
 void Volume::setSpacing(const Vec3d& s) {

@@ -3,7 +3,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fsw/export.hpp"
@@ -47,6 +50,38 @@ constexpr int64_t kMaxVoxels = int64_t(1) << 32;
 // exceeds kMaxVoxels or the machine's available memory. `what` names the source (file) in
 // the error message. Throws InputError.
 FSW_API void checkVolumeSize(const Dims& dims, std::size_t bytesPerVoxel, const std::string& what);
+
+namespace detail {
+
+// The storage of a volume's samples: calloc'ed zeros, so the pages of a large volume take no
+// memory until they are written (a reader whose stream ends early has touched only what it
+// decoded; a 1 GiB volume declared by a 1 MB file costs 1 MB).
+template <typename T>
+struct ZeroPageAllocator {
+    using value_type = T;
+    ZeroPageAllocator() = default;
+    template <typename U>
+    ZeroPageAllocator(const ZeroPageAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        void* p = std::calloc(n, sizeof(T));
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    // Value-initialization is the calloc's zero: nothing written.
+    template <typename U>
+    void construct(U*) noexcept {}
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+    template <typename U>
+    bool operator==(const ZeroPageAllocator<U>&) const noexcept { return true; }
+    template <typename U>
+    bool operator!=(const ZeroPageAllocator<U>&) const noexcept { return false; }
+};
+
+}  // namespace detail
 
 class FSW_API Volume {
   public:
@@ -106,7 +141,7 @@ class FSW_API Volume {
     Dims dims_{0, 0, 0};
     Vec3d spacing_{1, 1, 1};
     ScalarType type_ = ScalarType::UInt8;
-    std::vector<uint8_t> data_;
+    std::vector<uint8_t, detail::ZeroPageAllocator<uint8_t>> data_;  // never shrunk and regrown
     double rangeMin_ = 0, rangeMax_ = 0;
     enum class RangeState { None, Given, Computed };
     RangeState rangeState_ = RangeState::None;

@@ -196,6 +196,38 @@ TEST_F(HostileInput, Issue19TinyCompressedFileDeclaringAHugeVolumeIsRefusedAtOnc
     }
 }
 
+// Memory before data: a stream long enough for deflate's 1032:1 bound but ending early (1 MiB
+// of incompressible bytes, declaring 1024^3 = 1 GiB) touches only what it decoded: the
+// volume's storage is zero pages until written (fsw/volume.hpp). Before: 1.2 GB and 1.9 s.
+TEST_F(HostileInput, Issue19ShortStreamWithinTheRatioBoundTouchesOnlyWhatItDecoded) {
+    std::string noise(std::size_t(1) << 20, '\0');
+    uint32_t x = 12345;
+    for (char& c : noise) {
+        x = x * 1664525u + 1013904223u;
+        c = char(x >> 24);
+    }
+    writeFile(path("short.nrrd"),
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n" +
+                  gzip(noise));
+    writeFile(path("short.nii.gz"), gzip(nifti({1024, 1024, 1024}, noise)));
+    writeFile(path("short.mha"),
+              "ObjectType = Image\nNDims = 3\nDimSize = 1024 1024 1024\nElementType = "
+              "MET_UCHAR\nCompressedData = True\nElementDataFile = LOCAL\n" +
+                  zlib(noise));
+    for (const char* name : {"short.nrrd", "short.nii.gz", "short.mha"}) {
+        const std::string p = path(name);
+        EXPECT_GT(fs::file_size(p) * 1032, uint64_t(1) << 30) << name << ": within the bound";
+        const ChildRun r = inChild([&] { return refusedWith(p, "truncated"); });
+        EXPECT_TRUE(r.ok) << name << ": not refused as truncated";
+#ifndef FSW_TEST_SANITIZED  // AddressSanitizer's allocator and shadow pages change both
+        EXPECT_LT(r.seconds, 1.0) << name;
+        EXPECT_LT(r.peakRiseBytes, 32L << 20) << name;
+#endif
+        std::printf("[ figures  ] %s: refused in %.3f s, peak RSS rise %.1f MiB\n", name, r.seconds,
+                    double(r.peakRiseBytes) / (1 << 20));
+    }
+}
+
 // Row 10: dim[3] = 8 over 16^3 voxels of data was read silently.
 TEST_F(HostileInput, Issue19NiftiDataLongerThanTheHeaderIsRefused) {
     const std::string data(16 * 16 * 16, '\x05');
