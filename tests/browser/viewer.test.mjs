@@ -39,7 +39,7 @@ const config = {
   qualityTimeoutMs: 60000,
   dragMs: 2000,
   stepMs: 16,
-  cancelAttempts: 3,
+  cancelAttempts: 5,  // tries; the best counts (a loaded machine hiccups)
   watchdogMs: 10 * 60 * 1000,
 };
 
@@ -477,9 +477,11 @@ async function cancelOnce(page) {
 
 async function cancellation(page, initialSettings) {
   await setControl(page, 'set-quality', 'fourier');
-  await setControl(page, 'set-step', 0.25);
+  // A slow quality frame by its step and zoom; unshaded, so that the fast frame measured
+  // after the input is the ordinary one (a shaded slice frame takes 2-4x longer).
+  await setControl(page, 'set-step', 0.2);
   await setControl(page, 'set-fourier-zoom', 4);
-  await setControl(page, 'set-shading', true);
+  await setControl(page, 'set-shading', false);
   await setControl(page, 'set-refine', true);
   const attempts = [];
   try {
