@@ -13,11 +13,62 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void refuse(const std::string& what) { throw InputError(what); }
+// `s` as valid UTF-8: each byte that does not belong to a well-formed sequence becomes '?'.
+// The server sends a refusal back as JSON ({"type":"error"}), and nlohmann::json::dump throws
+// on invalid UTF-8; the message's text (a value cut short, the JSON parser's report of the
+// bytes it read) need not be valid.
+std::string validUtf8(const std::string& s) {
+    std::string out;
+    out.reserve(s.size());
+    const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+    const std::size_t n = s.size();
+    for (std::size_t i = 0; i < n;) {
+        const unsigned c = b[i];
+        std::size_t len = 0;
+        unsigned lo = 0x80, hi = 0xBF;  // the second byte's range (RFC 3629)
+        if (c < 0x80)
+            len = 1;
+        else if (c >= 0xC2 && c <= 0xDF)
+            len = 2;
+        else if (c >= 0xE0 && c <= 0xEF) {
+            len = 3;
+            if (c == 0xE0) lo = 0xA0;
+            if (c == 0xED) hi = 0x9F;  // no surrogates
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            len = 4;
+            if (c == 0xF0) lo = 0x90;
+            if (c == 0xF4) hi = 0x8F;
+        }
+        bool ok = len > 0 && i + len <= n;
+        for (std::size_t k = 1; ok && k < len; ++k) {
+            const unsigned t = b[i + k];
+            ok = k == 1 ? (t >= lo && t <= hi) : (t >= 0x80 && t <= 0xBF);
+        }
+        if (ok) {
+            out.append(s, i, len);
+            i += len;
+        } else {
+            out += '?';
+            ++i;
+        }
+    }
+    return out;
+}
+
+// At most `n` bytes of UTF-8 `s`, cut before a character, not inside one.
+std::string clipped(const std::string& s, std::size_t n) {
+    if (s.size() <= n) return s;
+    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+    return s.substr(0, n);
+}
+
+[[noreturn]] void refuse(const std::string& what) {
+    throw InputError(validUtf8(what));
+}
 
 std::string shown(const json& v) {
     std::string s = v.dump();
-    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+    return s.size() > 40 ? clipped(s, 37) + "..." : s;
 }
 
 // Every key of `m` must be one of `known`.
@@ -103,7 +154,7 @@ T choice(const json& m, const char* key, std::initializer_list<std::pair<const c
         if (v == name) return value;
         list += (list.empty() ? "" : ", ") + std::string(name);
     }
-    refuse(std::string(key) + " is \"" + v.substr(0, 40) + "\" (expected one of " + list + ")");
+    refuse(std::string(key) + " is \"" + clipped(v, 40) + "\" (expected one of " + list + ")");
 }
 
 void applySettings(const json& m, Settings& s) {
@@ -187,11 +238,13 @@ Update applyMessage(const State& current, std::string_view message) {
             u.changed = false;
             u.refineNow = true;
         } else {
-            refuse("message type \"" + type.substr(0, 40) +
+            refuse("message type \"" + clipped(type, 40) +
                    "\" (expected view, tf, settings or refine)");
         }
     } catch (const json::exception& e) {
         refuse("message \"" + type + "\": " + e.what());
+    } catch (const InputError& e) {
+        refuse(e.what());  // the library's own (a transfer function's points, a preset's name)
     }
     return u;
 }

@@ -68,6 +68,42 @@ TEST(ViewerState, BadMessagesAreRefusedNamingTheField) {
     }
 }
 
+// Found by the viewer_message fuzz harness
+// (tests/fuzz/regressions/viewer_message/invalid-utf8-in-refusal-cut-value): a refusal quoted a
+// value cut after 40 bytes, inside a character, and the server's {"type":"error"} reply
+// (nlohmann::json::dump) threw on the invalid UTF-8; so did the JSON parser's report of bytes
+// that are not UTF-8. Every refusal is valid UTF-8 now.
+TEST(ViewerState, RefusalsAreValidUtf8TheServerCanSendBack) {
+    const State s;
+    std::string euros;
+    for (int i = 0; i < 30; ++i) euros += "\u20ac";  // 3 bytes each in UTF-8
+    const std::string cases[] = {
+        R"({"type":"settings","window":")" + euros + R"("})",
+        R"({"type":")" + euros + R"("})",
+        R"({"type":"view","azimuth":")" + euros + R"("})",
+        "{\"type\":\"view\",\"azimuth\":\"\xff\xfe\"}",
+        "{\"type\":\xff}",
+        "{\"type\":\"tf\",\"preset\":\"\xe2\x82\"}",
+    };
+    for (const std::string& message : cases) {
+        try {
+            applyMessage(s, message);
+            ADD_FAILURE() << "accepted: " << message;
+        } catch (const InputError& e) {
+            const nlohmann::json reply = {{"type", "error"}, {"message", e.what()}};
+            EXPECT_NO_THROW((void)reply.dump()) << message << " -> " << e.what();
+        }
+    }
+    // The cut value ends before the character it would have split.
+    try {
+        applyMessage(s, cases[0]);
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("window is \"\xe2\x82\xac"), std::string::npos)
+            << e.what();
+        EXPECT_EQ(std::string(e.what()).find('?'), std::string::npos) << e.what();
+    }
+}
+
 TEST(ViewerState, TransferFunctionPointsAreBounded) {
     const State s;
     const Update ok = applyMessage(s, "{\"type\":\"tf\",\"editing\":true,\"points\":" +
