@@ -16,6 +16,7 @@
 // the files: mixed sizes or pixel formats, missing or duplicated positions, uneven spacing,
 // differing orientations or pixel spacings, photometric interpretations other than
 // MONOCHROME1/2, bits allocated other than 8 (unsigned) or 16, pixel data GDCM cannot decode.
+#include <gdcmAttribute.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
 #include <gdcmImage.h>
@@ -32,7 +33,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -48,6 +52,7 @@ namespace fs = std::filesystem;
 
 const gdcm::Tag kPixelData(0x7fe0, 0x0010);
 const gdcm::Tag kRows(0x0028, 0x0010);
+const gdcm::Tag kPhotometric(0x0028, 0x0004);
 const gdcm::Tag kSeriesUid(0x0020, 0x000e);
 const gdcm::Tag kPosition(0x0020, 0x0032);
 const gdcm::Tag kOrientation(0x0020, 0x0037);
@@ -159,6 +164,346 @@ std::vector<double> numbersOf(const std::string& what, const gdcm::DataSet& ds,
     return out;
 }
 
+// ---- The file's element structure, checked before GDCM parses it ----
+//
+// GDCM (Debian's build keeps its assertions) aborts the process on some malformed files: a
+// meta header or an element cut short, an element that starts the file without being one.
+// So every file is walked here first, headers only: the preamble and DICM magic (or a file
+// that starts with a group 0x0002, 0x0008 or 0x0800 element, as GDCM accepts), the file meta
+// group, then every element of the data set in its transfer syntax: a known VR (explicit
+// syntaxes), its value inside the file (or its sequence's item), sequences and encapsulated
+// pixel data as items up to their delimiters, nesting at most kMaxDepth deep. Refused as an
+// InputError naming the offset. A deflated data set (1.2.840.10008.1.2.1.99) is not walked.
+enum class Syntax { ExplicitLE, ExplicitBE, ImplicitLE, Deflated };
+
+constexpr int kMaxDepth = 12;
+
+class StructureCheck {
+  public:
+    explicit StructureCheck(const std::string& path)
+        : path_(path), size_(io::fileSize(path)), in_(path, std::ios::binary) {
+        if (!in_) io::fail(path, "cannot open the file");
+    }
+
+    void run() {
+        uint64_t at = 0;
+        uint8_t magic[4] = {};
+        std::string ts;
+        bool meta = false;
+        if (size_ >= 132 && read(128, magic, 4) && std::memcmp(magic, "DICM", 4) == 0) {
+            at = 132;
+            meta = true;
+        } else {
+            uint8_t t[2] = {};
+            const bool readable = read(0, t, 2);
+            const bool littleStart = (t[0] == 2 || t[0] == 8) && t[1] == 0;
+            const bool bigStart = t[0] == 0 && t[1] == 8;
+            if (!readable || (!littleStart && !bigStart))
+                io::fail(path_,
+                         "not a DICOM file (no DICM magic at byte 128 and no group 0x0002 "
+                         "or 0x0008 element at its start)");
+            meta = t[0] == 2;
+        }
+        if (meta) at = metaGroup(at, ts);
+        Syntax syntax = Syntax::ExplicitLE;
+        if (ts == "1.2.840.10008.1.2")
+            syntax = Syntax::ImplicitLE;
+        else if (ts == "1.2.840.10008.1.2.2")
+            syntax = Syntax::ExplicitBE;
+        else if (ts == "1.2.840.10008.1.2.1.99")
+            return;  // deflated: GDCM inflates it
+        else if (ts.empty())
+            syntax = guess(at);
+        elements(at, size_, syntax, 0, false);
+    }
+
+  private:
+    struct Header {
+        uint16_t group = 0, element = 0;
+        char vr[3] = {};
+        uint32_t length = 0;
+        uint64_t value = 0;  // offset of the value
+    };
+
+    bool read(uint64_t at, void* dst, std::size_t n) {
+        if (at > size_ || size_ - at < n) return false;
+        in_.clear();
+        in_.seekg(std::streamoff(at));
+        return bool(in_.read(static_cast<char*>(dst), std::streamsize(n)));
+    }
+
+    [[noreturn]] void bad(uint64_t at, const std::string& what) {
+        io::fail(path_, "malformed DICOM file: " + what + " at byte " + std::to_string(at));
+    }
+
+    static bool knownVr(const char* v) {
+        static const char* const vrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL",
+                                          "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW",
+                                          "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC",
+                                          "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+        for (const char* k : vrs)
+            if (v[0] == k[0] && v[1] == k[1]) return true;
+        return false;
+    }
+    static bool longVr(const char* v) {
+        static const char* const vrs[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                          "SV", "UC", "UN", "UR", "UT", "UV"};
+        for (const char* k : vrs)
+            if (v[0] == k[0] && v[1] == k[1]) return true;
+        return false;
+    }
+
+    // The elements GDCM reads for an image (gdcm::ImageHelper, gdcm::ImageReader) and those
+    // fsw reads: GDCM asserts their VR is the dictionary's (gdcm::Attribute) and reads binary
+    // values by their size. Their VR in explicit syntaxes ("" for any) and the size of one
+    // binary value (0: text).
+    struct Expected {
+        uint16_t group, element;
+        const char* vrs;  // allowed VRs, concatenated
+        unsigned size;
+    };
+    static const Expected* expectedOf(uint16_t group, uint16_t element) {
+        static const Expected table[] = {
+            {0x0002, 0x0002, "UI", 0},   {0x0002, 0x0010, "UI", 0},   {0x0008, 0x0008, "CS", 0},
+            {0x0008, 0x0016, "UI", 0},   {0x0008, 0x0018, "UI", 0},   {0x0008, 0x0060, "CS", 0},
+            {0x0018, 0x0050, "DS", 0},   {0x0018, 0x0088, "DS", 0},   {0x0018, 0x1164, "DS", 0},
+            {0x0018, 0x2010, "DS", 0},   {0x0020, 0x000D, "UI", 0},   {0x0020, 0x000E, "UI", 0},
+            {0x0020, 0x0013, "IS", 0},   {0x0020, 0x0032, "DS", 0},   {0x0020, 0x0037, "DS", 0},
+            {0x0020, 0x9113, "SQ", 0},   {0x0020, 0x9116, "SQ", 0},   {0x0028, 0x0002, "US", 2},
+            {0x0028, 0x0004, "CS", 0},   {0x0028, 0x0006, "US", 2},   {0x0028, 0x0008, "IS", 0},
+            {0x0028, 0x0009, "AT", 4},   {0x0028, 0x0010, "US", 2},   {0x0028, 0x0011, "US", 2},
+            {0x0028, 0x0030, "DS", 0},   {0x0028, 0x0034, "IS", 0},   {0x0028, 0x0100, "US", 2},
+            {0x0028, 0x0101, "US", 2},   {0x0028, 0x0102, "US", 2},   {0x0028, 0x0103, "US", 2},
+            {0x0028, 0x0106, "USSS", 2}, {0x0028, 0x0107, "USSS", 2}, {0x0028, 0x0120, "USSS", 2},
+            {0x0028, 0x1050, "DS", 0},   {0x0028, 0x1051, "DS", 0},   {0x0028, 0x1052, "DS", 0},
+            {0x0028, 0x1053, "DS", 0},   {0x0028, 0x1054, "LO", 0},   {0x0028, 0x1101, "USSS", 2},
+            {0x0028, 0x1102, "USSS", 2}, {0x0028, 0x1103, "USSS", 2}, {0x0028, 0x3000, "SQ", 0},
+            {0x0028, 0x3002, "USSS", 2}, {0x0028, 0x9110, "SQ", 0},   {0x0028, 0x9145, "SQ", 0},
+            {0x0054, 0x0081, "US", 2},   {0x3004, 0x000C, "DS", 0},   {0x5200, 0x9229, "SQ", 0},
+            {0x5200, 0x9230, "SQ", 0}};
+        for (const Expected& e : table)
+            if (e.group == group && e.element == element) return &e;
+        return nullptr;
+    }
+
+    void checkExpected(uint64_t at, const Header& h, Syntax s) {
+        if (h.group == 0x0008 && h.element == 0x0010) {
+            // RecognitionCode (ACR-NEMA, retired): gdcm::PixmapReader asserts it names ACR-NEMA.
+            char v[9] = {};
+            const bool ok =
+                h.length != 0xFFFFFFFF && h.length >= 7 &&
+                read(h.value, v, std::min<uint32_t>(h.length, 8)) &&
+                (std::strncmp(v, "ACR-NEMA", 8) == 0 || std::strncmp(v, "ACRNEMA", 7) == 0 ||
+                 std::strncmp(v, "MIPS 2.0", 8) == 0);
+            if (!ok) bad(at, "RecognitionCode (0008,0010) not naming ACR-NEMA");
+        }
+        const Expected* e = expectedOf(h.group, h.element);
+        if (!e) return;
+        std::ostringstream tag;
+        tag << "(" << std::hex << std::uppercase << std::setfill('0') << std::setw(4) << h.group
+            << "," << std::setw(4) << h.element << ")";
+        if (s != Syntax::ImplicitLE) {
+            bool ok = false;
+            for (const char* v = e->vrs; *v; v += 2)
+                ok = ok || (v[0] == h.vr[0] && v[1] == h.vr[1]);
+            if (!ok)
+                bad(at, "element " + tag.str() + " of VR " + h.vr + " (expected " +
+                            std::string(e->vrs, 2) + ")");
+        }
+        if (e->size && h.length != 0xFFFFFFFF && h.length % e->size != 0)
+            bad(at, "element " + tag.str() + " of " + std::to_string(h.length) +
+                        " bytes (expected a multiple of " + std::to_string(e->size) + ")");
+        if (!e->size && e->vrs[0] != 'S' && h.length == 0xFFFFFFFF)
+            bad(at, "element " + tag.str() + " of undefined length");
+    }
+
+    // The data set's syntax when no meta group names it (as GDCM guesses it).
+    Syntax guess(uint64_t at) {
+        uint8_t b[6] = {};
+        if (!read(at, b, 6)) bad(at, "an element cut short");
+        const char vr[3] = {char(b[4]), char(b[5]), 0};
+        if (b[0] == 0 && b[1] == 8) {
+            if (!knownVr(vr))
+                io::fail(path_, "implicit VR big endian data set (not defined by DICOM)");
+            return Syntax::ExplicitBE;
+        }
+        return knownVr(vr) ? Syntax::ExplicitLE : Syntax::ImplicitLE;
+    }
+
+    Header header(uint64_t at, uint64_t end, Syntax s) {
+        Header h;
+        uint8_t b[8];
+        if (end < at || end - at < 8 || !read(at, b, 8)) bad(at, "an element cut short");
+        const bool big = s == Syntax::ExplicitBE;
+        h.group = big ? uint16_t(b[0] << 8 | b[1]) : uint16_t(b[1] << 8 | b[0]);
+        h.element = big ? uint16_t(b[2] << 8 | b[3]) : uint16_t(b[3] << 8 | b[2]);
+        const auto u32 = [&](const uint8_t* p) {
+            return big ? uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]
+                       : uint32_t(p[3]) << 24 | uint32_t(p[2]) << 16 | uint32_t(p[1]) << 8 | p[0];
+        };
+        if (s == Syntax::ImplicitLE || h.group == 0xFFFE) {
+            h.length = u32(b + 4);
+            h.value = at + 8;
+            return h;
+        }
+        h.vr[0] = char(b[4]);
+        h.vr[1] = char(b[5]);
+        if (!knownVr(h.vr)) {
+            std::ostringstream m;
+            m << "unknown VR (bytes 0x" << std::hex << int(b[4]) << " 0x" << int(b[5]) << ")";
+            bad(at + 4, m.str());
+        }
+        if (longVr(h.vr)) {
+            uint8_t l[4];
+            if (end - at < 12 || !read(at + 8, l, 4)) bad(at, "an element cut short");
+            h.length = u32(l);
+            h.value = at + 12;
+        } else {
+            h.length = big ? uint32_t(b[6] << 8 | b[7]) : uint32_t(b[7] << 8 | b[6]);
+            h.value = at + 8;
+        }
+        return h;
+    }
+
+    // The file meta group (group 0x0002, explicit VR little endian, or implicit as GDCM also
+    // reads it); `ts` its transfer syntax. Returns the offset after it.
+    uint64_t metaGroup(uint64_t at, std::string& ts) {
+        uint8_t b[6] = {};
+        if (!read(at, b, 6)) bad(at, "a file meta group cut short");
+        const char vr[3] = {char(b[4]), char(b[5]), 0};
+        const Syntax s = knownVr(vr) ? Syntax::ExplicitLE : Syntax::ImplicitLE;
+        while (at < size_) {
+            uint8_t g[2];
+            if (!read(at, g, 2) || !(g[0] == 2 && g[1] == 0)) break;
+            const Header h = header(at, size_, s);
+            checkExpected(at, h, s);
+            if (h.length == 0xFFFFFFFF || h.length > size_ - h.value)
+                bad(at, "a file meta element whose value does not fit in the file");
+            if (h.element == 0x0010 && h.length <= 64) {
+                ts.resize(h.length);
+                if (h.length && !read(h.value, &ts[0], h.length)) bad(at, "an element cut short");
+                while (!ts.empty() && (ts.back() == '\0' || ts.back() == ' ')) ts.pop_back();
+            }
+            at = h.value + h.length;
+        }
+        if (at >= size_) bad(at, "no data set after the file meta group");
+        return at;
+    }
+
+    // The elements from `at` up to `end`, or up to the item delimiter (FFFE,E00D) when
+    // `delimited`. Returns the offset after them (after the delimiter).
+    uint64_t elements(uint64_t at, uint64_t end, Syntax s, int depth, bool delimited) {
+        if (depth > kMaxDepth)
+            bad(at, "sequences nested more than " + std::to_string(kMaxDepth) + " deep");
+        while (at < end) {
+            const Header h = header(at, end, s);
+            if (h.group == 0xFFFE) {
+                if (delimited && h.element == 0xE00D) {
+                    if (h.length != 0) bad(at, "an item delimiter of non-zero length");
+                    return h.value;
+                }
+                bad(at, "an item or delimiter outside a sequence");
+            }
+            checkExpected(at, h, s);
+            const bool undefined = h.length == 0xFFFFFFFF;
+            const bool pixelData = h.group == 0x7FE0 && h.element == 0x0010;
+            const bool sq = s == Syntax::ImplicitLE || (h.vr[0] == 'S' && h.vr[1] == 'Q') ||
+                            (h.vr[0] == 'U' && h.vr[1] == 'N');
+            if (undefined) {
+                if (pixelData && (s == Syntax::ImplicitLE || h.vr[0] == 'O')) {
+                    at = fragments(h.value, end, s);
+                } else if (sq) {
+                    const Syntax inner = h.vr[0] == 'U' ? Syntax::ImplicitLE : s;
+                    at = items(h.value, end, inner, depth + 1, true);
+                } else {
+                    bad(at, "an undefined length on a non-sequence element");
+                }
+                continue;
+            }
+            if (pixelData && depth == 0 && h.length > end - h.value) {
+                at = end;  // pixel data cut short: refused by readHeader, naming the sizes
+                continue;
+            }
+            if (h.length > end - h.value)
+                bad(at, "an element whose value does not fit in the file");
+            const uint64_t next = h.value + h.length;
+            if (!pixelData && h.length >= 8 && (sq || s == Syntax::ImplicitLE)) {
+                // A sequence of defined length (or a value GDCM may read as one: implicit VR,
+                // UN): its items.
+                uint8_t t[4];
+                const bool item = read(h.value, t, 4) && t[0] == 0xFE && t[1] == 0xFF &&
+                                  t[2] == 0x00 && t[3] == 0xE0;
+                const bool isSq = h.vr[0] == 'S' && h.vr[1] == 'Q';
+                if (isSq || item) {
+                    const Syntax inner = h.vr[0] == 'U' ? Syntax::ImplicitLE : s;
+                    items(h.value, next, inner, depth + 1, false);
+                }
+            }
+            at = next;
+        }
+        if (delimited) bad(at, "an item without its delimiter");
+        return at;
+    }
+
+    // The items of a sequence from `at`: up to `end`, or up to the sequence delimiter
+    // (FFFE,E0DD) when `delimited`.
+    uint64_t items(uint64_t at, uint64_t end, Syntax s, int depth, bool delimited) {
+        if (depth > kMaxDepth)
+            bad(at, "sequences nested more than " + std::to_string(kMaxDepth) + " deep");
+        const Syntax tags = s == Syntax::ExplicitBE ? Syntax::ExplicitBE : Syntax::ImplicitLE;
+        while (at < end) {
+            Header h = header(at, end, tags);
+            if (h.group != 0xFFFE) bad(at, "a sequence holding something other than items");
+            if (h.element == 0xE0DD && delimited) {
+                if (h.length != 0) bad(at, "a sequence delimiter of non-zero length");
+                return h.value;
+            }
+            if (h.element != 0xE000) bad(at, "a sequence holding something other than items");
+            if (h.length == 0xFFFFFFFF) {
+                at = elements(h.value, end, s, depth, true);
+            } else {
+                if (h.length > end - h.value) bad(at, "an item whose value does not fit");
+                elements(h.value, h.value + h.length, s, depth, false);
+                at = h.value + h.length;
+            }
+        }
+        if (delimited) bad(at, "a sequence without its delimiter");
+        return at;
+    }
+
+    // Encapsulated pixel data: fragments of defined length up to the sequence delimiter.
+    uint64_t fragments(uint64_t at, uint64_t end, Syntax s) {
+        const Syntax tags = s == Syntax::ExplicitBE ? Syntax::ExplicitBE : Syntax::ImplicitLE;
+        while (at < end) {
+            const Header h = header(at, end, tags);
+            if (h.group == 0xFFFE && h.element == 0xE0DD) {
+                if (h.length != 0) bad(at, "a sequence delimiter of non-zero length");
+                return h.value;
+            }
+            if (h.group != 0xFFFE || h.element != 0xE000 || h.length == 0xFFFFFFFF ||
+                h.length > end - h.value)
+                bad(at, "an encapsulated pixel data fragment that is not an item inside the file");
+            at = h.value + h.length;
+        }
+        bad(at, "encapsulated pixel data without its sequence delimiter");
+    }
+
+    std::string path_;
+    uint64_t size_;
+    std::ifstream in_;
+};
+
+// An unsigned short element (US) of the data set; `absent` when missing or empty. The
+// structure check has made sure it is a US (explicit VR) of whole values.
+template <uint16_t Group, uint16_t Element>
+unsigned usValue(const gdcm::DataSet& ds, unsigned absent) {
+    const gdcm::Tag tag(Group, Element);
+    if (!ds.FindDataElement(tag) || ds.GetDataElement(tag).IsEmpty()) return absent;
+    gdcm::Attribute<Group, Element> a;
+    a.SetFromDataElement(ds.GetDataElement(tag));
+    return a.GetValue();
+}
+
 // One file's header: what the series needs to sort, check and decode it.
 struct FileHeader {
     std::string path;
@@ -192,9 +537,14 @@ std::string transferSyntaxName(const gdcm::TransferSyntax& ts) {
 
 // The header of an image file; false for DICOM files that hold no image (no Rows).
 bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
+    StructureCheck(path).run();
     r.SetFileName(path.c_str());
-    if (!r.ReadUpToTag(kPixelData))
+    // Up to the pixel data's value, which is left unread: the stream stops where it starts.
+    if (!r.ReadUpToTag(kPixelData, {kPixelData}))
         io::fail(path, "not a readable DICOM file (GDCM could not parse its header)");
+    const uint64_t fileBytes = io::fileSize(path);
+    const std::size_t valueAt = r.GetStreamCurrentPosition();  // size_t(-1): past the end
+    const uint64_t pixelBytes = valueAt <= fileBytes ? fileBytes - valueAt : 0;
     const gdcm::File& f = r.GetFile();
     const gdcm::DataSet& ds = f.GetDataSet();
     if (!ds.FindDataElement(kRows)) return false;
@@ -216,20 +566,27 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
           << " (expected positive sizes)";
         io::fail(path, s.str());
     }
-    const gdcm::PixelFormat pf = gdcm::ImageHelper::GetPixelFormatValue(f);
-    const gdcm::PhotometricInterpretation pi =
-        gdcm::ImageHelper::GetPhotometricInterpretationValue(f);
-    if (pf.GetSamplesPerPixel() != 1 ||
-        (pi.GetType() != gdcm::PhotometricInterpretation::MONOCHROME1 &&
-         pi.GetType() != gdcm::PhotometricInterpretation::MONOCHROME2)) {
-        const char* name = gdcm::PhotometricInterpretation::GetPIString(pi.GetType());
+    // SamplesPerPixel and the PhotometricInterpretation's text read here, not by GDCM:
+    // gdcm::ImageHelper asserts (aborts) on a SamplesPerPixel other than 1, 3 or 4 and on a
+    // photometric interpretation it does not know.
+    const unsigned spp = usValue<0x0028, 0x0002>(ds, 1);
+    const std::string pi = io::trim(textOf(ds, kPhotometric));
+    if (spp != 1 || (pi != "MONOCHROME1" && pi != "MONOCHROME2")) {
         std::ostringstream s;
-        s << "unsupported PhotometricInterpretation " << (name ? io::trim(name) : "(unknown)")
-          << " with SamplesPerPixel " << pf.GetSamplesPerPixel()
+        s << "unsupported PhotometricInterpretation "
+          << (pi.empty() ? std::string("(none)") : pi.substr(0, 40)) << " with SamplesPerPixel "
+          << spp
           << " (expected MONOCHROME1 or MONOCHROME2, 1 sample per pixel: colour images are "
              "not volumes)";
         io::fail(path, s.str());
     }
+    // A BitsAllocated of 0 (or none) makes GDCM's pixel format assert on its BitsStored.
+    const unsigned bitsAllocated = usValue<0x0028, 0x0100>(ds, 0);
+    if (bitsAllocated == 0)
+        io::fail(path,
+                 "unsupported pixel format: BitsAllocated 0 or missing (expected 8-bit "
+                 "unsigned or 16-bit signed or unsigned samples)");
+    const gdcm::PixelFormat pf = gdcm::ImageHelper::GetPixelFormatValue(f);
     h.bitsAllocated = pf.GetBitsAllocated();
     h.bitsStored = pf.GetBitsStored();
     h.pixelRepresentation = pf.GetPixelRepresentation();
@@ -242,13 +599,15 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
           << " (expected 8-bit unsigned or 16-bit signed or unsigned samples)";
         io::fail(path, s.str());
     }
-    // Uncompressed samples must be in the file before anything is allocated for them.
+    // Uncompressed samples must be in the file, after the PixelData element's header, before
+    // anything is allocated for them (GDCM reads a short value as zeros).
     const uint64_t need = uint64_t(h.columns) * h.rows * h.frames * (h.bitsAllocated / 8);
-    if (!ts.IsEncapsulated() && io::fileSize(path) < need) {
+    if (!ts.IsEncapsulated() && pixelBytes < need) {
         std::ostringstream s;
         s << "truncated pixel data: " << h.columns << "x" << h.rows << "x" << h.frames
           << " samples of " << h.bitsAllocated << " bits need " << need
-          << " bytes, the file has only " << io::fileSize(path);
+          << " bytes, the file has only " << pixelBytes << " after its PixelData (7FE0,0010) "
+          << "header (of " << fileBytes << " bytes in all)";
         io::fail(path, s.str());
     }
     return true;

@@ -277,6 +277,89 @@ TEST_F(DicomTest, TruncatedPixelDataIsRefusedBeforeAllocating) {
                              "8192 bytes"));
 }
 
+// Found by the dicom fuzz harness
+// (tests/fuzz/regressions/dicom/truncated-pixel-data-read-as-zeros): a file cut by fewer bytes than
+// its header holds was as long as its pixel data, and GDCM reads the missing samples as zeros. The
+// samples are counted from the PixelData element's value on.
+TEST_F(DicomTest, PixelDataCutByLessThanTheHeaderIsRefusedNotReadAsZeros) {
+    test::DicomImage d;
+    d.columns = d.rows = 64;
+    d.samples.assign(64 * 64 * 2, 1);
+    test::writeDicom(path("cut.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    const auto size = fs::file_size(path("cut.dcm"));
+    ASSERT_GT(size, 8192u + 100);
+    fs::resize_file(path("cut.dcm"), size - 100);
+    ASSERT_GE(fs::file_size(path("cut.dcm")), 8192u);  // the old check: the file's size
+    const std::string m = errorOf([&] { readVolume(path("cut.dcm")); });
+    EXPECT_THAT(m, HasSubstr("cut.dcm: truncated pixel data: 64x64x1 samples of 16 bits need "
+                             "8192 bytes, the file has only 8092 after its PixelData"));
+}
+
+// Found by the dicom fuzz harness (tests/fuzz/regressions/dicom/crash-gdcm-assert-*): files on
+// which GDCM (Debian's build keeps its assertions) aborted the process, in fsw's header pass or
+// in its own image reader. fsw checks them before GDCM parses them: each is an InputError.
+TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
+    const auto write = [&](const std::string& name,
+                           const std::function<void(gdcm::DataSet&)>& edit) {
+        test::DicomImage d;
+        d.columns = d.rows = 4;
+        d.samples.assign(4 * 4 * 2, 1);
+        test::writeDicom(path(name), d);
+        if (edit) test::editDicom(path(name), [&](gdcm::File& f) { edit(f.GetDataSet()); });
+        return path(name);
+    };
+    const auto us = [](gdcm::DataSet& ds, uint16_t element, const char* vr, uint16_t value) {
+        gdcm::DataElement de(gdcm::Tag(0x0028, element));
+        de.SetByteValue(reinterpret_cast<const char*>(&value), 2);
+        de.SetVR(gdcm::VR::GetVRType(vr));
+        ds.Replace(de);
+    };
+    // BitsStored (0028,0101) of VR AS: gdcm::Attribute asserts its VR is US.
+    std::string f = write("vr.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0101, "AS", 12); });
+    ASSERT_FALSE(HasFatalFailure());
+    std::string m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("vr.dcm: malformed DICOM file: element (0028,0101) of VR AS "
+                             "(expected US)"));
+    // A photometric interpretation GDCM does not know: gdcm::ImageHelper asserts.
+    f = write("pi.dcm", [](gdcm::DataSet& ds) {
+        test::insertText(ds, gdcm::Tag(0x0028, 0x0004), "MONOHCROME2", gdcm::VR::CS);
+    });
+    ASSERT_FALSE(HasFatalFailure());
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("pi.dcm: unsupported PhotometricInterpretation MONOHCROME2 with "
+                             "SamplesPerPixel 1"));
+    // BitsAllocated 0: GDCM's pixel format asserts on its BitsStored.
+    f = write("bits.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0100, "US", 0); });
+    ASSERT_FALSE(HasFatalFailure());
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("bits.dcm: unsupported pixel format: BitsAllocated 0"));
+    // SamplesPerPixel 2: GDCM's pixel format asserts it is 1, 3 or 4.
+    f = write("spp.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0002, "US", 2); });
+    ASSERT_FALSE(HasFatalFailure());
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("spp.dcm: unsupported PhotometricInterpretation MONOCHROME2 with "
+                             "SamplesPerPixel 2"));
+    // A RecognitionCode (0008,0010) that does not name ACR-NEMA: gdcm::PixmapReader asserts.
+    f = write("acr.dcm", [](gdcm::DataSet& ds) {
+        test::insertText(ds, gdcm::Tag(0x0008, 0x0010), "1.2.3.4", gdcm::VR::UI);
+    });
+    ASSERT_FALSE(HasFatalFailure());
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("acr.dcm: malformed DICOM file: RecognitionCode (0008,0010)"));
+    // Cut short inside the data set's first elements: GDCM's fallback reader asserts on the
+    // stream it could not read.
+    f = write("cut.dcm", nullptr);
+    ASSERT_FALSE(HasFatalFailure());
+    fs::resize_file(f, 300);
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("cut.dcm: malformed DICOM file: "));
+    // Not a DICOM file at all, named .dcm.
+    { std::ofstream(path("text.dcm")) << "just some text, no preamble and no DICM magic"; }
+    m = errorOf([&] { readDicom(path("text.dcm")); });
+    EXPECT_THAT(m, HasSubstr("text.dcm: not a DICOM file"));
+}
+
 TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
     test::DicomImage d;
     d.columns = d.rows = 4;
