@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -37,11 +38,28 @@ std::string pageName(const Page& p, bool multiPage) {
     return multiPage ? p.path + " page " + std::to_string(p.subimage + 1) : p.path;
 }
 
+// The TIFF reader of OpenImageIO only: ImageInput::open(path) tries each of its other formats
+// (PNG, JPEG, OpenEXR, ...) on a file the TIFF reader refuses, and would read a .tif that holds
+// another format. So the file must start with a TIFF (or BigTIFF) header, and only OIIO's
+// "tiff" reader opens it.
 std::unique_ptr<OIIO::ImageInput> openTiff(const std::string& path) {
-    io::fileSize(path);
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        std::string why = OIIO::geterror();
+    const uint64_t size = io::fileSize(path);
+    unsigned char magic[4] = {};
+    {
+        std::ifstream f(path, std::ios::binary);
+        if (size >= 4) f.read(reinterpret_cast<char*>(magic), 4);
+    }
+    const bool little =
+        magic[0] == 'I' && magic[1] == 'I' && magic[3] == 0 && (magic[2] == 42 || magic[2] == 43);
+    const bool big =
+        magic[0] == 'M' && magic[1] == 'M' && magic[2] == 0 && (magic[3] == 42 || magic[3] == 43);
+    if (!little && !big)
+        io::fail(path, "not a TIFF file (expected the header II*\\0 or MM\\0* at its start)");
+    auto in = OIIO::ImageInput::create("tiff");
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path, spec)) {
+        std::string why = in ? in->geterror() : OIIO::geterror();
+        if (why.empty()) why = OIIO::geterror();
         io::fail(path, "not a readable TIFF file (" + (why.empty() ? "unknown error" : why) + ")");
     }
     return in;

@@ -6,11 +6,13 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "fsw/error.hpp"
+#include "fsw/image.hpp"
 #include "fsw/volume.hpp"
 #include "fsw/volume_io.hpp"
 #include "support/temp_dir.hpp"
@@ -135,4 +137,27 @@ TEST_F(TiffStackTest, UnsupportedSampleTypesAreRefused) {
     const std::string m = errorOf([&] { readTiffStack(path("u32.tif")); });
     EXPECT_THAT(m, HasSubstr("u32.tif: unsupported sample type uint of 32 bits"));
     EXPECT_THAT(m, HasSubstr("expected uint8, uint16, int16 or float32"));
+}
+
+// Found with the tiff fuzz harness: OpenImageIO's ImageInput::open tries every format it has on
+// a file its TIFF reader refuses, so a .tif holding a PNG (or a JPEG, an OpenEXR, ...) was read
+// as that format (this PNG: refused for its 4 channels, not for being no TIFF), and fuzzed
+// TIFFs reached every other reader (at some 50 inputs a second).
+// Only a file with a TIFF header is opened, by OpenImageIO's TIFF reader only.
+TEST_F(TiffStackTest, OtherFormatsNamedTifAreRefusedNotReadByAnotherReader) {
+    const std::string png = path("page.png");
+    writeImage(png, Image(4, 4));
+    fs::rename(png, path("page.tif"));
+    std::string m = errorOf([&] { readTiffStack(path("page.tif")); });
+    EXPECT_THAT(m, HasSubstr("page.tif: not a TIFF file (expected the header"));
+    { std::ofstream(path("text.tif")) << "II"; }
+    m = errorOf([&] { readTiffStack(path("text.tif")); });
+    EXPECT_THAT(m, HasSubstr("text.tif: not a TIFF file"));
+    // A TIFF header the TIFF reader cannot read further.
+    {
+        std::ofstream(path("header.tif"), std::ios::binary)
+            << std::string("II*\0\xff\xff\xff\x7f", 8);
+    }
+    m = errorOf([&] { readTiffStack(path("header.tif")); });
+    EXPECT_THAT(m, HasSubstr("header.tif: not a readable TIFF file ("));
 }
