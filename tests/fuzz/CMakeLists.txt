@@ -1,5 +1,6 @@
-# libFuzzer harnesses for fsw's readers, the transfer-function JSON parser and the CLI's option
-# parsing (issue 19). A project of its own, not part of the top-level build:
+# libFuzzer harnesses for fsw's readers, the transfer-function JSON parser, the CLI's option
+# parsing (issue 19) and the viewer's client messages. A project of its own, not part of the
+# top-level build:
 #
 #   cmake -S tests/fuzz -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
 #   cmake --build build-fuzz -j2
@@ -39,7 +40,7 @@ find_package(ZLIB REQUIRED)
 
 # One executable per harness: fuzz_<name> from fuzz_<name>.cpp.
 set(FSW_FUZZ_HARNESSES raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage_detached den
-                       tf_json cli_options)
+                       dicom tiff tf_json cli_options viewer_message)
 foreach(name ${FSW_FUZZ_HARNESSES})
   set(sources fuzz_${name}.cpp)
   if(name STREQUAL "cli_options")
@@ -48,14 +49,20 @@ foreach(name ${FSW_FUZZ_HARNESSES})
     file(GLOB cli_sources ${FSW_ROOT}/host/cli/*.cpp)
     list(FILTER cli_sources EXCLUDE REGEX "/main\\.cpp$")
     list(APPEND sources ${cli_sources})
+  elseif(name STREQUAL "viewer_message")
+    # The viewer's message parser (viewer/state.cpp) by itself: the fsw_viewer library links
+    # the shared libfsw, Boost.Beast and the image encoders, none of which the parser uses.
+    list(APPEND sources ${FSW_ROOT}/viewer/state.cpp)
   endif()
   add_executable(fuzz_${name} ${sources})
   target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FSW_ROOT}/host
-                                                  ${FSW_ROOT}/host/cli)
+                                                  ${FSW_ROOT}/host/cli ${FSW_ROOT}/viewer)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,${FSW_FUZZ_SANITIZERS})
   target_link_libraries(fuzz_${name} PRIVATE fsw_internal ZLIB::ZLIB)
   if(name STREQUAL "cli_options")
     target_link_libraries(fuzz_${name} PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+  elseif(name STREQUAL "viewer_message")
+    target_link_libraries(fuzz_${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
 endforeach()

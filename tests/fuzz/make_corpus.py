@@ -5,7 +5,10 @@ Small valid (and a few nearly valid) inputs of each format with small dims, the 
 readers handle: NRRD raw/gzip/bzip2/ascii/hex encodings, byte and line skips, detached data;
 NIfTI-1 plain and .nii.gz, swapped byte order, scaling; MetaImage attached (ElementDataFile =
 LOCAL) and detached, zlib-compressed, HeaderSize; VolPack .den in both byte orders; raw with
-its layout prefix (tests/fuzz/fuzz_raw.cpp); transfer-function JSON; fsw command lines.
+its layout prefix (tests/fuzz/fuzz_raw.cpp); DICOM files (explicit and implicit VR, big endian,
+RLE, multi-frame, rescaled) and series of them (tests/fuzz/fuzz_dicom.cpp); multi-page TIFFs
+(OpenImageIO's Python module); transfer-function JSON; fsw command lines; fsw view's client
+messages.
 None is over 64 KiB. Deterministic: running it again rewrites the same files.
 
     /usr/bin/python3 tests/fuzz/make_corpus.py [OUT_DIR]   (default: tests/fuzz/corpus)
@@ -318,11 +321,245 @@ def cli_seeds():
     yield "render_nul_separated", b"render\0--method\0classic\0--size\x0064x64"
 
 
+# ---- DICOM (hand-written: no DICOM library in Python here) ----
+TS_EXPLICIT_LE = "1.2.840.10008.1.2.1"
+TS_IMPLICIT_LE = "1.2.840.10008.1.2"
+TS_EXPLICIT_BE = "1.2.840.10008.1.2.2"
+TS_RLE = "1.2.840.10008.1.2.5"
+CT_IMAGE = "1.2.840.10008.5.1.4.1.1.2"
+DICOM_SEPARATOR = b"\nFSW-SLICE\n"  # fuzz_dicom.cpp: between the files of a series
+LONG_VR = {"OB", "OW", "OF", "SQ", "UT", "UN"}
+
+
+def dcm_value(vr, v, big=False):
+    e = ">" if big else "<"
+    if isinstance(v, bytes):
+        b = v
+    elif vr == "US":
+        vs = v if isinstance(v, (list, tuple)) else [v]
+        b = struct.pack(e + "%dH" % len(vs), *vs)
+    elif vr == "UL":
+        b = struct.pack(e + "I", v)
+    else:
+        b = v.encode()
+    if len(b) % 2:
+        b += b"\0" if vr in ("UI", "OB") else b" "
+    return b
+
+
+def dcm_element(group, elem, vr, v, ts=TS_EXPLICIT_LE):
+    big = ts == TS_EXPLICIT_BE and group != 2
+    e = ">" if big else "<"
+    b = dcm_value(vr, v, big)
+    tag = struct.pack(e + "HH", group, elem)
+    if ts == TS_IMPLICIT_LE and group != 2:
+        return tag + struct.pack("<I", len(b)) + b
+    if vr in LONG_VR:
+        return tag + vr.encode() + b"\0\0" + struct.pack(e + "I", len(b)) + b
+    return tag + vr.encode() + struct.pack(e + "H", len(b)) + b
+
+
+def dcm_meta(ts, sop_uid):
+    body = (dcm_element(2, 0x0001, "OB", b"\0\1") +
+            dcm_element(2, 0x0002, "UI", CT_IMAGE) +
+            dcm_element(2, 0x0003, "UI", sop_uid) +
+            dcm_element(2, 0x0010, "UI", ts) +
+            dcm_element(2, 0x0012, "UI", "1.2.826.0.1.3680043.9.7777.1"))
+    return dcm_element(2, 0x0000, "UL", len(body)) + body
+
+
+def packbits_rows(data, row):
+    """RLE (PackBits) of `data`, each row of `row` bytes as literal runs."""
+    out = bytearray()
+    for r in range(0, len(data), row):
+        chunk = data[r:r + row]
+        for i in range(0, len(chunk), 128):
+            lit = chunk[i:i + 128]
+            out.append(len(lit) - 1)
+            out += lit
+    if len(out) % 2:
+        out.append(0x80)  # a no-op byte pads the segment to an even length
+    return bytes(out)
+
+
+def rle_frame(pixels, cols, bytes_per_sample):
+    """One frame of RLE Lossless: the 64-byte header, then a segment per byte of a sample
+    (most significant first)."""
+    n = len(pixels) // bytes_per_sample
+    segments = []
+    for k in reversed(range(bytes_per_sample)):  # little-endian samples: high byte first
+        plane = bytes(pixels[i * bytes_per_sample + k] for i in range(n))
+        segments.append(packbits_rows(plane, cols))
+    offsets, at = [], 64
+    for seg in segments:
+        offsets.append(at)
+        at += len(seg)
+    header = struct.pack("<16I", len(segments), *(offsets + [0] * (15 - len(offsets))))
+    return header + b"".join(segments)
+
+
+def encapsulated(frames):
+    item = lambda b: struct.pack("<HHI", 0xFFFE, 0xE000, len(b)) + b
+    return (struct.pack("<HH", 0x7FE0, 0x0010) + b"OB\0\0" + struct.pack("<I", 0xFFFFFFFF) +
+            item(b"") + b"".join(item(f) for f in frames) +
+            struct.pack("<HHI", 0xFFFE, 0xE0DD, 0))
+
+
+def dicom(rows=8, cols=8, bits=16, signed=False, frames=1, z=0.0, series="1.2.3.4.5.6.1",
+          instance=1, slope=None, intercept=None, spacing_between=None, ts=TS_EXPLICIT_LE,
+          pixels=None, photometric="MONOCHROME2", samples_per_pixel=1, preamble=True,
+          orientation="1\\0\\0\\0\\1\\0", pixel_spacing="0.5\\0.5", position=None):
+    bps = bits // 8
+    n = rows * cols * frames
+    if pixels is None:
+        raw = samples(n, bps, seed=instance)
+        if bps == 2:  # keep samples within BitsStored 12
+            raw = b"".join(struct.pack("<H", (raw[2 * i] | raw[2 * i + 1] << 8) & 0x0FFF)
+                           for i in range(n))
+        pixels = raw
+    sop = "1.2.3.4.5.6.1.%d" % instance
+    el = lambda g, e, vr, v: dcm_element(g, e, vr, v, ts)
+    ds = [el(8, 0x0016, "UI", CT_IMAGE), el(8, 0x0018, "UI", sop), el(8, 0x0060, "CS", "CT")]
+    if spacing_between is not None:
+        ds.append(el(0x18, 0x0050, "DS", "%g" % spacing_between))
+        ds.append(el(0x18, 0x0088, "DS", "%g" % spacing_between))
+    ds += [el(0x20, 0x000D, "UI", "1.2.3.4.5.6"), el(0x20, 0x000E, "UI", series),
+           el(0x20, 0x0013, "IS", str(instance)),
+           el(0x20, 0x0032, "DS", position or "-12.5\\40\\%g" % z),
+           el(0x20, 0x0037, "DS", orientation),
+           el(0x28, 0x0002, "US", samples_per_pixel), el(0x28, 0x0004, "CS", photometric)]
+    if frames > 1:
+        ds.append(el(0x28, 0x0008, "IS", str(frames)))
+    ds += [el(0x28, 0x0010, "US", rows), el(0x28, 0x0011, "US", cols),
+           el(0x28, 0x0030, "DS", pixel_spacing), el(0x28, 0x0100, "US", bits),
+           el(0x28, 0x0101, "US", 12 if bits == 16 else 8),
+           el(0x28, 0x0102, "US", 11 if bits == 16 else 7),
+           el(0x28, 0x0103, "US", 1 if signed else 0)]
+    if intercept is not None:
+        ds.append(el(0x28, 0x1052, "DS", "%g" % intercept))
+    if slope is not None:
+        ds.append(el(0x28, 0x1053, "DS", "%g" % slope))
+    if ts == TS_RLE:
+        frame_bytes = rows * cols * bps
+        ds.append(encapsulated([rle_frame(pixels[k * frame_bytes:(k + 1) * frame_bytes], cols, bps)
+                                for k in range(frames)]))
+    else:
+        ds.append(el(0x7FE0, 0x0010, "OW" if bits == 16 else "OB", pixels))
+    head = (b"\0" * 128 + b"DICM" + dcm_meta(ts, sop)) if preamble else b""
+    return head + b"".join(ds)
+
+
+def dicom_series(marker, files):
+    return marker + DICOM_SEPARATOR.join(files)
+
+
+def dicom_seeds():
+    yield "uint16", dicom()
+    yield "uint8", dicom(bits=8)
+    yield "int16_rescale", dicom(signed=True, slope=2.0, intercept=-1024.0)
+    yield "uint16_rescale_slope_only", dicom(slope=0.5)
+    yield "multi_frame", dicom(frames=3, spacing_between=2.5)
+    yield "multi_frame_int16", dicom(frames=2, signed=True, spacing_between=1.25, intercept=-100)
+    yield "rle_uint16", dicom(ts=TS_RLE)
+    yield "rle_uint8_two_frames", dicom(ts=TS_RLE, bits=8, frames=2, spacing_between=1.0)
+    yield "implicit_vr", dicom(ts=TS_IMPLICIT_LE)
+    yield "explicit_big_endian", dicom(ts=TS_EXPLICIT_BE)
+    yield "no_preamble", dicom(preamble=False, ts=TS_IMPLICIT_LE)
+    yield "truncated_pixels", dicom()[:-40]
+    yield "rgb_refused", dicom(bits=8, photometric="RGB", samples_per_pixel=3,
+                               pixels=samples(8 * 8 * 3))
+    yield "series_3_uint16", dicom_series(b"S", [dicom(z=1.5 * k, instance=k + 1)
+                                                 for k in range(3)])
+    yield "series_3_tilted", dicom_series(
+        b"S", [dicom(position="%g\\%g\\0" % (0.6 * k, 0.8 * k), instance=k + 1,
+                     orientation="0\\0\\1\\0.8\\-0.6\\0") for k in range(3)])
+    yield "series_2_int16_rescale_file", dicom_series(
+        b"F", [dicom(z=2.0 * k, instance=k + 1, signed=True, slope=1.0, intercept=-1024.0)
+               for k in range(2)])
+    yield "series_2_two_uids", dicom_series(
+        b"S", [dicom(z=k, instance=k + 1, series="1.2.3.%d" % k) for k in range(2)])
+    yield "series_3_uneven", dicom_series(b"S", [dicom(z=z, instance=k + 1)
+                                                 for k, z in enumerate((0, 1, 3))])
+    yield "series_2_duplicate", dicom_series(b"F", [dicom(z=0, instance=k + 1)
+                                                    for k in range(2)])
+    yield "series_2_mixed_sizes", dicom_series(
+        b"S", [dicom(z=0, instance=1), dicom(rows=4, z=1, instance=2)])
+
+
+# ---- TIFF stacks (OpenImageIO's Python module) ----
+def tiff(pages, fmt="uint16", compression="none", tile=None, channels=1, size=8):
+    import numpy
+    import OpenImageIO as oiio
+    import tempfile
+    dtype = {"uint8": numpy.uint8, "uint16": numpy.uint16, "int16": numpy.int16,
+             "float": numpy.float32, "double": numpy.float64}[fmt]
+    specs = []
+    for _ in range(pages):
+        spec = oiio.ImageSpec(size, size, channels, fmt)
+        spec.attribute("compression", compression)
+        spec.attribute("Software", "fsw fuzz seed")
+        spec.attribute("DateTime", "2024:01:01 00:00:00")
+        if tile:
+            spec.tile_width = spec.tile_height = tile
+        specs.append(spec)
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "seed.tif")
+        out = oiio.ImageOutput.create(path)
+        assert out.open(path, specs), out.geterror()
+        for k in range(pages):
+            if k:
+                assert out.open(path, specs[k], "AppendSubimage"), out.geterror()
+            if fmt == "float" or fmt == "double":
+                n = size * size * channels
+                px = numpy.array([0.25 * ((i + k) % 9) - 1.0 for i in range(n)])
+            else:
+                px = numpy.frombuffer(samples(size * size * channels, seed=k + 1), numpy.uint8)
+            assert out.write_image(px.astype(dtype).reshape(size, size, channels)), out.geterror()
+        out.close()
+        with open(path, "rb") as f:
+            return f.read()
+
+
+def tiff_seeds():
+    yield "uint8_1", tiff(1, "uint8")
+    yield "uint16_3", tiff(3, "uint16")
+    yield "int16_2", tiff(2, "int16")
+    yield "float_2", tiff(2, "float")
+    yield "uint8_3_lzw", tiff(3, "uint8", "lzw")
+    yield "uint16_2_zip", tiff(2, "uint16", "zip")
+    yield "float_1_tiled_16x16", tiff(1, "float", tile=16, size=16)  # tiles: multiples of 16
+    yield "uint8_2_packbits", tiff(2, "uint8", "packbits")
+    yield "rgb_refused", tiff(1, "uint8", channels=3)
+    yield "double_refused", tiff(1, "double")
+    yield "truncated", tiff(3, "uint16")[:300]
+
+
+# ---- fsw view's client messages (web/PROTOCOL.md) ----
+def viewer_message_seeds():
+    yield "view", b'{"type":"view","azimuth":-45.5,"elevation":10,"roll":5,"zoom":1.5,' \
+                  b'"width":640,"height":480,"input":7}'
+    yield "view_partial", b'{"type":"view","width":16,"height":4096}'
+    yield "tf_points", (b'{"type":"tf","editing":true,"points":[{"x":0,"rgb":[0,0,0],"alpha":0},'
+                        b'{"x":0.3,"rgb":[1,0.5,0.2],"alpha":0.05},'
+                        b'{"x":1,"rgb":[1,1,1],"alpha":0.9}]}')
+    yield "tf_preset", b'{"type":"tf","preset":"iso-peak","editing":false}'
+    yield "settings", (b'{"type":"settings","fast":"preintegrated","quality":"spatial",'
+                       b'"backend":"cpu","device":0,"step":0.25,"fourierZoom":2,"window":"hann",'
+                       b'"classify":"preintegrated","shading":true,"refine":false}')
+    yield "settings_opencl", (b'{"type":"settings","backend":"opencl","device":3,'
+                              b'"quality":"fourier","window":"bartlett","fourierZoom":0}')
+    yield "refine", b'{"type":"refine"}'
+    yield "bad_field", b'{"type":"view","pan":1}'
+    yield "bad_json", b'{"type":"view","azimuth":'
+    yield "bad_value_text", ('{"type":"settings","window":"%s"}' % ("\u20ac" * 30)).encode()
+
+
 HARNESSES = {
     "raw": raw_seeds, "nrrd": nrrd_seeds, "nrrd_detached": nrrd_detached_seeds,
     "nifti": nifti_seeds, "nifti_gz": nifti_gz_seeds, "metaimage": metaimage_seeds,
-    "metaimage_detached": metaimage_detached_seeds, "den": den_seeds, "tf_json": tf_json_seeds,
-    "cli_options": cli_seeds,
+    "metaimage_detached": metaimage_detached_seeds, "den": den_seeds, "dicom": dicom_seeds,
+    "tiff": tiff_seeds, "tf_json": tf_json_seeds, "cli_options": cli_seeds,
+    "viewer_message": viewer_message_seeds,
 }
 
 
