@@ -3,19 +3,47 @@
 # SECONDS (default 60) on its corpus: a copy of tests/fuzz/corpus/<harness> in
 # build-fuzz/corpus/<harness> (kept between runs, so it grows; the repository's seeds are never
 # written), with the inputs of tests/fuzz/regressions/<harness> replayed first.
-#   bash scripts/fuzz.sh [SECONDS]
+#   bash scripts/fuzz.sh [--only a,b] [SECONDS]
 # Fails (exit 1) on any crash, sanitizer report, leak, input slower than 5 s or over 2 GiB; the
 # failing input is in build-fuzz/artifacts/<harness>/. Prints a line per harness (executions,
 # executions per second, coverage: libFuzzer's cov and ft, corpus size) and writes them to
 # build-fuzz/fuzz-summary.json. FSW_FUZZ_JOBS harnesses run at a time (default: the CPUs, at
-# most 2); FSW_FUZZ_HARNESSES="nrrd den" runs some only.
+# most 2); --only dicom,tiff (or FSW_FUZZ_HARNESSES="nrrd den") runs some only.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seconds="${1:-60}"
-if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
-  echo "usage: bash scripts/fuzz.sh [SECONDS]  (SECONDS: a whole number >= 1)" >&2
+usage() {
+  echo "usage: bash scripts/fuzz.sh [--only HARNESS,...] [SECONDS]  (SECONDS: a whole number" \
+       ">= 1)" >&2
   exit 2
+}
+only=""
+seconds=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --only) [ $# -ge 2 ] || usage; only="$2"; shift 2 ;;
+    --only=*) only="${1#--only=}"; shift ;;
+    *) [ -z "$seconds" ] || usage; seconds="$1"; shift ;;
+  esac
+done
+seconds="${seconds:-60}"
+if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then usage; fi
+harnesses=(raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage_detached den dicom tiff
+           tf_json cli_options viewer_message)
+all=" ${harnesses[*]} "
+if [ -n "$only" ]; then
+  IFS=, read -r -a harnesses <<<"$only"
+elif [ -n "${FSW_FUZZ_HARNESSES:-}" ]; then
+  read -r -a harnesses <<<"$FSW_FUZZ_HARNESSES"
 fi
+for h in "${harnesses[@]}"; do
+  if [[ "$all" != *" $h "* ]]; then
+    echo "fuzz: no harness '$h' (expected some of:$all)" >&2
+    exit 2
+  fi
+done
+declare -A dict=([nrrd]=nrrd [nrrd_detached]=nrrd [metaimage]=metaimage
+                 [metaimage_detached]=metaimage [dicom]=dicom [tf_json]=tf_json
+                 [cli_options]=cli [viewer_message]=viewer_message)
 start=$(date +%s)
 bash "$root/scripts/install-deps.sh"
 
@@ -27,14 +55,11 @@ if [ -f "$build/CMakeCache.txt" ] && ! grep -q "^CMAKE_GENERATOR:INTERNAL=${gene
 fi
 cmake -S "$root/tests/fuzz" -B "$build" "${generator[@]}" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null
-cmake --build "$build" -j"$(nproc)"
+targets=()
+for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
+cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 built=$(date +%s)
 
-harnesses=(raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage_detached den tf_json
-           cli_options)
-if [ -n "${FSW_FUZZ_HARNESSES:-}" ]; then read -r -a harnesses <<<"$FSW_FUZZ_HARNESSES"; fi
-declare -A dict=([nrrd]=nrrd [nrrd_detached]=nrrd [metaimage]=metaimage
-                 [metaimage_detached]=metaimage [tf_json]=tf_json [cli_options]=cli)
 jobs="${FSW_FUZZ_JOBS:-$(nproc)}"
 if [ -z "${FSW_FUZZ_JOBS:-}" ] && [ "$jobs" -gt 2 ]; then jobs=2; fi
 
