@@ -15,7 +15,9 @@
 // where any slice's is not 1/0, else the stored type (uint8, uint16, int16). Refused, naming
 // the files: mixed sizes or pixel formats, missing or duplicated positions, uneven spacing,
 // differing orientations or pixel spacings, photometric interpretations other than
-// MONOCHROME1/2, bits allocated other than 8 (unsigned) or 16, pixel data GDCM cannot decode.
+// MONOCHROME1/2, bits allocated other than 8 (unsigned) or 16, pixel data GDCM cannot decode,
+// and files whose element structure is malformed (checked before GDCM parses a file: GDCM's
+// assertions abort on some; see StructureCheck).
 #include <gdcmAttribute.h>
 #include <gdcmDataSet.h>
 #include <gdcmFile.h>
@@ -421,7 +423,10 @@ class StructureCheck {
                 continue;
             }
             if (pixelData && depth == 0 && h.length > end - h.value) {
-                at = end;  // pixel data cut short: refused by readHeader, naming the sizes
+                // Pixel data cut short: refused by readHeader, naming the sizes.
+                pixelDataCut_ = true;
+                pixelDataLength_ = h.length;
+                at = end;
                 continue;
             }
             if (h.length > end - h.value)
@@ -488,9 +493,17 @@ class StructureCheck {
         bad(at, "encapsulated pixel data without its sequence delimiter");
     }
 
+  public:
+    // The data set's PixelData (7FE0,0010) declares more bytes than the file holds: its length.
+    bool pixelDataCut() const { return pixelDataCut_; }
+    uint32_t pixelDataLength() const { return pixelDataLength_; }
+
+  private:
     std::string path_;
     uint64_t size_;
     std::ifstream in_;
+    bool pixelDataCut_ = false;
+    uint32_t pixelDataLength_ = 0;
 };
 
 // An unsigned short element (US) of the data set; `absent` when missing or empty. The
@@ -537,7 +550,8 @@ std::string transferSyntaxName(const gdcm::TransferSyntax& ts) {
 
 // The header of an image file; false for DICOM files that hold no image (no Rows).
 bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
-    StructureCheck(path).run();
+    StructureCheck structure(path);
+    structure.run();
     r.SetFileName(path.c_str());
     // Up to the pixel data's value, which is left unread: the stream stops where it starts.
     if (!r.ReadUpToTag(kPixelData, {kPixelData}))
@@ -608,6 +622,13 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
           << " samples of " << h.bitsAllocated << " bits need " << need
           << " bytes, the file has only " << pixelBytes << " after its PixelData (7FE0,0010) "
           << "header (of " << fileBytes << " bytes in all)";
+        io::fail(path, s.str());
+    }
+    // GDCM allocates the length the element declares, however short the file.
+    if (structure.pixelDataCut()) {
+        std::ostringstream s;
+        s << "truncated pixel data: PixelData (7FE0,0010) declares " << structure.pixelDataLength()
+          << " bytes, the file has only " << pixelBytes << " after its header";
         io::fail(path, s.str());
     }
     return true;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -358,6 +359,31 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
     { std::ofstream(path("text.dcm")) << "just some text, no preamble and no DICM magic"; }
     m = errorOf([&] { readDicom(path("text.dcm")); });
     EXPECT_THAT(m, HasSubstr("text.dcm: not a DICOM file"));
+}
+
+// Found by the dicom fuzz harness (tests/fuzz/regressions/dicom/oom-pixel-data-length-past-the-
+// end): PixelData declaring far more bytes than the file holds, the samples the image needs all
+// there: GDCM allocated the declared length (2.6 GiB) while reading the pixels.
+TEST_F(DicomTest, PixelDataDeclaringMoreBytesThanTheFileHoldsIsRefusedBeforeGdcmAllocates) {
+    test::DicomImage d;
+    d.columns = d.rows = 4;
+    d.samples.assign(4 * 4 * 2, 1);
+    test::writeDicom(path("long.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    std::string bytes;
+    {
+        std::ifstream in(path("long.dcm"), std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::string pixelData("\xe0\x7f\x10\x00OW\0\0", 8);
+    const std::size_t at = bytes.rfind(pixelData);
+    ASSERT_NE(at, std::string::npos);
+    const uint32_t length = 0xA0000000u;
+    std::memcpy(&bytes[at + 8], &length, 4);
+    { std::ofstream(path("long.dcm"), std::ios::binary) << bytes; }
+    const std::string m = errorOf([&] { readDicom(path("long.dcm")); });
+    EXPECT_THAT(m, HasSubstr("long.dcm: truncated pixel data: PixelData (7FE0,0010) declares "
+                             "2684354560 bytes, the file has only 32 after its header"));
 }
 
 TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
