@@ -44,10 +44,11 @@ set(FSW_FUZZ_HARNESSES raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage
 foreach(name ${FSW_FUZZ_HARNESSES})
   set(sources fuzz_${name}.cpp)
   if(name STREQUAL "cli_options")
-    # The tool's option parsing (host/cli) without its main(): the harness builds the same
-    # CLI::App and stops after the checks that precede the render.
+    # The tool's option parsing (host/cli) without its main() and without `fsw view` (the
+    # viewer's server, which the harness does not add): the harness builds the same CLI::App
+    # and stops after the checks that precede the render.
     file(GLOB cli_sources ${FSW_ROOT}/host/cli/*.cpp)
-    list(FILTER cli_sources EXCLUDE REGEX "/main\\.cpp$")
+    list(FILTER cli_sources EXCLUDE REGEX "/(main|view_command)\\.cpp$")
     list(APPEND sources ${cli_sources})
   elseif(name STREQUAL "viewer_message")
     # The viewer's message parser (viewer/state.cpp) by itself: the fsw_viewer library links
