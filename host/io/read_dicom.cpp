@@ -216,6 +216,7 @@ class StructureCheck {
             return;  // deflated: GDCM inflates it
         else if (ts.empty())
             syntax = guess(at);
+        rle_ = ts == "1.2.840.10008.1.2.5";
         elements(at, size_, syntax, 0, false);
     }
 
@@ -476,9 +477,28 @@ class StructureCheck {
         return at;
     }
 
+    // An RLE Lossless frame's header (PS3.5 G.3.1): 1 to 15 segments, the first at byte 64,
+    // each after the one before and inside the fragment. gdcm::RLECodec divides by zero (SIGFPE)
+    // on some that are not.
+    void rleHeader(uint64_t at, uint32_t length) {
+        uint8_t b[64];
+        if (length < 64 || !read(at, b, 64)) bad(at, "an RLE frame without its 64-byte header");
+        const auto u32 = [&](int k) {
+            return uint32_t(b[4 * k]) | uint32_t(b[4 * k + 1]) << 8 | uint32_t(b[4 * k + 2]) << 16 |
+                   uint32_t(b[4 * k + 3]) << 24;
+        };
+        const uint32_t n = u32(0);
+        bool ok = n >= 1 && n <= 15 && u32(1) == 64;
+        for (uint32_t k = 1; ok && k <= n; ++k)
+            ok = u32(int(k)) < length && (k == 1 || u32(int(k)) > u32(int(k) - 1));
+        if (!ok) bad(at, "an RLE frame header whose segment count or offsets are not valid");
+        rleSegments_.push_back(n);
+    }
+
     // Encapsulated pixel data: fragments of defined length up to the sequence delimiter.
     uint64_t fragments(uint64_t at, uint64_t end, Syntax s) {
         const Syntax tags = s == Syntax::ExplicitBE ? Syntax::ExplicitBE : Syntax::ImplicitLE;
+        bool offsetTable = true;  // the first item: the basic offset table
         while (at < end) {
             const Header h = header(at, end, tags);
             if (h.group == 0xFFFE && h.element == 0xE0DD) {
@@ -488,6 +508,8 @@ class StructureCheck {
             if (h.group != 0xFFFE || h.element != 0xE000 || h.length == 0xFFFFFFFF ||
                 h.length > end - h.value)
                 bad(at, "an encapsulated pixel data fragment that is not an item inside the file");
+            if (rle_ && !offsetTable) rleHeader(h.value, h.length);
+            offsetTable = false;
             at = h.value + h.length;
         }
         bad(at, "encapsulated pixel data without its sequence delimiter");
@@ -496,6 +518,8 @@ class StructureCheck {
   public:
     // The data set's PixelData (7FE0,0010) declares more bytes than the file holds: its length.
     bool pixelDataCut() const { return pixelDataCut_; }
+    // RLE Lossless: the segment count of each frame (fragment) in the file's order.
+    const std::vector<uint32_t>& rleSegments() const { return rleSegments_; }
     uint32_t pixelDataLength() const { return pixelDataLength_; }
 
   private:
@@ -503,6 +527,8 @@ class StructureCheck {
     uint64_t size_;
     std::ifstream in_;
     bool pixelDataCut_ = false;
+    bool rle_ = false;
+    std::vector<uint32_t> rleSegments_;
     uint32_t pixelDataLength_ = 0;
 };
 
@@ -623,6 +649,21 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
           << " bytes, the file has only " << pixelBytes << " after its PixelData (7FE0,0010) "
           << "header (of " << fileBytes << " bytes in all)";
         io::fail(path, s.str());
+    }
+    // RLE Lossless: a fragment per frame, a segment per byte of a sample.
+    if (ts == gdcm::TransferSyntax::RLELossless) {
+        const std::vector<uint32_t>& segments = structure.rleSegments();
+        const bool ok = segments.size() == h.frames &&
+                        std::all_of(segments.begin(), segments.end(),
+                                    [&](uint32_t n) { return n == h.bitsAllocated / 8; });
+        if (!ok) {
+            std::ostringstream s;
+            s << "RLE pixel data of " << segments.size() << " fragments (segments "
+              << (segments.empty() ? 0 : segments.front()) << " in the first) for " << h.frames
+              << " frames of " << h.bitsAllocated
+              << "-bit samples (expected a fragment per frame, a segment per byte of a sample)";
+            io::fail(path, s.str());
+        }
     }
     // GDCM allocates the length the element declares, however short the file.
     if (structure.pixelDataCut()) {

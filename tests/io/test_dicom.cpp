@@ -386,6 +386,37 @@ TEST_F(DicomTest, PixelDataDeclaringMoreBytesThanTheFileHoldsIsRefusedBeforeGdcm
                              "2684354560 bytes, the file has only 32 after its header"));
 }
 
+// Found by the dicom fuzz harness (tests/fuzz/regressions/dicom/crash-gdcm-rle-division-by-
+// zero): an RLE frame header GDCM's RLE codec divided by zero on (SIGFPE). The headers are
+// checked first: 1 to 15 segments at valid offsets, one per byte of a sample.
+TEST_F(DicomTest, RleFrameHeadersAreCheckedBeforeGdcmDecodesThem) {
+    test::DicomImage d;
+    d.columns = d.rows = 4;
+    d.samples.assign(4 * 4 * 2, 1);
+    d.syntax = gdcm::TransferSyntax::RLELossless;
+    test::writeDicom(path("rle.dcm"), d);
+    ASSERT_FALSE(HasFatalFailure());
+    std::string bytes;
+    {
+        std::ifstream in(path("rle.dcm"), std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    // The frame's header: the segment count (2: 16-bit samples), then offset 64.
+    const std::string header("\x02\0\0\0\x40\0\0\0", 8);
+    const std::size_t at = bytes.rfind(header);
+    ASSERT_NE(at, std::string::npos);
+    for (const uint32_t segments : {0u, 16u, 1u}) {
+        std::string edited = bytes;
+        std::memcpy(&edited[at], &segments, 4);
+        { std::ofstream(path("rle.dcm"), std::ios::binary) << edited; }
+        const std::string m = errorOf([&] { readDicom(path("rle.dcm")); });
+        EXPECT_THAT(m, HasSubstr("rle.dcm: ")) << segments;
+        EXPECT_THAT(m, HasSubstr(segments == 1 ? "RLE pixel data of 1 fragments (segments 1"
+                                               : "an RLE frame header whose segment count"))
+            << segments;
+    }
+}
+
 TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
     test::DicomImage d;
     d.columns = d.rows = 4;
