@@ -677,6 +677,11 @@ bool readHeader(const std::string& path, FileHeader& h, gdcm::Reader& r) {
 
 // The slices of a file: positions, orientation, spacing and rescale per frame.
 std::vector<Slice> slicesOf(const FileHeader& h, std::size_t fileIndex, const gdcm::DataSet& ds) {
+    // RescaleIntercept without RescaleSlope (DICOM has them together): gdcm::ImageHelper asserts
+    // on the slope of 0 it then reads (found by fuzz_dicom).
+    if (ds.FindDataElement(kRescaleIntercept) && !ds.FindDataElement(kRescaleSlope))
+        io::fail(h.path,
+                 "RescaleIntercept (0028,1052) without RescaleSlope (0028,1053) (expected both)");
     std::vector<Slice> out;
     for (unsigned k = 0; k < h.frames; ++k) {
         Slice s;

@@ -459,7 +459,8 @@ def dicom_seeds():
     yield "int16_rescale", dicom(signed=True, slope=2.0, intercept=-1024.0)
     yield "uint16_rescale_slope_only", dicom(slope=0.5)
     yield "multi_frame", dicom(frames=3, spacing_between=2.5)
-    yield "multi_frame_int16", dicom(frames=2, signed=True, spacing_between=1.25, intercept=-100)
+    yield "multi_frame_int16", dicom(frames=2, signed=True, spacing_between=1.25, slope=1,
+                                     intercept=-100)
     yield "rle_uint16", dicom(ts=TS_RLE)
     yield "rle_uint8_two_frames", dicom(ts=TS_RLE, bits=8, frames=2, spacing_between=1.0)
     yield "implicit_vr", dicom(ts=TS_IMPLICIT_LE)

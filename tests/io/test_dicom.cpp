@@ -355,6 +355,16 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
     fs::resize_file(f, 300);
     m = errorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("cut.dcm: malformed DICOM file: "));
+    // RescaleIntercept without RescaleSlope: gdcm::ImageHelper asserts on the slope of 0.
+    f = write("icpt.dcm", [](gdcm::DataSet& ds) {
+        test::insertText(ds, gdcm::Tag(0x0028, 0x1052), "-100", gdcm::VR::DS);
+        ds.Remove(gdcm::Tag(0x0028, 0x1053));
+    });
+    ASSERT_FALSE(HasFatalFailure());
+    for (const auto& e : fs::directory_iterator(dir_))  // a file is read with its folder
+        if (e.path().filename() != "icpt.dcm") fs::remove(e.path());
+    m = errorOf([&] { readDicom(f); });
+    EXPECT_THAT(m, HasSubstr("icpt.dcm: RescaleIntercept (0028,1052) without RescaleSlope"));
     // Not a DICOM file at all, named .dcm.
     { std::ofstream(path("text.dcm")) << "just some text, no preamble and no DICM magic"; }
     m = errorOf([&] { readDicom(path("text.dcm")); });
