@@ -5,7 +5,8 @@
 // microscopy tools export them. Samples: one channel of uint8, uint16, int16 or float32, the
 // same size and type on every page; multichannel pages, other sample types, volume TIFFs
 // (depth > 1) and mismatched pages are refused, naming the page or file. Every page's header
-// is read before the volume is allocated. The spacing is 1 1 1 (TIFF resolution tags are
+// is read before the volume is allocated. Only files with a TIFF header are opened, by
+// OpenImageIO's TIFF reader (no other format's). The spacing is 1 1 1 (TIFF resolution tags are
 // per-inch print sizes, not voxel spacings).
 #include <OpenImageIO/imageio.h>
 
@@ -32,6 +33,7 @@ struct Page {
     int subimage = 0;
     int width = 0, height = 0, depth = 1, channels = 0;
     OIIO::TypeDesc format;
+    bool compressed = false;
 };
 
 std::string pageName(const Page& p, bool multiPage) {
@@ -74,6 +76,8 @@ Page pageOf(const std::string& path, int subimage, const OIIO::ImageSpec& spec) 
     p.depth = spec.depth;
     p.channels = spec.nchannels;
     p.format = spec.format;
+    const std::string compression = spec.get_string_attribute("compression", "none");
+    p.compressed = !compression.empty() && compression != "none";
     return p;
 }
 
@@ -209,6 +213,25 @@ Volume readTiffStack(const std::string& path, const ReadOptions& options, ReadIn
     const ScalarType type = scalarTypeOf(first, multiPage);
     const Dims dims{first.width, first.height, int64_t(pages.size())};
     checkVolumeSize(dims, scalarSize(type), path);
+    // The samples must fit in the files: as stored, or compressed at most 4096:1 (beyond what
+    // LZW, Deflate and PackBits reach). A small file declaring huge pages asked for gigabytes
+    // here (found by fuzz_tiff).
+    uint64_t fileBytes = 0;
+    bool compressed = false;
+    for (const Page& p : pages) {
+        if (folder || &p == &pages.front()) fileBytes += io::fileSize(p.path);
+        compressed = compressed || p.compressed;
+    }
+    const uint64_t need =
+        uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * scalarSize(type);
+    if (need / (compressed ? 4096 : 1) > fileBytes) {
+        std::ostringstream s;
+        s << first.width << "x" << first.height << "x" << pages.size() << " samples of "
+          << scalarSize(type) << " bytes need " << need << " bytes, more than the " << fileBytes
+          << " bytes of the file" << (folder ? "s" : "")
+          << (compressed ? " could hold compressed" : " hold") << " (truncated or corrupt pages?)";
+        io::fail(path, s.str());
+    }
     Volume v(dims, type);
     const std::size_t sliceBytes = std::size_t(first.width) * first.height * scalarSize(type);
     std::unique_ptr<OIIO::ImageInput> in;

@@ -161,3 +161,15 @@ TEST_F(TiffStackTest, OtherFormatsNamedTifAreRefusedNotReadByAnotherReader) {
     m = errorOf([&] { readTiffStack(path("header.tif")); });
     EXPECT_THAT(m, HasSubstr("header.tif: not a readable TIFF file ("));
 }
+
+// Found by the tiff fuzz harness (tests/fuzz/regressions/tiff/oom-huge-pages-in-a-small-file): a
+// TIFF of a few hundred bytes declaring pages of 8 GiB in all, allocated before reading them.
+TEST_F(TiffStackTest, PagesMoreThanTheFileCanHoldAreRefusedBeforeAllocating) {
+    const std::string input = std::string(FSW_KERNELS_DIR) +
+                              "/../tests/fuzz/regressions/tiff/oom-huge-pages-in-a-small-file";
+    ASSERT_TRUE(fs::exists(input)) << input;
+    fs::copy_file(input, path("huge.tif"));
+    const std::string m = errorOf([&] { readTiffStack(path("huge.tif")); });
+    EXPECT_THAT(m, HasSubstr("huge.tif: "));
+    EXPECT_THAT(m, HasSubstr("bytes of the file"));
+}
