@@ -86,7 +86,8 @@ FSW_API Volume readDen(const std::string& path, const ReadOptions& options,
 // from PixelSpacing and the positions; RescaleSlope/Intercept applied (float32 when not 1/0,
 // else uint8, uint16 or int16 as stored). InputError naming the files for mixed sizes or
 // pixel formats, missing or duplicated positions, uneven spacing (relative 1e-3), colour or
-// unsupported bit depths, several series in a folder, pixel data GDCM cannot decode.
+// unsupported bit depths, several series in a folder, pixel data GDCM cannot decode, a
+// malformed element structure (checked before GDCM parses the file).
 FSW_API Volume readDicom(const std::string& path);
 // (DICOM series and TIFF stacks have one frame and one component: other indices are refused.)
 FSW_API Volume readDicom(const std::string& path, const ReadOptions& options,
@@ -94,7 +95,8 @@ FSW_API Volume readDicom(const std::string& path, const ReadOptions& options,
 // A TIFF stack (OpenImageIO): a multi-page TIFF (a slice per page) or a folder of
 // single-page TIFFs (a slice per file, natural name order: slice2 before slice10). One
 // channel of uint8, uint16, int16 or float32; spacing 1 1 1. InputError naming the page or
-// file for multichannel pages, other types, pages of different sizes or types.
+// file for multichannel pages, other types, pages of different sizes or types, files without
+// a TIFF header (OpenImageIO's TIFF reader only: a .tif holding a PNG is refused).
 FSW_API Volume readTiffStack(const std::string& path);
 FSW_API Volume readTiffStack(const std::string& path, const ReadOptions& options,
                              ReadInfo* info = nullptr);
