@@ -27,7 +27,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   build="$root/build-asan"
   extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF
          -DFSW_BUILD_PYTHON=OFF)  # a Python interpreter does not load an ASan library
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
+  # use_sigaltstack=0: GCC 12's ASan runtime fails a CHECK ("unable to unmap") unmapping a
+  # thread's alternate signal stack when the viewer server's threads exit (ViewerServer.*);
+  # with it off those tests pass clean (stack overflows are then reported as plain SEGVs).
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:use_sigaltstack=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
   # A failed test runs once more (a real failure fails both times; ctest lists the retries).
