@@ -115,7 +115,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 target_link_libraries(fsw_objects PUBLIC Threads::Threads PRIVATE ${FSW_PRIVATE_DEPS})
 # OpenCL backend: kernels/*.cl embedded at build time.
-include(FswEmbedKernels)
+include(FswEmbed)
 fsw_embed_kernels(fsw_objects ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
 
 add_library(fsw SHARED $<TARGET_OBJECTS:fsw_objects>)

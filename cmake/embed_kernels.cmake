@@ -1,10 +1,10 @@
-# Script mode (cmake -P): writes OUTPUT, a C++ file that embeds each file of KERNEL_FILES
+# Script mode (cmake -P): writes OUTPUT, a C++ file that embeds each file of FILES
 # ('|'-separated .cl paths) as a raw string literal, keyed by its stem ("classic" for
 # kernels/classic.cl), and defines fsw::opencl::kernelSource / kernelNames.
-if(NOT DEFINED KERNEL_FILES OR NOT DEFINED OUTPUT)
-  message(FATAL_ERROR "embed_kernels.cmake: pass -DKERNEL_FILES=a.cl|b.cl -DOUTPUT=file.cpp")
+if(NOT DEFINED FILES OR NOT DEFINED OUTPUT)
+  message(FATAL_ERROR "embed_kernels.cmake: pass -DFILES=a.cl|b.cl -DOUTPUT=file.cpp")
 endif()
-string(REPLACE "|" ";" files "${KERNEL_FILES}")
+string(REPLACE "|" ";" files "${FILES}")
 set(delim "fsw_cl_")
 set(body "")
 set(entries "")

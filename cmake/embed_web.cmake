@@ -1,10 +1,10 @@
-# Script mode (cmake -P): writes OUTPUT, a C++ file that embeds each file of WEB_FILES
+# Script mode (cmake -P): writes OUTPUT, a C++ file that embeds each file of FILES
 # ('|'-separated paths, the files of web/) as bytes, keyed by its file name, and defines
 # fsw::viewer::findAsset / assetNames (viewer/assets.hpp).
-if(NOT DEFINED WEB_FILES OR NOT DEFINED OUTPUT)
-  message(FATAL_ERROR "embed_web.cmake: pass -DWEB_FILES=a.html|b.js -DOUTPUT=file.cpp")
+if(NOT DEFINED FILES OR NOT DEFINED OUTPUT)
+  message(FATAL_ERROR "embed_web.cmake: pass -DFILES=a.html|b.js -DOUTPUT=file.cpp")
 endif()
-string(REPLACE "|" ";" files "${WEB_FILES}")
+string(REPLACE "|" ";" files "${FILES}")
 set(body "")
 set(entries "")
 foreach(f IN LISTS files)

@@ -8,18 +8,10 @@ pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 file(GLOB FSW_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB FSW_WEB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*.html
      ${PROJECT_SOURCE_DIR}/web/*.js ${PROJECT_SOURCE_DIR}/web/*.css ${PROJECT_SOURCE_DIR}/web/*.svg)
-list(SORT FSW_WEB_FILES)
-set(FSW_WEB_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/fsw_web_embedded.cpp)
-string(REPLACE ";" "|" FSW_WEB_ARG "${FSW_WEB_FILES}")
-add_custom_command(
-  OUTPUT ${FSW_WEB_EMBEDDED}
-  COMMAND ${CMAKE_COMMAND} "-DWEB_FILES=${FSW_WEB_ARG}" "-DOUTPUT=${FSW_WEB_EMBEDDED}"
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_web.cmake
-  DEPENDS ${FSW_WEB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_web.cmake
-  COMMENT "Embedding the viewer's page (web/)"
-  VERBATIM)
-
-add_library(fsw_viewer STATIC ${FSW_VIEWER_SOURCES} ${FSW_WEB_EMBEDDED})
+add_library(fsw_viewer STATIC ${FSW_VIEWER_SOURCES})
+fsw_embed_files(fsw_viewer ${PROJECT_SOURCE_DIR}/cmake/embed_web.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/generated/fsw_web_embedded.cpp
+                "Embedding the viewer's page (web/)" ${FSW_WEB_FILES})
 target_compile_options(fsw_viewer PRIVATE ${FSW_WARNINGS})
 target_include_directories(fsw_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fsw_viewer PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW

@@ -1,7 +1,5 @@
 #include "frame_loop.hpp"
 
-#include <cstring>
-
 #include "encode.hpp"
 #include "fsw/backend.hpp"
 #include "fsw/error.hpp"
@@ -89,14 +87,13 @@ void FrameLoop::fastLoop() {
         guard.unlock();
         const Method method = s.state.settings.fast;
         try {
-            const RenderOptions options = renderOptions(method, s.state.settings, s.state.tfEditing);
-            scene_.prepare(options, s.state.tf);  // once per method
             RenderStats stats;
             const Clock::time_point t0 = Clock::now();
-            scene_.render(options, s.state.tf, cameraView(s.state.camera), image, &stats, nullptr);
-            sendFrame(s, "fast", method, image, stats, msSince(t0));
+            scene_.render(renderOptions(method, s.state.settings, s.state.tfEditing), s.state.tf,
+                          cameraView(s.state.camera), image, &stats, nullptr);
+            sendFrame(s, false, method, image, stats, msSince(t0));
         } catch (const std::exception& e) {
-            sendError(std::string("fast frame (") + methodKey(method) + "): " + e.what());
+            sendError(std::string("fast frame (") + methodName(method) + "): " + e.what());
         }
         guard.lock();
         fastDone_ = s.version;
@@ -109,6 +106,7 @@ bool FrameLoop::qualityDue() const {
 }
 
 void FrameLoop::qualityLoop() {
+    Image image;
     std::unique_lock<std::mutex> guard(lock_);
     {
         // While the first fast frames are looked at: the quality method's preprocessing.
@@ -134,15 +132,14 @@ void FrameLoop::qualityLoop() {
         cancel_ = false;
         qualityRunning_ = s.version;
         guard.unlock();
-        renderQuality(s);
+        renderQuality(s, image);
         guard.lock();
         qualityRunning_ = 0;
     }
 }
 
-void FrameLoop::renderQuality(const Snapshot& s) {
+void FrameLoop::renderQuality(const Snapshot& s, Image& image) {
     const Method method = s.state.settings.quality;
-    static thread_local Image image;
     RenderControl control;
     Clock::time_point lastSent;
     double lastFraction = -1;
@@ -161,21 +158,20 @@ void FrameLoop::renderQuality(const Snapshot& s) {
         const Clock::time_point t0 = Clock::now();
         scene_.render(renderOptions(method, s.state.settings, false), s.state.tf,
                       cameraView(s.state.camera), image, &stats, &control);
-        sendFrame(s, "quality", method, image, stats, msSince(t0));
+        sendFrame(s, true, method, image, stats, msSince(t0));
     } catch (const Cancelled&) {
         done = false;
         sink_(textMessage({{"type", "cancelled"}, {"seq", s.version}}));
     } catch (const std::exception& e) {
-        sendError(std::string("quality frame (") + methodKey(method) + "): " + e.what());
+        sendError(std::string("quality frame (") + methodName(method) + "): " + e.what());
     }
     std::lock_guard<std::mutex> guard(lock_);
     if (done) qualityDone_ = s.version;
 }
 
-void FrameLoop::sendFrame(const Snapshot& s, const char* kind, Method method, const Image& image,
+void FrameLoop::sendFrame(const Snapshot& s, bool quality, Method method, const Image& image,
                           const RenderStats& stats, double renderMs) {
-    static thread_local FrameEncoder encoder;
-    const bool quality = std::strcmp(kind, "quality") == 0;
+    static thread_local FrameEncoder encoder;  // one per loop thread
     const Clock::time_point t0 = Clock::now();
     std::vector<uint8_t> file;
     if (quality)
@@ -183,9 +179,9 @@ void FrameLoop::sendFrame(const Snapshot& s, const char* kind, Method method, co
     else
         encoder.jpeg(image, 85, file);
     const Camera& c = s.state.camera;
-    const json header{{"seq", s.version},         {"kind", kind},
+    const json header{{"seq", s.version},         {"kind", quality ? "quality" : "fast"},
                       {"format", quality ? "png" : "jpeg"},
-                      {"method", methodKey(method)}, {"width", image.width()},
+                      {"method", methodName(method)}, {"width", image.width()},
                       {"height", image.height()}, {"azimuth", c.azimuth},
                       {"elevation", c.elevation}, {"roll", c.roll},
                       {"zoom", c.zoom},           {"input", s.input ? json(*s.input) : json()},

@@ -54,8 +54,9 @@ class FrameLoop {
     void fastLoop();
     void qualityLoop();
     bool qualityDue() const;  // with lock_ held
-    void renderQuality(const Snapshot& s);
-    void sendFrame(const Snapshot& s, const char* kind, Method method, const Image& image,
+    void renderQuality(const Snapshot& s, Image& image);
+    // A fast frame as JPEG, a quality frame as PNG.
+    void sendFrame(const Snapshot& s, bool quality, Method method, const Image& image,
                    const RenderStats& stats, double renderMs);
     void sendError(const std::string& message);
 

@@ -27,10 +27,10 @@ class Scene {
     // Makes the renderer of options.method now (its preprocessing), if not made yet; the
     // slice renderers (classic, pre-integrated) also build their slice stacks for all three
     // principal axes (a frame along each), so that a turn never waits for one (100-250 ms
-    // each for the engine's 256x256x128).
+    // each for the engine's 256x256x128). render() does the same on a method's first use.
     void prepare(const RenderOptions& options, const TransferFunction& tf);
-    // Renders with the renderer of options.method (made, or given these options, first).
-    // The renderer is locked for the call. Throws as Renderer::render does.
+    // Renders with the renderer of options.method (made and prepared, or given these
+    // options, first). The renderer is locked for the call. Throws as Renderer::render does.
     void render(const RenderOptions& options, const TransferFunction& tf, const View& view,
                 Image& out, RenderStats* stats, const RenderControl* control);
 
@@ -41,6 +41,8 @@ class Scene {
         bool prepared = false;
     };
     Slot& slot(Method method);
+    // The slot's renderer with these options, made and prepared if it was not (slot locked).
+    Renderer& ready(Slot& slot, const RenderOptions& options, const TransferFunction& tf);
 
     Volume volume_;
     std::string name_;

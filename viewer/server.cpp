@@ -7,6 +7,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iterator>
@@ -45,6 +46,11 @@ struct Server::Impl {
     void acceptNext();
     void track(const std::shared_ptr<WsSession>& s) {
         std::lock_guard<std::mutex> guard(sessionsLock);
+        // Pages that have gone leave an expired entry: drop those, so the list holds the
+        // pages open now, not every page ever opened.
+        sessions.erase(std::remove_if(sessions.begin(), sessions.end(),
+                                      [](const std::weak_ptr<WsSession>& w) { return w.expired(); }),
+                       sessions.end());
         sessions.push_back(s);
     }
     // The page's file for a request path, from the embedded copies (or --web-dir).

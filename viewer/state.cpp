@@ -146,13 +146,19 @@ void applyTransferFunction(const json& m, State& s) {
     ifGiven(m, "editing", [&] { s.tfEditing = boolean(m, "editing"); });
 }
 
-template <typename T>
-T choice(const json& m, const char* key, std::initializer_list<std::pair<const char*, T>> options) {
+const char* classifyName(FourierOptions::Classify c) {
+    return c == FourierOptions::Classify::Point ? "point" : "preintegrated";
+}
+
+// The value of `key`: one of `options`, each named as `nameOf` names it (the library's own
+// names: methodName, backendName, spectralWindowName).
+template <typename T, typename NameOf>
+T choice(const json& m, const char* key, std::initializer_list<T> options, NameOf nameOf) {
     const std::string v = text(m, key);
     std::string list;
-    for (const auto& [name, value] : options) {
-        if (v == name) return value;
-        list += (list.empty() ? "" : ", ") + std::string(name);
+    for (const T option : options) {
+        if (v == nameOf(option)) return option;
+        list += (list.empty() ? "" : ", ") + std::string(nameOf(option));
     }
     refuse(std::string(key) + " is \"" + clipped(v, 40) + "\" (expected one of " + list + ")");
 }
@@ -161,17 +167,15 @@ void applySettings(const json& m, Settings& s) {
     onlyKeys(m, "settings", {"type", "fast", "quality", "backend", "device", "step",
                              "fourierZoom", "window", "classify", "shading", "refine"});
     ifGiven(m, "fast", [&] {
-        s.fast = choice<Method>(m, "fast", {{"classic", Method::Classic},
-                                            {"preintegrated", Method::Preintegrated}});
+        s.fast = choice(m, "fast", {Method::Classic, Method::Preintegrated}, methodName);
     });
     ifGiven(m, "quality", [&] {
-        s.quality = choice<Method>(m, "quality", {{"fourier", Method::Fourier},
-                                                  {"spatial", Method::Spatial},
-                                                  {"classic", Method::Classic},
-                                                  {"preintegrated", Method::Preintegrated}});
+        s.quality = choice(m, "quality",
+                           {Method::Fourier, Method::Spatial, Method::Classic, Method::Preintegrated},
+                           methodName);
     });
     ifGiven(m, "backend", [&] {
-        s.backend = choice<Backend>(m, "backend", {{"cpu", Backend::Cpu}, {"opencl", Backend::OpenCL}});
+        s.backend = choice(m, "backend", {Backend::Cpu, Backend::OpenCL}, backendName);
     });
     ifGiven(m, "device", [&] { s.device = integer(m, "device", 0, 1023); });
     ifGiven(m, "step", [&] { s.step = number(m, "step", 0.05, 4); });
@@ -181,15 +185,15 @@ void applySettings(const json& m, Settings& s) {
             refuse("fourierZoom is " + shown(m.at("fourierZoom")) + " (expected 0 (automatic) or a number in [1, 8])");
     });
     ifGiven(m, "window", [&] {
-        s.window = choice<SpectralWindow>(m, "window", {{"none", SpectralWindow::Rectangular},
-                                                        {"bartlett", SpectralWindow::Bartlett},
-                                                        {"hann", SpectralWindow::Hann},
-                                                        {"hamming", SpectralWindow::Hamming}});
+        s.window = choice(m, "window",
+                          {SpectralWindow::Rectangular, SpectralWindow::Bartlett,
+                           SpectralWindow::Hann, SpectralWindow::Hamming},
+                          spectralWindowName);
     });
     ifGiven(m, "classify", [&] {
-        s.classify = choice<FourierOptions::Classify>(
-            m, "classify", {{"point", FourierOptions::Classify::Point},
-                            {"preintegrated", FourierOptions::Classify::Preintegrated}});
+        s.classify = choice(m, "classify",
+                            {FourierOptions::Classify::Point, FourierOptions::Classify::Preintegrated},
+                            classifyName);
     });
     ifGiven(m, "shading", [&] { s.shading = boolean(m, "shading"); });
     ifGiven(m, "refine", [&] { s.refine = boolean(m, "refine"); });
@@ -208,15 +212,6 @@ json parseObject(std::string_view text) {
     if (!m.is_object() || !m.contains("type") || !m.at("type").is_string())
         refuse("message: expected a JSON object with a \"type\" (view, tf, settings, refine)");
     return m;
-}
-
-const char* windowKey(SpectralWindow w) {
-    switch (w) {
-        case SpectralWindow::Bartlett: return "bartlett";
-        case SpectralWindow::Hann: return "hann";
-        case SpectralWindow::Hamming: return "hamming";
-        default: return "none";
-    }
 }
 
 }  // namespace
@@ -277,15 +272,6 @@ View cameraView(const Camera& c) {
     return v;
 }
 
-const char* methodKey(Method m) {
-    switch (m) {
-        case Method::Classic: return "classic";
-        case Method::Preintegrated: return "preintegrated";
-        case Method::Spatial: return "spatial";
-        default: return "fourier";
-    }
-}
-
 nlohmann::json toJson(const TransferFunction& tf) {
     json points = json::array();
     for (const TFPoint& p : tf.points())
@@ -301,10 +287,10 @@ nlohmann::json toJson(const State& s) {
                   {"zoom", c.zoom}, {"width", c.width}, {"height", c.height}}},
         {"tf", toJson(s.tf)},
         {"settings",
-         {{"fast", methodKey(t.fast)}, {"quality", methodKey(t.quality)},
+         {{"fast", methodName(t.fast)}, {"quality", methodName(t.quality)},
           {"backend", backendName(t.backend)}, {"device", t.device}, {"step", t.step},
-          {"fourierZoom", t.fourierZoom}, {"window", windowKey(t.window)},
-          {"classify", t.classify == FourierOptions::Classify::Point ? "point" : "preintegrated"},
+          {"fourierZoom", t.fourierZoom}, {"window", spectralWindowName(t.window)},
+          {"classify", classifyName(t.classify)},
           {"shading", t.shading}, {"refine", t.refine}}}};
 }
 

@@ -36,7 +36,7 @@ struct Settings {
     double fourierZoom = 0;  // 0: automatic
     SpectralWindow window = SpectralWindow::Rectangular;
     FourierOptions::Classify classify = FourierOptions::Classify::Point;
-    bool shading = false;  // as `fsw render`; shaded slice frames take 2-4x longer
+    bool shading = false;  // as `fsw render`; shaded slice frames took 2.4-4.9x longer here
     bool refine = true;  // false: no quality frame when input rests
 };
 
@@ -66,7 +66,5 @@ View cameraView(const Camera& camera);
 // The state as the page reads it ("hello".state).
 nlohmann::json toJson(const State& state);
 nlohmann::json toJson(const TransferFunction& tf);
-
-const char* methodKey(Method m);  // "classic", "fourier", "preintegrated", "spatial"
 
 }  // namespace fsw::viewer

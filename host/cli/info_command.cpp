@@ -27,13 +27,9 @@ std::function<int()> addInfoCommand(CLI::App& app) {
         std::printf("spacing: %g x %g x %g\n", s[0], s[1], s[2]);
         std::printf("range:   [%g, %g]\n", v.rangeMin(), v.rangeMax());
         constexpr int kBins = 16;
-        std::vector<int64_t> hist(kBins, 0);
+        const std::vector<uint64_t> hist = v.histogram(kBins);
         const double lo = v.rangeMin(), span = v.rangeMax() - v.rangeMin();
-        for (int64_t i = 0; i < v.voxelCount(); ++i) {
-            const double t = span > 0 ? (v.valueAt(i) - lo) / span : 0.0;
-            hist[std::size_t(std::min(kBins - 1, int(t * kBins)))]++;
-        }
-        int64_t peak = 1;
+        uint64_t peak = 1;
         for (auto h : hist) peak = std::max(peak, h);
         std::printf("histogram (%d bins over the range, log scale bars):\n", kBins);
         for (int b = 0; b < kBins; ++b) {

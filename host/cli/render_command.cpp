@@ -224,30 +224,26 @@ RenderPlan planRender(const RenderArgs& a, bool resolveDevice) {
                          "' (expected on or off)");
     o.preintegrated.opacityCorrection = a.opacityCorrection == "on";
     o.preintegrated.tableSize = a.tableSize;
+    // The backend: --backend, else $FSW_BACKEND, else cpu; "auto" takes the first OpenCL GPU,
+    // else the CPU (without resolveDevice: the CPU, no OpenCL call).
     const char* envBackend = std::getenv("FSW_BACKEND");
     const std::string chosen = !a.backend.empty() ? a.backend : envBackend ? envBackend : "";
+    const auto deviceName = [](int d) {
+        return "opencl device " + std::to_string(d) + ": " + listOpenCLDevices()[std::size_t(d)].name;
+    };
     if (chosen == "auto") {
-        // The first OpenCL GPU, else the CPU (without resolveDevice: the CPU, no OpenCL call).
         int gpu = -1;
         o.backend = resolveDevice ? autoBackend(&gpu) : Backend::Cpu;
         o.device = gpu;
-        p.where = gpu >= 0 ? "opencl device " + std::to_string(gpu) + ": " +
-                                 listOpenCLDevices()[std::size_t(gpu)].name
-                           : "cpu";
+        if (gpu >= 0) p.where = deviceName(gpu);
         p.note = "--backend auto: " + (gpu >= 0 ? "the OpenCL GPU " + p.where
                                                 : std::string("the CPU (no OpenCL GPU found)"));
     } else {
         o.backend = a.backend.empty() ? backendFromEnv() : parseBackend(a.backend);
-    }
-    if (o.backend == Backend::OpenCL && chosen != "auto") {
-        o.device = a.device;
-        if (resolveDevice) {
+        if (o.backend == Backend::OpenCL) {
             // Fails early (before loading the volume) when there is no such device.
-            o.device = resolveOpenCLDevice(a.device);
-            p.where = "opencl device " + std::to_string(o.device) + ": " +
-                      listOpenCLDevices()[std::size_t(o.device)].name;
-        } else {
-            p.where = "opencl";
+            o.device = resolveDevice ? resolveOpenCLDevice(a.device) : a.device;
+            p.where = resolveDevice ? deviceName(o.device) : "opencl";
         }
     }
     View& view = p.view;

@@ -61,17 +61,15 @@ viewer::State initialState(const ViewArgs& a, const Volume& v) {
 int runView(const ViewArgs& a) {
     if (!a.webDir.empty() && !std::filesystem::is_directory(a.webDir))
         throw InputError("--web-dir " + a.webDir + ": not a folder");
-    Volume volume = a.volume.load();
-    if (!volume.hasRange()) volume.updateRange();
     const std::string name =
         a.volume.builtIn() ? "Marschner-Lobb 41^3"
                            : std::filesystem::path(a.volume.path).filename().string();
+    viewer::Scene scene(a.volume.load(), name);  // its volume has a range
     viewer::ServerConfig config;
     config.bind = a.bind;
     config.port = a.port;
     config.webDir = a.webDir;
-    config.initial = initialState(a, volume);
-    viewer::Scene scene(std::move(volume), name);
+    config.initial = initialState(a, scene.volume());
     const viewer::Settings& s = config.initial.settings;
     // The first frame comes at once, and no turn waits for a slice stack.
     scene.prepare(viewer::renderOptions(s.fast, s, false), config.initial.tf);

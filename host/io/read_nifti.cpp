@@ -91,24 +91,35 @@ ScalarType supportedType(const std::string& path, int dt) {
                        "DT_FLOAT32 or DT_FLOAT64)");
 }
 
+void checkHeaderBytes(const std::string& path, const std::vector<uint8_t>& b, std::size_t need,
+                      const char* what) {
+    if (b.size() >= need) return;
+    std::ostringstream s;
+    s << "truncated " << what << " header: " << b.size() << " bytes (expected " << need << ")";
+    io::fail(path, s.str());
+}
+
+// The single-file magic "n+1" / "n+2" (version '1' or '2'); "ni1" / "ni2" mark a .hdr/.img
+// pair.
+void checkMagic(const std::string& path, const uint8_t* at, char version) {
+    const char single[4] = {'n', '+', version, '\0'}, pair[4] = {'n', 'i', version, '\0'};
+    const std::string v = version == '1' ? "NIfTI" : "NIfTI-2";
+    const std::string expected = std::string("'n+") + version + "'";
+    if (std::memcmp(at, single, 4) == 0) return;
+    if (std::memcmp(at, pair, 4) == 0)
+        io::fail(path, std::string("magic 'ni") + version + "' marks a two-file (.hdr/.img) " + v +
+                           " pair (expected " + expected + " for a single .nii file)");
+    std::string got(reinterpret_cast<const char*>(at), 3);
+    for (char& c : got)
+        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+    io::fail(path, "bad NIfTI-" + std::string(1, version) + " magic '" + got + "' (expected " +
+                       expected + ")");
+}
+
 // The 540-byte NIfTI-2 header (field offsets of nifti2.h).
 RawHeader checkHeader2(const std::string& path, const std::vector<uint8_t>& b, bool swap) {
-    if (b.size() < 540) {
-        std::ostringstream s;
-        s << "truncated NIfTI-2 header: " << b.size() << " bytes (expected 540)";
-        io::fail(path, s.str());
-    }
-    const char* magic = reinterpret_cast<const char*>(b.data() + 4);
-    if (std::memcmp(magic, "n+2\0", 4) != 0) {
-        if (std::memcmp(magic, "ni2\0", 4) == 0)
-            io::fail(path,
-                     "magic 'ni2' marks a two-file (.hdr/.img) NIfTI-2 pair (expected "
-                     "'n+2' for a single .nii file)");
-        std::string got(magic, 3);
-        for (char& c : got)
-            if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-        io::fail(path, "bad NIfTI-2 magic '" + got + "' (expected 'n+2')");
-    }
+    checkHeaderBytes(path, b, 540, "NIfTI-2");
+    checkMagic(path, b.data() + 4, '2');
     RawHeader h;
     h.version = 2;
     h.swap = swap;
@@ -141,22 +152,8 @@ RawHeader checkHeader(const std::string& path) {
           << " (expected 348 for NIfTI-1 or 540 for NIfTI-2)";
         io::fail(path, s.str());
     }
-    if (b.size() < 348) {
-        std::ostringstream s;
-        s << "truncated NIfTI header: " << b.size() << " bytes (expected 348)";
-        io::fail(path, s.str());
-    }
-    const char* magic = reinterpret_cast<const char*>(b.data() + 344);
-    if (std::memcmp(magic, "n+1\0", 4) != 0) {
-        if (std::memcmp(magic, "ni1\0", 4) == 0)
-            io::fail(path,
-                     "magic 'ni1' marks a two-file (.hdr/.img) NIfTI pair (expected "
-                     "'n+1' for a single .nii file)");
-        std::string got(magic, 3);
-        for (char& c : got)
-            if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-        io::fail(path, "bad NIfTI-1 magic '" + got + "' (expected 'n+1')");
-    }
+    checkHeaderBytes(path, b, 348, "NIfTI");
+    checkMagic(path, b.data() + 344, '1');
     for (int i = 0; i < 8; ++i) h.dim[i] = get<int16_t>(b, 40 + 2 * i, h.swap);
     h.datatype = get<int16_t>(b, 70, h.swap);
     h.voxOffset = get<float>(b, 108, h.swap);

@@ -14,6 +14,34 @@ Method parseMethod(const std::string& name) {
                      "' (expected fourier, classic, preintegrated or spatial)");
 }
 
+const char* methodName(Method m) {
+    switch (m) {
+        case Method::Classic:
+            return "classic";
+        case Method::Fourier:
+            return "fourier";
+        case Method::Preintegrated:
+            return "preintegrated";
+        case Method::Spatial:
+            return "spatial";
+    }
+    return "?";
+}
+
+const char* spectralWindowName(SpectralWindow w) {
+    switch (w) {
+        case SpectralWindow::Rectangular:
+            return "none";
+        case SpectralWindow::Bartlett:
+            return "bartlett";
+        case SpectralWindow::Hann:
+            return "hann";
+        case SpectralWindow::Hamming:
+            return "hamming";
+    }
+    return "?";
+}
+
 SpectralWindow parseSpectralWindow(const std::string& name) {
     if (name == "none" || name == "rectangular") return SpectralWindow::Rectangular;
     if (name == "bartlett") return SpectralWindow::Bartlett;

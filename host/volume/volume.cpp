@@ -194,4 +194,20 @@ std::vector<float> Volume::normalizedFloats() const {
     return out;
 }
 
+std::vector<uint64_t> Volume::histogram(int bins, int64_t maxSamples) const {
+    if (bins < 1 || maxSamples < 0)
+        throw InputError("Volume::histogram: " + std::to_string(bins) + " bins, " +
+                         std::to_string(maxSamples) +
+                         " samples (expected bins >= 1 and samples >= 0, 0 = all)");
+    std::vector<uint64_t> counts(std::size_t(bins), 0);
+    const int64_t n = voxelCount();
+    const int64_t stride = maxSamples > 0 ? std::max<int64_t>(1, (n + maxSamples - 1) / maxSamples) : 1;
+    const double span = rangeMax_ - rangeMin_;
+    for (int64_t i = 0; i < n; i += stride) {
+        const double t = span > 0 ? (valueAt(i) - rangeMin_) / span : 0.0;
+        counts[std::size_t(std::clamp(int(t * bins), 0, bins - 1))]++;
+    }
+    return counts;
+}
+
 }  // namespace fsw

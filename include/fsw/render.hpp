@@ -24,6 +24,8 @@ enum class WarpFilter { Bilinear, CatmullRom };
 // Parses "classic", "fourier", "preintegrated" or "spatial"; throws InputError naming the
 // option and the choices for unknown methods.
 FSW_API Method parseMethod(const std::string& name);
+// "classic", "fourier", "preintegrated" or "spatial": the names parseMethod takes.
+FSW_API const char* methodName(Method m);
 FSW_API WarpFilter parseWarpFilter(const std::string& name);
 
 // Blinn-Phong with a headlight (light and eye along the viewing direction), two-sided.
@@ -35,6 +37,8 @@ struct FSW_API Shading {
 // Window applied to the volume's spectrum (signed-index forms, design.md §3).
 enum class SpectralWindow { Rectangular, Bartlett, Hann, Hamming };
 FSW_API SpectralWindow parseSpectralWindow(const std::string& name);  // none|bartlett|hann|hamming
+// "none", "bartlett", "hann" or "hamming": the names parseSpectralWindow takes.
+FSW_API const char* spectralWindowName(SpectralWindow w);
 
 // Settings of the Fourier-domain shear-warp (thesis ch. 4).
 struct FSW_API FourierOptions {

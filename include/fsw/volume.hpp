@@ -136,6 +136,11 @@ class FSW_API Volume {
     float normalized(int64_t x, int64_t y, int64_t z) const;
     // The whole volume normalized to [0, 1] floats, x fastest.
     std::vector<float> normalizedFloats() const;
+    // Counts of the normalized values in `bins` equal bins over [0, 1] (bin b holds
+    // [b / bins, (b + 1) / bins), the last one also 1; all in bin 0 when the range is one
+    // value), of every voxel, or of every k-th one so that at most `maxSamples` are read
+    // (0: all). Throws InputError for bins < 1 or maxSamples < 0.
+    std::vector<uint64_t> histogram(int bins, int64_t maxSamples = 0) const;
 
   private:
     Dims dims_{0, 0, 0};

@@ -141,39 +141,11 @@ fsw::RenderOptions parseOptions(const std::string& method, const std::string& ba
     return o;
 }
 
-const char* windowName(fsw::SpectralWindow w) {
-    switch (w) {
-        case fsw::SpectralWindow::Rectangular:
-            return "none";
-        case fsw::SpectralWindow::Bartlett:
-            return "bartlett";
-        case fsw::SpectralWindow::Hann:
-            return "hann";
-        case fsw::SpectralWindow::Hamming:
-            return "hamming";
-    }
-    return "none";
-}
-
-const char* methodName(fsw::Method m) {
-    switch (m) {
-        case fsw::Method::Classic:
-            return "classic";
-        case fsw::Method::Fourier:
-            return "fourier";
-        case fsw::Method::Preintegrated:
-            return "preintegrated";
-        case fsw::Method::Spatial:
-            return "spatial";
-    }
-    return "";
-}
-
 py::dict optionsDict(const fsw::RenderOptions& o) {
     py::dict d;
     d["step"] = o.fourier.step;
     d["zoom"] = o.fourier.zoom;
-    d["window"] = windowName(o.fourier.window);
+    d["window"] = fsw::spectralWindowName(o.fourier.window);
     d["border"] = o.fourier.border;
     d["precision"] = o.fourier.doublePrecision ? "double" : "float";
     d["classify"] = o.fourier.classify == fsw::FourierOptions::Classify::Preintegrated
@@ -359,7 +331,7 @@ class PyRenderer {
     std::string repr() {
         const auto o = locked([](fsw::Renderer& r) { return r.options(); });
         std::ostringstream s;
-        s << "fsw.Renderer(method='" << methodName(o.method) << "', backend='"
+        s << "fsw.Renderer(method='" << fsw::methodName(o.method) << "', backend='"
           << fsw::backendName(o.backend) << "'";
         if (!deviceName_.empty()) s << ", device=" << o.device << " (" << deviceName_ << ")";
         s << ")";
@@ -477,7 +449,7 @@ Raises fsw.InputError for bad arguments, fsw.Cancelled, fsw.Error for other fail
         .def_property_readonly(
             "method",
             [](PyRenderer& r) {
-                return methodName(r.locked([](fsw::Renderer& x) { return x.method(); }));
+                return fsw::methodName(r.locked([](fsw::Renderer& x) { return x.method(); }));
             },
             "The method name.")
         .def_property_readonly(

@@ -478,7 +478,7 @@ async function cancelOnce(page) {
 async function cancellation(page, initialSettings) {
   await setControl(page, 'set-quality', 'fourier');
   // A slow quality frame by its step and zoom; unshaded, so that the fast frame measured
-  // after the input is the ordinary one (a shaded slice frame takes 2-4x longer).
+  // after the input is the ordinary one (a shaded slice frame took 2.4-4.9x longer here).
   await setControl(page, 'set-step', 0.2);
   await setControl(page, 'set-fourier-zoom', 4);
   await setControl(page, 'set-shading', false);

@@ -38,7 +38,7 @@ void checkOptions(const fsw::viewer::State& s, fsw::Method method, bool editing,
         fsw::validateOptions(fsw::viewer::renderOptions(method, s.settings, editing));
     } catch (const std::exception& e) {
         violation(std::string("accepted settings give options validateOptions refuses (") +
-                      fsw::viewer::methodKey(method) + (editing ? ", editing" : "") +
+                      fsw::methodName(method) + (editing ? ", editing" : "") +
                       "): " + e.what(),
                   message);
     }

@@ -67,15 +67,7 @@ void expectSameVolume(const Volume& expected, const Volume& actual) {
     EXPECT_EQ(bad, 0);
 }
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no InputError";
-    return "";
-}
+using test::inputErrorOf;
 
 }  // namespace
 
@@ -180,7 +172,7 @@ TEST_F(DicomTest, TwoSeriesInAFolderAreRefusedUnlessAFileChoosesOne) {
         test::writeDicom(path("b" + std::to_string(z) + ".dcm"),
                          test::dicomSlice(b, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, ub));
     ASSERT_FALSE(HasFatalFailure());
-    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    const std::string m = inputErrorOf([&] { readDicom(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("2 DICOM series"));
     EXPECT_THAT(m, HasSubstr(ua));
     EXPECT_THAT(m, HasSubstr(ub));
@@ -197,7 +189,7 @@ TEST_F(DicomTest, MixedSizesAreRefusedNamingTheFiles) {
                          test::dicomSlice(a, z, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
     test::writeDicom(path("a4.dcm"), test::dicomSlice(b, 4, {1, 0, 0, 0, 1, 0}, {0, 0, 0}, uid));
     ASSERT_FALSE(HasFatalFailure());
-    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    const std::string m = inputErrorOf([&] { readDicom(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("mixed image sizes"));
     EXPECT_THAT(m, HasSubstr("a0.dcm is 8x8"));
     EXPECT_THAT(m, HasSubstr("a4.dcm is 6x6"));
@@ -211,7 +203,7 @@ TEST_F(DicomTest, MissingAndDuplicatedPositionsAreRefusedNamingTheFiles) {
     test::editDicom(names[3], [](gdcm::File& f) {
         test::insertText(f.GetDataSet(), gdcm::Tag(0x0020, 0x0032), "-12.5\\40\\11", gdcm::VR::DS);
     });
-    std::string m = errorOf([&] { readDicom(dir_.string()); });
+    std::string m = inputErrorOf([&] { readDicom(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("duplicated slice position"));
     EXPECT_THAT(m, HasSubstr(fs::path(names[3]).filename().string()));
     EXPECT_THAT(m, HasSubstr(fs::path(names[4]).filename().string()));
@@ -219,7 +211,7 @@ TEST_F(DicomTest, MissingAndDuplicatedPositionsAreRefusedNamingTheFiles) {
     // Slice 3 without a position.
     test::editDicom(names[3],
                     [](gdcm::File& f) { f.GetDataSet().Remove(gdcm::Tag(0x0020, 0x0032)); });
-    m = errorOf([&] { readDicom(dir_.string()); });
+    m = inputErrorOf([&] { readDicom(dir_.string()); });
     EXPECT_THAT(m, HasSubstr(names[3] + " has no ImagePositionPatient (0020,0032)"));
 }
 
@@ -228,7 +220,7 @@ TEST_F(DicomTest, UnevenSpacingIsRefusedWithBothSpacingsAndTheFiles) {
     const std::vector<std::string> names = writeSeries(v);
     ASSERT_FALSE(HasFatalFailure());
     fs::remove(names[5]);  // a missing slice: 1 mm, then 2 mm between slices 4 and 6
-    const std::string m = errorOf([&] { readDicom(dir_.string()); });
+    const std::string m = inputErrorOf([&] { readDicom(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("uneven slice spacing: 1 between"));
     EXPECT_THAT(m, HasSubstr(", 2 between " + names[4] + " and " + names[6]));
     EXPECT_THAT(m, HasSubstr("0.001"));
@@ -250,7 +242,7 @@ TEST_F(DicomTest, ColourAndUnsupportedBitsAreRefused) {
     rgb.sopClass = "1.2.840.10008.5.1.4.1.1.7";  // secondary capture
     test::writeDicom(path("rgb.dcm"), rgb);
     ASSERT_FALSE(HasFatalFailure());
-    std::string m = errorOf([&] { readDicom(path("rgb.dcm")); });
+    std::string m = inputErrorOf([&] { readDicom(path("rgb.dcm")); });
     EXPECT_THAT(m, HasSubstr("rgb.dcm: unsupported PhotometricInterpretation RGB with "));
     EXPECT_THAT(m, HasSubstr("expected MONOCHROME1 or MONOCHROME2"));
     fs::remove(path("rgb.dcm"));
@@ -262,18 +254,16 @@ TEST_F(DicomTest, ColourAndUnsupportedBitsAreRefused) {
     wide.sopClass = "1.2.840.10008.5.1.4.1.1.7";
     test::writeDicom(path("wide.dcm"), wide);
     ASSERT_FALSE(HasFatalFailure());
-    m = errorOf([&] { readVolume(dir_.string()); });
+    m = inputErrorOf([&] { readVolume(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("wide.dcm: unsupported pixel format: BitsAllocated 32"));
 }
 
 TEST_F(DicomTest, TruncatedPixelDataIsRefusedBeforeAllocating) {
-    test::DicomImage d;
-    d.columns = d.rows = 64;
-    d.samples.assign(64 * 64 * 2, 1);
+    test::DicomImage d = test::squareUint16Image(64);
     test::writeDicom(path("cut.dcm"), d);
     ASSERT_FALSE(HasFatalFailure());
     fs::resize_file(path("cut.dcm"), fs::file_size(path("cut.dcm")) - 1000);
-    const std::string m = errorOf([&] { readVolume(path("cut.dcm")); });
+    const std::string m = inputErrorOf([&] { readVolume(path("cut.dcm")); });
     EXPECT_THAT(m, HasSubstr("cut.dcm: truncated pixel data: 64x64x1 samples of 16 bits need "
                              "8192 bytes"));
 }
@@ -283,16 +273,14 @@ TEST_F(DicomTest, TruncatedPixelDataIsRefusedBeforeAllocating) {
 // its header holds was as long as its pixel data, and GDCM reads the missing samples as zeros. The
 // samples are counted from the PixelData element's value on.
 TEST_F(DicomTest, PixelDataCutByLessThanTheHeaderIsRefusedNotReadAsZeros) {
-    test::DicomImage d;
-    d.columns = d.rows = 64;
-    d.samples.assign(64 * 64 * 2, 1);
+    test::DicomImage d = test::squareUint16Image(64);
     test::writeDicom(path("cut.dcm"), d);
     ASSERT_FALSE(HasFatalFailure());
     const auto size = fs::file_size(path("cut.dcm"));
     ASSERT_GT(size, 8192u + 100);
     fs::resize_file(path("cut.dcm"), size - 100);
     ASSERT_GE(fs::file_size(path("cut.dcm")), 8192u);  // the old check: the file's size
-    const std::string m = errorOf([&] { readVolume(path("cut.dcm")); });
+    const std::string m = inputErrorOf([&] { readVolume(path("cut.dcm")); });
     EXPECT_THAT(m, HasSubstr("cut.dcm: truncated pixel data: 64x64x1 samples of 16 bits need "
                              "8192 bytes, the file has only 8092 after its PixelData"));
 }
@@ -303,9 +291,7 @@ TEST_F(DicomTest, PixelDataCutByLessThanTheHeaderIsRefusedNotReadAsZeros) {
 TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
     const auto write = [&](const std::string& name,
                            const std::function<void(gdcm::DataSet&)>& edit) {
-        test::DicomImage d;
-        d.columns = d.rows = 4;
-        d.samples.assign(4 * 4 * 2, 1);
+        test::DicomImage d = test::squareUint16Image(4);
         test::writeDicom(path(name), d);
         if (edit) test::editDicom(path(name), [&](gdcm::File& f) { edit(f.GetDataSet()); });
         return path(name);
@@ -319,7 +305,7 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
     // BitsStored (0028,0101) of VR AS: gdcm::Attribute asserts its VR is US.
     std::string f = write("vr.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0101, "AS", 12); });
     ASSERT_FALSE(HasFatalFailure());
-    std::string m = errorOf([&] { readDicom(f); });
+    std::string m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("vr.dcm: malformed DICOM file: element (0028,0101) of VR AS "
                              "(expected US)"));
     // A photometric interpretation GDCM does not know: gdcm::ImageHelper asserts.
@@ -327,18 +313,18 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
         test::insertText(ds, gdcm::Tag(0x0028, 0x0004), "MONOHCROME2", gdcm::VR::CS);
     });
     ASSERT_FALSE(HasFatalFailure());
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("pi.dcm: unsupported PhotometricInterpretation MONOHCROME2 with "
                              "SamplesPerPixel 1"));
     // BitsAllocated 0: GDCM's pixel format asserts on its BitsStored.
     f = write("bits.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0100, "US", 0); });
     ASSERT_FALSE(HasFatalFailure());
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("bits.dcm: unsupported pixel format: BitsAllocated 0"));
     // SamplesPerPixel 2: GDCM's pixel format asserts it is 1, 3 or 4.
     f = write("spp.dcm", [&](gdcm::DataSet& ds) { us(ds, 0x0002, "US", 2); });
     ASSERT_FALSE(HasFatalFailure());
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("spp.dcm: unsupported PhotometricInterpretation MONOCHROME2 with "
                              "SamplesPerPixel 2"));
     // A RecognitionCode (0008,0010) that does not name ACR-NEMA: gdcm::PixmapReader asserts.
@@ -346,14 +332,14 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
         test::insertText(ds, gdcm::Tag(0x0008, 0x0010), "1.2.3.4", gdcm::VR::UI);
     });
     ASSERT_FALSE(HasFatalFailure());
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("acr.dcm: malformed DICOM file: RecognitionCode (0008,0010)"));
     // Cut short inside the data set's first elements: GDCM's fallback reader asserts on the
     // stream it could not read.
     f = write("cut.dcm", nullptr);
     ASSERT_FALSE(HasFatalFailure());
     fs::resize_file(f, 300);
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("cut.dcm: malformed DICOM file: "));
     // RescaleIntercept without RescaleSlope: gdcm::ImageHelper asserts on the slope of 0.
     f = write("icpt.dcm", [](gdcm::DataSet& ds) {
@@ -363,11 +349,11 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
     ASSERT_FALSE(HasFatalFailure());
     for (const auto& e : fs::directory_iterator(dir_))  // a file is read with its folder
         if (e.path().filename() != "icpt.dcm") fs::remove(e.path());
-    m = errorOf([&] { readDicom(f); });
+    m = inputErrorOf([&] { readDicom(f); });
     EXPECT_THAT(m, HasSubstr("icpt.dcm: RescaleIntercept (0028,1052) without RescaleSlope"));
     // Not a DICOM file at all, named .dcm.
     { std::ofstream(path("text.dcm")) << "just some text, no preamble and no DICM magic"; }
-    m = errorOf([&] { readDicom(path("text.dcm")); });
+    m = inputErrorOf([&] { readDicom(path("text.dcm")); });
     EXPECT_THAT(m, HasSubstr("text.dcm: not a DICOM file"));
 }
 
@@ -375,9 +361,7 @@ TEST_F(DicomTest, FilesGdcmWouldAbortOnAreRefusedBeforeGdcmReadsThem) {
 // end): PixelData declaring far more bytes than the file holds, the samples the image needs all
 // there: GDCM allocated the declared length (2.6 GiB) while reading the pixels.
 TEST_F(DicomTest, PixelDataDeclaringMoreBytesThanTheFileHoldsIsRefusedBeforeGdcmAllocates) {
-    test::DicomImage d;
-    d.columns = d.rows = 4;
-    d.samples.assign(4 * 4 * 2, 1);
+    test::DicomImage d = test::squareUint16Image(4);
     test::writeDicom(path("long.dcm"), d);
     ASSERT_FALSE(HasFatalFailure());
     std::string bytes;
@@ -391,7 +375,7 @@ TEST_F(DicomTest, PixelDataDeclaringMoreBytesThanTheFileHoldsIsRefusedBeforeGdcm
     const uint32_t length = 0xA0000000u;
     std::memcpy(&bytes[at + 8], &length, 4);
     { std::ofstream(path("long.dcm"), std::ios::binary) << bytes; }
-    const std::string m = errorOf([&] { readDicom(path("long.dcm")); });
+    const std::string m = inputErrorOf([&] { readDicom(path("long.dcm")); });
     EXPECT_THAT(m, HasSubstr("long.dcm: truncated pixel data: PixelData (7FE0,0010) declares "
                              "2684354560 bytes, the file has only 32 after its header"));
 }
@@ -400,9 +384,7 @@ TEST_F(DicomTest, PixelDataDeclaringMoreBytesThanTheFileHoldsIsRefusedBeforeGdcm
 // zero): an RLE frame header GDCM's RLE codec divided by zero on (SIGFPE). The headers are
 // checked first: 1 to 15 segments at valid offsets, one per byte of a sample.
 TEST_F(DicomTest, RleFrameHeadersAreCheckedBeforeGdcmDecodesThem) {
-    test::DicomImage d;
-    d.columns = d.rows = 4;
-    d.samples.assign(4 * 4 * 2, 1);
+    test::DicomImage d = test::squareUint16Image(4);
     d.syntax = gdcm::TransferSyntax::RLELossless;
     test::writeDicom(path("rle.dcm"), d);
     ASSERT_FALSE(HasFatalFailure());
@@ -419,7 +401,7 @@ TEST_F(DicomTest, RleFrameHeadersAreCheckedBeforeGdcmDecodesThem) {
         std::string edited = bytes;
         std::memcpy(&edited[at], &segments, 4);
         { std::ofstream(path("rle.dcm"), std::ios::binary) << edited; }
-        const std::string m = errorOf([&] { readDicom(path("rle.dcm")); });
+        const std::string m = inputErrorOf([&] { readDicom(path("rle.dcm")); });
         EXPECT_THAT(m, HasSubstr("rle.dcm: ")) << segments;
         EXPECT_THAT(m, HasSubstr(segments == 1 ? "RLE pixel data of 1 fragments (segments 1"
                                                : "an RLE frame header whose segment count"))
@@ -428,9 +410,7 @@ TEST_F(DicomTest, RleFrameHeadersAreCheckedBeforeGdcmDecodesThem) {
 }
 
 TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
-    test::DicomImage d;
-    d.columns = d.rows = 4;
-    d.samples.assign(4 * 4 * 2, 1);
+    test::DicomImage d = test::squareUint16Image(4);
     test::writeDicom(path("mpeg.dcm"), d);
     ASSERT_FALSE(HasFatalFailure());
     // The same file declared MPEG-2 (no GDCM codec), its pixel data one encapsulated fragment.
@@ -446,7 +426,7 @@ TEST_F(DicomTest, PixelDataGdcmCannotDecodeIsRefusedNamingTheSyntax) {
         px.SetValue(*sq);
         f.GetDataSet().Replace(px);
     });
-    const std::string m = errorOf([&] { readDicom(path("mpeg.dcm")); });
+    const std::string m = inputErrorOf([&] { readDicom(path("mpeg.dcm")); });
     EXPECT_THAT(m, HasSubstr("mpeg.dcm: GDCM "));
     EXPECT_THAT(m, HasSubstr("MPEG2"));
 }
@@ -456,13 +436,13 @@ TEST_F(DicomTest, FolderWithDicomAndTiffOrNeitherIsRefusedSayingWhatItHolds) {
     writeSeries(v);
     test::writeTiffStack(path("stack.tif"), v);
     ASSERT_FALSE(HasFatalFailure());
-    std::string m = errorOf([&] { readVolume(dir_.string()); });
+    std::string m = inputErrorOf([&] { readVolume(dir_.string()); });
     EXPECT_THAT(m, HasSubstr("both DICOM files (4, e.g. "));
     EXPECT_THAT(m, HasSubstr("TIFF files (1, e.g. stack.tif)"));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     write("notes.txt", "x");
-    m = errorOf([&] { readVolume(dir_.string()); });
+    m = inputErrorOf([&] { readVolume(dir_.string()); });
     EXPECT_THAT(m, HasSubstr(dir_.string() + ": a directory holding no DICOM"));
     EXPECT_THAT(m, HasSubstr("1 other file, e.g. notes.txt"));
 }

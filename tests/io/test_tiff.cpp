@@ -37,15 +37,7 @@ void expectSameVolume(const Volume& expected, const Volume& actual) {
     EXPECT_EQ(std::memcmp(actual.bytes(), expected.bytes(), expected.byteSize()), 0);
 }
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no InputError";
-    return "";
-}
+using test::inputErrorOf;
 
 Volume floatMarschnerLobb(int n) {
     Volume v = MarschnerLobbField::standard(n).sample();
@@ -96,7 +88,7 @@ TEST_F(TiffStackTest, MultichannelPagesAreRefusedNamingTheChannelCount) {
     rgb.samples.assign(4 * 4 * 3, 9);
     test::writeTiff(path("rgb.tif"), {rgb});
     ASSERT_FALSE(HasFatalFailure());
-    const std::string m = errorOf([&] { readVolume(path("rgb.tif")); });
+    const std::string m = inputErrorOf([&] { readVolume(path("rgb.tif")); });
     EXPECT_THAT(m, HasSubstr("rgb.tif: 3 channels (expected 1"));
 }
 
@@ -106,7 +98,7 @@ TEST_F(TiffStackTest, MismatchedPagesAreRefusedNamingThePage) {
     test::writeTiff(path("sizes.tif"),
                     {test::tiffSlice(a, 0), test::tiffSlice(a, 1), test::tiffSlice(b, 2)});
     ASSERT_FALSE(HasFatalFailure());
-    std::string m = errorOf([&] { readTiffStack(path("sizes.tif")); });
+    std::string m = inputErrorOf([&] { readTiffStack(path("sizes.tif")); });
     EXPECT_THAT(m, HasSubstr("sizes.tif page 3: page size 6x6 differs from"));
     EXPECT_THAT(m, HasSubstr("sizes.tif page 1 (8x8"));
 
@@ -117,13 +109,13 @@ TEST_F(TiffStackTest, MismatchedPagesAreRefusedNamingThePage) {
     for (int64_t z = 0; z < 4; ++z)
         test::writeTiff((folder / ("p" + std::to_string(z) + ".tif")).string(),
                         {z == 2 ? test::tiffSlice(f, z) : test::tiffSlice(a, z)});
-    m = errorOf([&] { readVolume(folder.string()); });
+    m = inputErrorOf([&] { readVolume(folder.string()); });
     EXPECT_THAT(m, HasSubstr("p2.tif: sample type float differs from"));
     EXPECT_THAT(m, HasSubstr("p0.tif (uint16"));
 
     // A multi-page file among single pages.
     test::writeTiff((folder / "p2.tif").string(), {test::tiffSlice(a, 2), test::tiffSlice(a, 3)});
-    m = errorOf([&] { readVolume(folder.string()); });
+    m = inputErrorOf([&] { readVolume(folder.string()); });
     EXPECT_THAT(m, HasSubstr("p2.tif: 2 pages (expected single-page TIFFs in a folder"));
 }
 
@@ -134,7 +126,7 @@ TEST_F(TiffStackTest, UnsupportedSampleTypesAreRefused) {
     p.samples.assign(4 * 4 * 4, 1);
     test::writeTiff(path("u32.tif"), {p});
     ASSERT_FALSE(HasFatalFailure());
-    const std::string m = errorOf([&] { readTiffStack(path("u32.tif")); });
+    const std::string m = inputErrorOf([&] { readTiffStack(path("u32.tif")); });
     EXPECT_THAT(m, HasSubstr("u32.tif: unsupported sample type uint of 32 bits"));
     EXPECT_THAT(m, HasSubstr("expected uint8, uint16, int16 or float32"));
 }
@@ -148,17 +140,17 @@ TEST_F(TiffStackTest, OtherFormatsNamedTifAreRefusedNotReadByAnotherReader) {
     const std::string png = path("page.png");
     writeImage(png, Image(4, 4));
     fs::rename(png, path("page.tif"));
-    std::string m = errorOf([&] { readTiffStack(path("page.tif")); });
+    std::string m = inputErrorOf([&] { readTiffStack(path("page.tif")); });
     EXPECT_THAT(m, HasSubstr("page.tif: not a TIFF file (expected the header"));
     { std::ofstream(path("text.tif")) << "II"; }
-    m = errorOf([&] { readTiffStack(path("text.tif")); });
+    m = inputErrorOf([&] { readTiffStack(path("text.tif")); });
     EXPECT_THAT(m, HasSubstr("text.tif: not a TIFF file"));
     // A TIFF header the TIFF reader cannot read further.
     {
         std::ofstream(path("header.tif"), std::ios::binary)
             << std::string("II*\0\xff\xff\xff\x7f", 8);
     }
-    m = errorOf([&] { readTiffStack(path("header.tif")); });
+    m = inputErrorOf([&] { readTiffStack(path("header.tif")); });
     EXPECT_THAT(m, HasSubstr("header.tif: not a readable TIFF file ("));
 }
 
@@ -169,7 +161,7 @@ TEST_F(TiffStackTest, PagesMoreThanTheFileCanHoldAreRefusedBeforeAllocating) {
                               "/../tests/fuzz/regressions/tiff/oom-huge-pages-in-a-small-file";
     ASSERT_TRUE(fs::exists(input)) << input;
     fs::copy_file(input, path("huge.tif"));
-    const std::string m = errorOf([&] { readTiffStack(path("huge.tif")); });
+    const std::string m = inputErrorOf([&] { readTiffStack(path("huge.tif")); });
     EXPECT_THAT(m, HasSubstr("huge.tif: "));
     EXPECT_THAT(m, HasSubstr("bytes of the file"));
 }

@@ -24,10 +24,22 @@
 #include <string>
 #include <vector>
 
+#include "fsw/error.hpp"
 #include "fsw/generators.hpp"
 #include "fsw/volume.hpp"
 
 namespace fsw::test {
+
+// The message of the InputError fn throws (a test failure, and "", when it throws none).
+inline std::string inputErrorOf(const std::function<void()>& fn) {
+    try {
+        fn();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+}
 
 // Marschner-Lobb (n^3, values in [0, 1]) quantized: round(v * 4000) as uint16, minus 2000 as
 // int16, round(v * 250) as uint8; spacing `spacing`.
@@ -62,6 +74,14 @@ struct DicomImage {
     std::string sopClass = "1.2.840.10008.5.1.4.1.1.2";
     gdcm::TransferSyntax::TSType syntax = gdcm::TransferSyntax::ExplicitVRLittleEndian;
 };
+
+// A single n x n frame of 16-bit samples, every byte 1 (the files the refusal tests edit).
+inline DicomImage squareUint16Image(unsigned n) {
+    DicomImage d;
+    d.columns = d.rows = n;
+    d.samples.assign(std::size_t(n) * n * 2, 1);
+    return d;
+}
 
 inline void insertText(gdcm::DataSet& ds, const gdcm::Tag& tag, const std::string& text,
                        gdcm::VR vr) {

@@ -113,14 +113,15 @@ Server* ViewerServer::server_ = nullptr;
 std::thread* ViewerServer::thread_ = nullptr;
 
 TEST_F(ViewerServer, ServesTheEmbeddedPageAndNothingElse) {
-    const auto index = findAsset("index.html");
+    const Asset* index = findAsset("index.html");
+    ASSERT_NE(index, nullptr) << "web/index.html is not embedded";
     const auto res = get("/");
-    if (index) {
-        EXPECT_EQ(res.result(), http::status::ok);
-        EXPECT_EQ(res.body().size(), index->size);
-        EXPECT_EQ(res[http::field::content_type], "text/html; charset=utf-8");
-        EXPECT_NE(res["Content-Security-Policy"].find("default-src 'self'"), std::string::npos);
-    }
+    EXPECT_EQ(res.result(), http::status::ok);
+    EXPECT_EQ(res.body(), std::string(reinterpret_cast<const char*>(index->data), index->size));
+    EXPECT_EQ(res[http::field::content_type], "text/html; charset=utf-8");
+    EXPECT_NE(res["Content-Security-Policy"].find("default-src 'self'"), std::string::npos);
+    for (const std::string& name : assetNames())
+        EXPECT_EQ(get("/" + name).result(), http::status::ok) << name;
     for (const char* bad : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/etc/passwd",
                             "/PROTOCOL.md", "/ws", "//index.html"})
         EXPECT_EQ(get(bad).result(), http::status::not_found) << bad;

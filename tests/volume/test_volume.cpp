@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "fsw/error.hpp"
 #include "fsw/volume.hpp"
@@ -122,4 +123,21 @@ TEST(Volume, FillNanTakesTheFiniteMinimumAndKeepsInfRefused) {
     EXPECT_THROW(v.fillNan(), InputError);
     Volume u({2, 2, 2}, ScalarType::UInt16);
     EXPECT_EQ(u.fillNan(), 0);
+}
+
+TEST(Volume, HistogramCountsNormalizedValuesPerBin) {
+    fsw::Volume v({4, 2, 1}, fsw::ScalarType::UInt8);
+    const double values[8] = {0, 10, 20, 30, 40, 39, 100, 100};  // range [0, 100]
+    for (int64_t i = 0; i < 8; ++i) v.setValueAt(i, values[i]);
+    v.updateRange();
+    // Bins of 25: [0, 25) holds 0, 10, 20; [25, 50) 30, 40, 39; [75, 100] both 100s.
+    EXPECT_EQ(v.histogram(4), (std::vector<uint64_t>{3, 3, 0, 2}));
+    EXPECT_EQ(v.histogram(1), (std::vector<uint64_t>{8}));
+    // Every second voxel (at most 4 read): 0, 20, 40, 100.
+    EXPECT_EQ(v.histogram(4, 4), (std::vector<uint64_t>{2, 1, 0, 1}));
+    fsw::Volume flat({3, 1, 1}, fsw::ScalarType::Float32);
+    flat.updateRange();
+    EXPECT_EQ(flat.histogram(2), (std::vector<uint64_t>{3, 0}));
+    EXPECT_THROW(v.histogram(0), fsw::InputError);
+    EXPECT_THROW(v.histogram(4, -1), fsw::InputError);
 }

@@ -103,20 +103,6 @@ void checkGroups(const RenderOptions& o) {
 
 }  // namespace
 
-const char* methodName(Method m) {
-    switch (m) {
-        case Method::Classic:
-            return "classic";
-        case Method::Fourier:
-            return "fourier";
-        case Method::Preintegrated:
-            return "preintegrated";
-        case Method::Spatial:
-            return "spatial";
-    }
-    return "?";
-}
-
 void checkFourierBackend(const RenderOptions& o) {
     if (o.backend != Backend::OpenCL) return;
     if (o.method == Method::Spatial)

@@ -5,9 +5,6 @@
 
 namespace fsw {
 
-// "fourier", "classic", "preintegrated" or "spatial".
-const char* methodName(Method m);
-
 // Refuses what the Fourier and spatial methods cannot do on OpenCL yet (InputError).
 void checkFourierBackend(const RenderOptions& options);
 
