@@ -29,6 +29,7 @@ std::string withFlag(const std::string& message) {
         {"RenderOptions::fourier", "--step/--zoom/--window/--border/--precision/--classify"},
         {"RenderOptions::threads", "--threads"},
         {"RenderOptions::ertThreshold", "--ert"},
+        {"RenderOptions::memoryBudget", "--max-memory"},
         {"View::azimuth", "--azimuth"},
         {"View::elevation", "--elevation"},
         {"View::roll", "--roll"},

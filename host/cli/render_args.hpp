@@ -35,6 +35,7 @@ struct RenderArgs {
     double ert = 0.99;
     std::string background = "0,0,0";
     bool noSkip = false;
+    std::string maxMemory;  // empty: what the machine has available
     bool quiet = false;
     std::string backend;  // empty: FSW_BACKEND, else cpu
     int device = -1;      // -1: FSW_DEVICE, else 0
@@ -43,6 +44,10 @@ struct RenderArgs {
 // Adds the options of `fsw render` to its subcommand `sub`, bound to `a` (which must outlive
 // the parse).
 void addRenderOptions(CLI::App& sub, RenderArgs& a);
+
+// "8G", "512M", "1.5G", "300K" or plain bytes (binary units, case-insensitive, an optional
+// trailing B or iB) as bytes; InputError naming `flag` otherwise.
+uint64_t parseByteSize(const std::string& text, const std::string& flag);
 
 // The render options and the view, checked.
 struct RenderPlan {

@@ -1,6 +1,8 @@
 // fsw render: render a volume (or the built-in dataset) to an image file.
+#include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -180,6 +182,10 @@ void addRenderOptions(CLI::App& sub, RenderArgs& a) {
     sub.add_option("--background", a.background, "Background R,G,B in [0,1], or none (keep alpha)")
         ->capture_default_str();
     sub.add_flag("--no-skip", a.noSkip, "Disable empty-space skipping (same image, slower)");
+    sub.add_option("--max-memory", a.maxMemory,
+                   "Memory the renderer may hold, e.g. 8G or 512M (default: what the machine "
+                   "has available); classic and preintegrated drop other axes' slice stacks "
+                   "to stay under it and refuse a frame that cannot");
     sub.add_option("--backend", a.backend,
                    "Compute backend: cpu, opencl, or auto (an OpenCL GPU if there is one, else "
                    "the CPU; default: $FSW_BACKEND, else cpu)");
@@ -189,9 +195,39 @@ void addRenderOptions(CLI::App& sub, RenderArgs& a) {
     sub.add_flag("-q,--quiet", a.quiet, "Print nothing on success");
 }
 
+uint64_t parseByteSize(const std::string& text, const std::string& flag) {
+    const auto bad = [&] {
+        return InputError(flag + ": '" + text +
+                          "' (expected a size such as 8G, 512M, 300K or a number of bytes)");
+    };
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        throw bad();
+    }
+    std::string unit = text.substr(used);
+    for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
+    if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();
+    if (unit.size() > 1 && unit.back() == 'I') unit.pop_back();
+    const std::string units = "KMGT";
+    double scale = 1;
+    if (unit == "B" || unit.empty())
+        scale = 1;
+    else if (unit.size() == 1 && units.find(unit[0]) != std::string::npos)
+        scale = std::pow(1024.0, double(units.find(unit[0]) + 1));
+    else
+        throw bad();
+    const double bytes = value * scale;
+    if (!(bytes >= 1) || bytes > 1e18) throw bad();
+    return uint64_t(bytes);
+}
+
 RenderPlan planRender(const RenderArgs& a, bool resolveDevice) {
     RenderPlan p;
     RenderOptions& o = p.options;
+    if (!a.maxMemory.empty()) o.memoryBudget = parseByteSize(a.maxMemory, "--max-memory");
     o.method = parseMethod(a.method);
     o.warp = parseWarpFilter(a.warp);
     o.shading.enabled = a.shading;
@@ -229,7 +265,8 @@ RenderPlan planRender(const RenderArgs& a, bool resolveDevice) {
     const char* envBackend = std::getenv("FSW_BACKEND");
     const std::string chosen = !a.backend.empty() ? a.backend : envBackend ? envBackend : "";
     const auto deviceName = [](int d) {
-        return "opencl device " + std::to_string(d) + ": " + listOpenCLDevices()[std::size_t(d)].name;
+        return "opencl device " + std::to_string(d) + ": " +
+               listOpenCLDevices()[std::size_t(d)].name;
     };
     if (chosen == "auto") {
         int gpu = -1;

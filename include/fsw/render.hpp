@@ -102,6 +102,13 @@ struct FSW_API RenderOptions {
     // listOpenCLDevices; -1 = the environment variable FSW_DEVICE, else 0).
     Backend backend = Backend::Cpu;
     int device = -1;
+    // Bytes the renderer may hold for its caches (0: what the machine has available, as
+    // /proc/meminfo, the cgroup and ulimit -v say). The classic and pre-integrated renderers
+    // keep the slice stack of each principal axis they have rendered while they fit, and drop
+    // the other axes' stacks when a new one would not; a frame whose own stack (with the
+    // renderer's copy of the volume) exceeds the budget is refused before allocating
+    // (InputError naming both figures).
+    uint64_t memoryBudget = 0;
     FourierOptions fourier;
     PreintegratedOptions preintegrated;
 };

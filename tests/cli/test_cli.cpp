@@ -130,6 +130,11 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --tf nopreset -o " + out.string(), "nopreset"},
         {"render -o " + (dir / "x.unknownext").string(), "unknownext"},
         {"render --magnify -1 -o " + out.string(), "--magnify"},
+        {"render --max-memory 12Q -o " + out.string(), "--max-memory"},
+        {"render --max-memory -5G -o " + out.string(), "--max-memory"},
+        // The built-in volume's stacks need more than 1 KiB: refused before allocating.
+        {"render --method classic --max-memory 1K -o " + out.string(), "memory budget"},
+        {"render --method fourier --max-memory 1K -o " + out.string(), "memory budget"},
         {"render --zoom 0.5 -o " + out.string(), "--zoom"},
         {"render --step 0 -o " + out.string(), "--step"},
         {"render --window foo -o " + out.string(), "--window"},

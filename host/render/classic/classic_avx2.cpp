@@ -40,18 +40,10 @@ FSW_AVX2_INLINE RunConstants runConstants(const ClassicRun& a) {
             _mm256_set1_ps(a.codeZero), _mm256_set1_ps(a.codeScale), _mm256_set1_epi32(n - 2)};
 }
 
-// Eight 8-bit taps as floats.
-FSW_AVX2_INLINE __m256 codes8(const uint8_t* p) {
-    return _mm256_cvtepi32_ps(
-        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
-}
-
 // The samples of pixels first .. first + 7 from coded taps: bilerp8 of the codes, normalized.
 FSW_AVX2_INLINE __m256 codedSamples(const ClassicRun& a, const RunConstants& k, int first) {
-    const uint8_t* p = a.codes + (first + a.off);
-    const __m256 s = avx2::bilerp8(codes8(p), codes8(p + 1), codes8(p + a.rowStride),
-                                   codes8(p + a.rowStride + 1), k.wi, k.wj);
-    return _mm256_mul_ps(_mm256_sub_ps(s, k.codeZero), k.codeScale);
+    return avx2::codedBilerp8(a.codes + (first + a.off), a.rowStride, k.wi, k.wj, k.codeZero,
+                              k.codeScale);
 }
 
 // The samples of the block's pixels first .. first + 7 of run `a` at the lanes `valid`: which

@@ -94,11 +94,8 @@ std::vector<uint8_t> transparencyKey(const ClassificationLut& lut) {
 struct ClassicRenderer::Impl {
     Dims dims;
     Vec3d spacing;
-    std::vector<float> normalized;
-    // An 8-bit volume's voxels and their normalization (value = (code - zero) * scale), kept
-    // where a stack may be large enough to take coded taps (SliceStack::codedTapsMinBytes).
-    std::vector<uint8_t> codes;
-    float codeZero = 0, codeScale = 0;
+    // The volume as normalized floats or, 8-bit, as its codes (StackSource).
+    StackSource source;
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     // Visible block runs of each stack, for the transfer function's transparency `runsKey`.
     std::array<VisibleBlockRuns, 3> runs;
@@ -116,18 +113,15 @@ struct ClassicRenderer::Impl {
         return *gpu;
     }
 
-    // `coded`: a CPU frame, which samples coded taps where the stack qualifies.
-    SliceStack& stack(const ShearWarp& f, bool gradients, bool coded, int threads) {
-        auto& s = stacks[std::size_t(f.principalAxis)];
-        if (!s)
-            s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
-        if (coded && !codes.empty() && s->codes.empty() &&
-            s->values.size() * sizeof(float) >= SliceStack::codedTapsMinBytes()) {
-            s->buildCodes(codes.data(), dims, f.perm, codeZero, codeScale, threads);
-            runsKey[std::size_t(f.principalAxis)].clear();  // its blocks changed
-        }
-        if (gradients) s->buildGradients(threads);
-        return *s;
+    // The stack of the frame's principal axis (stackForFrame); new blocks make the axis's
+    // block runs stale.
+    SliceStack& stack(const ShearWarp& f, const RenderOptions& opt, bool cpuFrame, int threads) {
+        const StackRequest q =
+            StackRequest::of(f.principalAxis, f.perm, opt, cpuFrame, "classic render", threads);
+        bool blocksChanged = false;
+        SliceStack& s = stackForFrame(stacks, runs, source, q, blocksChanged);
+        if (blocksChanged) runsKey[std::size_t(f.principalAxis)].clear();
+        return s;
     }
 
     // The transfer function's table, opacity-corrected for the frame's sample distance (its
@@ -158,25 +152,14 @@ ClassicRenderer::ClassicRenderer(const VolumeView& volume, int threads)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume, threads);
-    // No stack is larger than (X + 1) (Y + 1) (Z + 1) floats.
-    const Dims& d = impl_->dims;
-    const double most = 4.0 * double(d[0] + 1) * double(d[1] + 1) * double(d[2] + 1);
-    const double lo = volume.range().lo, hi = volume.range().hi;
-    if (volume.type() == ScalarType::UInt8 && hi > lo &&
-        most >= double(SliceStack::codedTapsMinBytes())) {
-        impl_->codes = denseCodes(volume, threads);
-        impl_->codeZero = float(lo);
-        impl_->codeScale = float(1.0 / (hi - lo));
-    }
+    impl_->source = StackSource::of(volume, threads);
 }
 
 ClassicRenderer::~ClassicRenderer() = default;
 
 uint64_t ClassicRenderer::memoryBytes() const {
     const Impl& m = *impl_;
-    uint64_t b = m.normalized.size() * sizeof(float) + m.codes.size() +
-                 m.inter.pixels().size() * sizeof(float);
+    uint64_t b = m.source.bytes() + m.inter.pixels().size() * sizeof(float);
     return b + stacksBytes(m.stacks, m.runs);
 }
 
@@ -237,8 +220,8 @@ SliceRow sliceRow(const ClassicFrame& f, int k, int v) {
     r.uEnd = PI.last(S.I);
     r.i0OfU0 = PI.tap(0);
     r.rowStart = std::size_t(S.index(0, r.j0, k));
-    r.base = &S.values[r.rowStart];
-    r.codes = S.codes.empty() ? nullptr : &S.codes[r.rowStart];
+    r.codes = S.codes.empty() ? nullptr : S.codes.data() + r.rowStart;
+    r.base = S.values.empty() ? nullptr : S.values.data() + r.rowStart;
     r.rowPair = std::size_t(k) * std::size_t(S.J) + std::size_t(r.j0);
     r.run = f.runs ? f.runs->runs(r.rowPair) : f.allBlocks;
     r.nRuns = f.runs ? f.runs->count(r.rowPair) : 1;
@@ -428,7 +411,7 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     impl_->sw = sw;
     ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
     Timer pre;
-    const SliceStack& S = impl_->stack(sw, opt.shading.enabled, !gpu, threads);
+    const SliceStack& S = impl_->stack(sw, opt, !gpu, threads);
     const double preMs = pre.ms();
     const ClassificationLut lut = impl_->classification(tf, sw, threads);
     const SlicePlacements placements(sw, S.K);

@@ -39,6 +39,21 @@ FSW_AVX2_INLINE __m256 bilerp8(const float* p, int64_t rowStride, __m256 wi, __m
                    _mm256_loadu_ps(p + rowStride + 1), wi, wj);
 }
 
+// Eight 8-bit taps as floats.
+FSW_AVX2_INLINE __m256 codes8(const uint8_t* p) {
+    return _mm256_cvtepi32_ps(
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+}
+
+// bilerp8 of eight consecutive pixels' 8-bit taps (p[x], p[x + 1] and the same one row below),
+// normalized after: (bilerp - zero) * scale, as SliceStack::codeValue.
+FSW_AVX2_INLINE __m256 codedBilerp8(const uint8_t* p, int64_t rowStride, __m256 wi, __m256 wj,
+                                    __m256 zero, __m256 scale) {
+    const __m256 s =
+        bilerp8(codes8(p), codes8(p + 1), codes8(p + rowStride), codes8(p + rowStride + 1), wi, wj);
+    return _mm256_mul_ps(_mm256_sub_ps(s, zero), scale);
+}
+
 // Lanes of pixels x = first .. first + 7 with u <= x <= end and, with `terminate`, not opaque
 // (next: the skip links' data).
 FSW_AVX2_INLINE __m256i openLanes(int first, int u, int end, bool terminate, const int* next) {

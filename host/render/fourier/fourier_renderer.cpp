@@ -83,7 +83,8 @@ inline int peekOpen(const int32_t* next, int u) {
 struct FourierRenderer::Impl {
     Dims dims;
     Vec3d spacing;
-    std::vector<float> normalized;
+    // The volume as normalized floats or, 8-bit, as its codes (a quarter of the bytes).
+    StackSource source;
     State<float> f32;
     State<double> f64;
     Image inter;
@@ -221,7 +222,43 @@ class FourierFramePass {
         what << (spatial_ ? "spatial" : "fourier") << " render (" << r_.dims[0] << "x" << r_.dims[1]
              << "x" << r_.dims[2] << ", step " << fo.step << ", zoom " << fr.zi << ", " << fr.Kr
              << " slices of " << fr.Iz << "x" << fr.Jz << ")";
-        checkMemory(need, what.str());
+        const uint64_t avail = availableMemoryBytes();
+        const uint64_t limit = opt_.memoryBudget ? std::min(opt_.memoryBudget, avail) : avail;
+        if (need <= limit) return;
+        constexpr uint64_t kMiB = 1024 * 1024;
+        what << " would need " << need / kMiB << " MiB but "
+             << (limit == opt_.memoryBudget ? "the memory budget (RenderOptions::memoryBudget, "
+                                              "--max-memory) is "
+                                            : "only ")
+             << limit / kMiB << " MiB" << (limit == opt_.memoryBudget ? "" : " are available")
+             << fittingSettings(limit);
+        throw InputError(what.str());
+    }
+
+    // "; step S fits (N MiB)" or "; zoom Z fits": the nearest larger step (doubling, up to 64
+    // voxels) or smaller zoom whose frame fits in `limit`, or "" when none does.
+    std::string fittingSettings(uint64_t limit) const {
+        const FourierOptions& fo = opt_.fourier;
+        // The estimate of a frame with this step and zoom (UINT64_MAX where they are invalid).
+        auto need = [&](double step, double zoom) {
+            try {
+                return r_.estimate(planFourierFrame(r_.sw, fo.border, step, zoom), opt_, !rebuild_);
+            } catch (const InputError&) {
+                return UINT64_MAX;
+            }
+        };
+        std::ostringstream s;
+        for (double step = fo.step * 2; step <= 64; step *= 2)
+            if (const uint64_t n = need(step, fo.zoom); n <= limit) {
+                s << "; step " << step << " fits (" << n / (1024 * 1024) << " MiB)";
+                return s.str();
+            }
+        for (double zoom = std::min(64.0, std::floor(frame().zi) - 1); zoom >= 1; zoom -= 1)
+            if (const uint64_t n = need(fo.step, zoom); n <= limit) {
+                s << "; zoom " << zoom << " fits (" << n / (1024 * 1024) << " MiB)";
+                return s.str();
+            }
+        return "";
     }
 
     // The bordered volume's spectrum (cached for border and window), re-indexed to the
@@ -230,14 +267,14 @@ class FourierFramePass {
         const FourierOptions& fo = opt_.fourier;
         if (rebuild_) {
             st_ = State<T>();
-            st_.volume = std::make_unique<FourierVolume<T>>(r_.normalized, r_.dims, fo.border,
-                                                            fo.window, threads_);
+            st_.volume =
+                std::make_unique<FourierVolume<T>>(r_.source, fo.border, fo.window, threads_);
             r_.stages.preprocessMs = st_.volume->preprocessMs();
         }
         Timer tr;
         oriented_ = spatial_ ? nullptr : &st_.volume->oriented(r_.sw.perm, threads_);
         if (spatial_ && st_.orientedPerm != r_.sw.perm) {
-            st_.oriented = orientVolume<T>(r_.normalized, r_.dims, r_.sw.perm, threads_);
+            st_.oriented = orientVolume<T>(r_.source, r_.sw.perm, threads_);
             st_.orientedPerm = r_.sw.perm;
         }
         r_.stages.reindexMs = tr.ms();
@@ -596,15 +633,14 @@ FourierRenderer::FourierRenderer(const VolumeView& volume, int threads)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume, threads);
+    impl_->source = StackSource::of(volume, threads);
 }
 
 FourierRenderer::~FourierRenderer() = default;
 
 uint64_t FourierRenderer::memoryBytes() const {
     const Impl& m = *impl_;
-    return m.normalized.size() * sizeof(float) + m.stages.bytes +
-           m.inter.pixels().size() * sizeof(float);
+    return m.source.bytes() + m.stages.bytes + m.inter.pixels().size() * sizeof(float);
 }
 
 void FourierRenderer::render(const TransferFunction& tf, const View& view,

@@ -29,10 +29,11 @@ spectral::Window toWindow(SpectralWindow w) {
 }  // namespace
 
 template <typename T>
-FourierVolume<T>::FourierVolume(const std::vector<float>& normalized, const Dims& dims, int border,
-                                SpectralWindow window, int threads)
+FourierVolume<T>::FourierVolume(const StackSource& source, int border, SpectralWindow window,
+                                int threads)
     : border_(border), window_(window) {
     Timer t;
+    const Dims& dims = source.dims;
     const int64_t b = border;
     const spectral::Dims3 P{dims[0] + 2 * b, dims[1] + 2 * b, dims[2] + 2 * b};
     {
@@ -40,9 +41,15 @@ FourierVolume<T>::FourierVolume(const std::vector<float>& normalized, const Dims
         parallelFor(dims[2], threads, 4, [&](int64_t z0, int64_t z1) {
             for (int64_t z = z0; z < z1; ++z)
                 for (int64_t y = 0; y < dims[1]; ++y) {
-                    const float* src = &normalized[std::size_t((z * dims[1] + y) * dims[0])];
+                    const std::size_t row = std::size_t((z * dims[1] + y) * dims[0]);
                     T* dst = &x[std::size_t(((z + b) * P[1] + y + b) * P[0] + b)];
-                    for (int64_t i = 0; i < dims[0]; ++i) dst[i] = T(src[i]);
+                    if (source.coded()) {
+                        const uint8_t* src = source.codes.data() + row;
+                        for (int64_t i = 0; i < dims[0]; ++i) dst[i] = T(source.codeValues[src[i]]);
+                    } else {
+                        const float* src = source.normalized.data() + row;
+                        for (int64_t i = 0; i < dims[0]; ++i) dst[i] = T(src[i]);
+                    }
                 }
         });
         spectrum_ = spectral::forwardHalf<T>(x.data(), P, threads);

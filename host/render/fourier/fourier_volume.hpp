@@ -15,6 +15,7 @@
 
 #include "fsw/render.hpp"
 #include "fsw/volume.hpp"
+#include "render/common/slice_stack.hpp"
 #include "spectral/spectrum.hpp"
 
 namespace fsw {
@@ -26,8 +27,8 @@ struct KResampleTimes {
 template <typename T>
 class FourierVolume {
   public:
-    FourierVolume(const std::vector<float>& normalized, const Dims& dims, int border,
-                  SpectralWindow window, int threads);
+    // From the renderer's copy of the volume (normalized floats or 8-bit codes).
+    FourierVolume(const StackSource& source, int border, SpectralWindow window, int threads);
 
     int border() const { return border_; }
     SpectralWindow window() const { return window_; }

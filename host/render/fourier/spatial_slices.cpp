@@ -10,8 +10,9 @@
 namespace fsw {
 
 template <typename T>
-std::vector<T> orientVolume(const std::vector<float>& volume, const Dims& dims,
-                            const std::array<int, 3>& perm, int threads) {
+std::vector<T> orientVolume(const StackSource& source, const std::array<int, 3>& perm,
+                            int threads) {
+    const Dims& dims = source.dims;
     const int64_t I = dims[perm[0]], J = dims[perm[1]], K = dims[perm[2]];
     const int64_t objStride[3] = {1, dims[0], dims[0] * dims[1]};
     const int64_t si = objStride[perm[0]], sj = objStride[perm[1]], sk = objStride[perm[2]];
@@ -20,8 +21,14 @@ std::vector<T> orientVolume(const std::vector<float>& volume, const Dims& dims,
         for (int64_t k = k0; k < k1; ++k)
             for (int64_t j = 0; j < J; ++j) {
                 T* dst = &out[std::size_t(I * (j + J * k))];
-                const float* src = &volume[std::size_t(sk * k + sj * j)];
-                for (int64_t i = 0; i < I; ++i) dst[i] = T(src[si * i]);
+                const std::size_t row = std::size_t(sk * k + sj * j);
+                if (source.coded()) {
+                    const uint8_t* src = source.codes.data() + row;
+                    for (int64_t i = 0; i < I; ++i) dst[i] = T(source.codeValues[src[si * i]]);
+                } else {
+                    const float* src = source.normalized.data() + row;
+                    for (int64_t i = 0; i < I; ++i) dst[i] = T(src[si * i]);
+                }
             }
     });
     return out;
@@ -166,10 +173,9 @@ void SpatialSliceSynthesizer<T>::gradients(const std::vector<int>& rows, T* di, 
     times.rows += 3 * int64_t(rows.size());
 }
 
-template std::vector<float> orientVolume<float>(const std::vector<float>&, const Dims&,
-                                                const std::array<int, 3>&, int);
-template std::vector<double> orientVolume<double>(const std::vector<float>&, const Dims&,
-                                                  const std::array<int, 3>&, int);
+template std::vector<float> orientVolume<float>(const StackSource&, const std::array<int, 3>&, int);
+template std::vector<double> orientVolume<double>(const StackSource&, const std::array<int, 3>&,
+                                                  int);
 template class SpatialSliceSynthesizer<float>;
 template class SpatialSliceSynthesizer<double>;
 

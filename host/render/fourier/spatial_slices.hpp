@@ -13,16 +13,18 @@
 #include <vector>
 
 #include "fsw/filters.hpp"
+#include "render/common/slice_stack.hpp"
 #include "render/fourier/slice_source.hpp"
 #include "spectral/fftw_plans.hpp"
 
 namespace fsw {
 
-// The volume re-indexed to the principal axis: out[i + I (j + J k)] with (I, J, K) =
-// permDims, i.e. object index p with p[perm[0]] = i, p[perm[1]] = j, p[perm[2]] = k.
+// The renderer's copy of the volume (normalized floats or 8-bit codes) re-indexed to the
+// principal axis: out[i + I (j + J k)] with (I, J, K) = permDims, i.e. object index p with
+// p[perm[0]] = i, p[perm[1]] = j, p[perm[2]] = k.
 template <typename T>
-std::vector<T> orientVolume(const std::vector<float>& volume, const Dims& dims,
-                            const std::array<int, 3>& perm, int threads);
+std::vector<T> orientVolume(const StackSource& source, const std::array<int, 3>& perm,
+                            int threads);
 
 template <typename T>
 class SpatialSliceSynthesizer : public SliceSource<T> {

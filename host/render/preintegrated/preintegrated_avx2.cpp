@@ -38,7 +38,7 @@ __attribute__((target("avx2"))) inline __m256i nearest8(__m256 s, __m256 scale) 
 
 // A slab row's frame-wide constants in registers.
 struct SlabConstants {
-    __m256 wiF, wjF, wiB, wjB, scale, vert, half;
+    __m256 wiF, wjF, wiB, wjB, scale, vert, half, codeZero, codeScale;
     __m256i size, sizeLess2;
     std::size_t rowEntries;  // floats per table row
     int64_t rowStride3;
@@ -55,6 +55,8 @@ FSW_AVX2_INLINE SlabConstants slabConstants(const SlabRun& a) {
     k.scale = _mm256_set1_ps(a.table.scale);
     k.vert = _mm256_set1_ps(a.ert);
     k.half = _mm256_set1_ps(0.5f);
+    k.codeZero = _mm256_set1_ps(a.codeZero);
+    k.codeScale = _mm256_set1_ps(a.codeScale);
     k.size = _mm256_set1_epi32(a.table.size);
     k.sizeLess2 = _mm256_set1_epi32(a.table.size - 2);
     k.rowEntries = std::size_t(a.table.size) * 4;
@@ -69,8 +71,12 @@ FSW_AVX2_INLINE SlabConstants slabConstants(const SlabRun& a) {
 template <bool kBilinear, bool kShade>
 FSW_AVX2_INLINE __m256 compositeSlabBlock(const SlabRun& a, const SlabConstants& k, int first,
                                           __m256i valid, float* planarRow) {
-    const __m256 sf = bilerp8(a.front + (first + a.offF), a.rowStride, k.wiF, k.wjF);
-    const __m256 sb = bilerp8(a.back + (first + a.offB), a.rowStride, k.wiB, k.wjB);
+    const __m256 sf = a.codesFront ? codedBilerp8(a.codesFront + (first + a.offF), a.rowStride,
+                                                  k.wiF, k.wjF, k.codeZero, k.codeScale)
+                                   : bilerp8(a.front + (first + a.offF), a.rowStride, k.wiF, k.wjF);
+    const __m256 sb = a.codesBack ? codedBilerp8(a.codesBack + (first + a.offB), a.rowStride, k.wiB,
+                                                 k.wjB, k.codeZero, k.codeScale)
+                                  : bilerp8(a.back + (first + a.offB), a.rowStride, k.wiB, k.wjB);
     const float* rgba = a.table.rgba;
     alignas(32) int at[8];
     alignas(32) double lit[8], spec[8];
@@ -194,8 +200,12 @@ FSW_AVX2_INLINE int64_t compositeSlabRow(const SlabRun& a, const SlabRowPixels& 
         if (px.prefetch) {  // the next slab's back slice (its front is this one's back)
             int xa, xb;
             row.pixels(w, m0, xa, xb);
-            prefetchTapRows(a.back, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
-                            px.prefetchTop);
+            if (a.codesBack)
+                prefetchTapRows(a.codesBack, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
+                                px.prefetchTop);
+            else
+                prefetchTapRows(a.back, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
+                                px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
         for (uint64_t m = m0; m; m &= m - 1) {

@@ -22,6 +22,11 @@ class HeadlightShader;
 struct SlabRun {
     const float* front = nullptr;
     const float* back = nullptr;
+    // With codes (SliceStack::codes at the rows' first voxels) the taps are these instead of
+    // front's and back's floats, and a scalar is (bilerp(codes) - codeZero) * codeScale.
+    const uint8_t* codesFront = nullptr;
+    const uint8_t* codesBack = nullptr;
+    float codeZero = 0, codeScale = 0;
     int offF = 0, offB = 0;
     int64_t rowStride = 0;
     float wiF = 0, wjF = 0, wiB = 0, wjB = 0;

@@ -46,6 +46,15 @@ inline float bilerp(const float* p, int64_t rowStride, float wi, float wj) {
     return top + wj * (bot - top);
 }
 
+// bilerp of 8-bit taps, normalized after: the classic renderer's coded expression.
+inline float bilerpCoded(const uint8_t* p, int64_t rowStride, float wi, float wj,
+                         const SliceStack& S) {
+    const float top = float(p[0]) + wi * (float(p[1]) - float(p[0]));
+    const uint8_t* q = p + rowStride;
+    const float bot = float(q[0]) + wi * (float(q[1]) - float(q[0]));
+    return S.codeValue(top + wj * (bot - top));
+}
+
 inline void bilerpGradient(const float* G, int64_t rowStride, float wi, float wj, float g[3]) {
     const float* G1 = G + rowStride * 3;
     for (int a = 0; a < 3; ++a) {
@@ -117,8 +126,12 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
             const int tf0 = PIf.tap(0), tb0 = PIb.tap(0);  // tap column = u + t0
             const int uEnd = std::min(PIf.last(I), PIb.last(I));
             const int64_t rowF = S.index(0, j0f, kf), rowB = S.index(0, j0b, kb);
-            const float* baseF = &S.values[std::size_t(rowF)];
-            const float* baseB = &S.values[std::size_t(rowB)];
+            // Coded taps where the stack has codes, else its floats.
+            const bool coded = !S.codes.empty();
+            const uint8_t* codeF = coded ? S.codes.data() + rowF : nullptr;
+            const uint8_t* codeB = coded ? S.codes.data() + rowB : nullptr;
+            const float* baseF = coded ? nullptr : S.values.data() + rowF;
+            const float* baseB = coded ? nullptr : S.values.data() + rowB;
             const float* gradF = kShade ? &S.gradients[std::size_t(rowF) * 3] : nullptr;
             const float* gradB = kShade ? &S.gradients[std::size_t(rowB) * 3] : nullptr;
             const std::size_t blockF = S.blockIndex(kf, j0f, 0), blockB = S.blockIndex(kb, j0b, 0);
@@ -156,10 +169,12 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
                     if (kShade)
                         for (int a = 0; a < 3; ++a) gf[a] = buf.gradient[fi * 3 + a];
                 } else {
-                    sf = bilerp(baseF + i0f, rs, wif, wjf);
+                    sf = coded ? bilerpCoded(codeF + i0f, rs, wif, wjf, S)
+                               : bilerp(baseF + i0f, rs, wif, wjf);
                     if (kShade) bilerpGradient(gradF + std::size_t(i0f) * 3, rs, wif, wjf, gf);
                 }
-                const float sb = bilerp(baseB + i0b, rs, wib, wjb);
+                const float sb = coded ? bilerpCoded(codeB + i0b, rs, wib, wjb, S)
+                                       : bilerp(baseB + i0b, rs, wib, wjb);
                 float gb[3] = {0, 0, 0};
                 if (kShade) bilerpGradient(gradB + std::size_t(i0b) * 3, rs, wib, wjb, gb);
                 const std::size_t bi = bRow + std::size_t(u + bOff);
@@ -205,6 +220,8 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
     // The frame-wide settings of every slab row; each row sets its taps and weights.
     SlabRun frameRun;
     frameRun.rowStride = S.rowStride;
+    frameRun.codeZero = S.codeZero;
+    frameRun.codeScale = S.codeScale;
     frameRun.table = f.table;
     frameRun.bilinear = f.bilinear;
     frameRun.terminate = terminate;
@@ -237,8 +254,14 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                 float* row = planarBand.row(v - vBegin);
                 const int j0f = PJf.tap(v), j0b = PJb.tap(v);
                 SlabRun run = frameRun;
-                run.front = &S.values[std::size_t(S.index(0, j0f, kf))];
-                run.back = &S.values[std::size_t(S.index(0, j0b, kb))];
+                const int64_t rowF = S.index(0, j0f, kf), rowB = S.index(0, j0b, kb);
+                if (S.codes.empty()) {
+                    run.front = S.values.data() + rowF;
+                    run.back = S.values.data() + rowB;
+                } else {
+                    run.codesFront = S.codes.data() + rowF;
+                    run.codesBack = S.codes.data() + rowB;
+                }
                 if (f.shader) {
                     run.gradFront = &S.gradients[std::size_t(S.index(0, j0f, kf)) * 3];
                     run.gradBack = &S.gradients[std::size_t(S.index(0, j0b, kb)) * 3];
@@ -266,7 +289,10 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     if (u > b) return;
                     // The next slab's back slice for these pixels (its front slice is this
                     // slab's back one, already read).
-                    if (hasNext)
+                    if (hasNext && run.codesBack)
+                        prefetchTapRows(run.codesBack, nextSlice + u + tb0, b - u + 2, S.rowStride,
+                                        v == va);
+                    else if (hasNext)
                         prefetchTapRows(run.back, nextSlice + u + tb0, b - u + 2, S.rowStride,
                                         v == va);
                     samples += compositeSlabRunAvx2(run, links, u, b, row);
@@ -316,7 +342,8 @@ RowFn pickLookup(TableLookup lookup, bool image) {
 struct PreintegratedRenderer::Impl {
     Dims dims;
     Vec3d spacing;
-    std::vector<float> normalized;
+    // The volume as normalized floats or, 8-bit, as its codes (StackSource).
+    StackSource source;
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     Image inter;
     ShearWarp sw;
@@ -382,12 +409,15 @@ struct PreintegratedRenderer::Impl {
         return *gpu;
     }
 
-    SliceStack& stack(const ShearWarp& f, bool gradients, int threads) {
-        auto& s = stacks[std::size_t(f.principalAxis)];
-        if (!s)
-            s = std::make_unique<SliceStack>(SliceStack::build(normalized, dims, f.perm, threads));
-        if (gradients) s->buildGradients(threads);
-        return *s;
+    // The stack of the frame's principal axis (stackForFrame); new blocks make the axis's
+    // slab runs stale.
+    SliceStack& stack(const ShearWarp& f, const RenderOptions& opt, bool cpuFrame, int threads) {
+        const StackRequest q = StackRequest::of(f.principalAxis, f.perm, opt, cpuFrame,
+                                                "pre-integrated render", threads);
+        bool blocksChanged = false;
+        SliceStack& s = stackForFrame(stacks, runs, source, q, blocksChanged);
+        if (blocksChanged) runsOf[std::size_t(f.principalAxis)] = ~uint64_t(0);
+        return s;
     }
 
     // The table for this frame: built for unit length when the TF (or size, method)
@@ -426,14 +456,14 @@ PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume, int threa
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
-    impl_->normalized = normalizedSamples(volume, threads);
+    impl_->source = StackSource::of(volume, threads);
 }
 
 PreintegratedRenderer::~PreintegratedRenderer() = default;
 
 uint64_t PreintegratedRenderer::memoryBytes() const {
     const Impl& m = *impl_;
-    uint64_t b = m.normalized.size() * sizeof(float) + m.inter.pixels().size() * sizeof(float) +
+    uint64_t b = m.source.bytes() + m.inter.pixels().size() * sizeof(float) +
                  (m.tables.base.rgba.size() + m.tables.corrected.rgba.size()) * sizeof(float) +
                  m.tables.logT.size() * sizeof(double);
     return b + stacksBytes(m.stacks, m.runs);
@@ -460,7 +490,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     PreintegratedOpenCL* gpu =
         opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
     Timer pre;
-    const SliceStack& S = impl_->stack(sw, opt.shading.enabled, threads);
+    const SliceStack& S = impl_->stack(sw, opt, !gpu, threads);
     // Slab length in units of the TF's reference length (one voxel of the finest spacing).
     const double dref = std::min({impl_->spacing[0], impl_->spacing[1], impl_->spacing[2]});
     const double length = sw.sampleDistancePhysical() / dref;

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "fsw/generators.hpp"
 #include "render/classic/classic_renderer.hpp"
@@ -217,10 +219,12 @@ TEST(Classic, RenderIntoAKeptImageEqualsTheReturnedImage) {
 // same image within float rounding without early termination; with it, a pixel may cross the
 // threshold one sample earlier or later, which changes it by less than 1 - threshold. The
 // skipping stays exact (the same image without it), and the coded path did run (some pixel
-// differs in the last bits).
-TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
+// differs in the last bits, where `differs`). Returns the largest differences without and
+// with termination.
+template <typename Renderer>
+std::array<double, 2> codedAgainstFloatTaps(const RenderOptions& base, bool differs = true) {
     const Volume noisy = test::noisyBlock({37, 30, 23}, {7, 4, 5}, {29, 25, 18}, 11);
-    ASSERT_EQ(noisy.type(), ScalarType::UInt8);
+    EXPECT_EQ(noisy.type(), ScalarType::UInt8);
     // The same block on a background of 3, the range [3, 151]: code 3 must normalize to 0
     // exactly (the ramp's transparent end), codes above 151 beyond 1.
     Volume raised = noisy;
@@ -235,17 +239,17 @@ TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
             for (const bool shade : {false, true})
                 for (const double ert : {1.0, 0.95}) {
                     const View view = test::viewOf({az, 20}, 80, 80);
-                    RenderOptions o;
+                    RenderOptions o = base;
                     o.shading.enabled = shade;
                     o.ertThreshold = ert;
                     Image floats, coded, codedNoSkip;
                     {
                         test::CodedTaps off(false);
-                        floats = ClassicRenderer(*vol).render(tf, view, o);
+                        floats = Renderer(*vol).render(tf, view, o);
                     }
                     {
                         test::CodedTaps on(true);
-                        ClassicRenderer r(*vol);
+                        Renderer r(*vol);
                         coded = r.render(tf, view, o);
                         RenderOptions noSkip = o;
                         noSkip.skipEmpty = false;
@@ -256,7 +260,31 @@ TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
                     anyDifference |= d > 0;
                     (ert < 1 ? maxErt : maxExact) = std::max(ert < 1 ? maxErt : maxExact, d);
                 }
-    EXPECT_LT(maxExact, 1e-6);  // 3.0e-7 measured (2.4e-7 with termination)
-    EXPECT_LT(maxErt, 0.05);
-    EXPECT_TRUE(anyDifference);
+    if (differs) {
+        EXPECT_TRUE(anyDifference);
+    }
+    return {maxExact, maxErt};
+}
+
+TEST(Classic, CodedTapsGiveTheFloatTapImageWithinRounding) {
+    const std::array<double, 2> d = codedAgainstFloatTaps<ClassicRenderer>({});
+    EXPECT_LT(d[0], 1e-6);  // 3.0e-7 measured (2.4e-7 with termination)
+    EXPECT_LT(d[1], 0.05);
+}
+
+// The pre-integrated renderer's coded taps: with the bilinear table lookup the image moves
+// as the scalars do, within rounding; with the nearest lookup a scalar on a cell boundary may
+// take the neighbouring entry, one table step of the transfer function (none did here: the
+// nearest images were equal).
+TEST(Preintegrated, CodedTapsGiveTheFloatTapImageWithinRounding) {
+    RenderOptions bilinear;
+    bilinear.preintegrated.lookup = TableLookup::Bilinear;
+    const std::array<double, 2> b = codedAgainstFloatTaps<PreintegratedRenderer>(bilinear);
+    const std::array<double, 2> n = codedAgainstFloatTaps<PreintegratedRenderer>({}, false);
+    std::printf("[ coded    ] pre-integrated: bilinear %.2e (ERT %.2e), nearest %.2e (ERT %.2e)\n",
+                b[0], b[1], n[0], n[1]);
+    EXPECT_LT(b[0], 1e-5);
+    EXPECT_LT(b[1], 0.05);
+    EXPECT_LT(n[0], 0.02);
+    EXPECT_LT(n[1], 0.05);
 }

@@ -20,7 +20,7 @@ TEST(BlockRuns, RowsWithRunsBoundTheRowPairsThatHaveRuns) {
         for (int j = rowsOf(k)[0]; j <= rowsOf(k)[1]; ++j)
             for (int i : {5, 13}) v[std::size_t((k * dims[1] + j) * dims[0] + i)] = 0.5f;
     }
-    const SliceStack s = SliceStack::build(v, dims, {0, 1, 2}, 2);
+    const SliceStack s = SliceStack::build(StackSource::ofNormalized(v, dims), {0, 1, 2}, false, 2);
     const VisibleBlockRuns runs = VisibleBlockRuns::build(
         s, [](float, float hi) { return hi <= 0; }, 2);
     ASSERT_EQ(runs.rowsWithRuns.size(), 6u);
