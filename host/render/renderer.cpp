@@ -27,7 +27,10 @@ Image Renderer::render(const TransferFunction& tf, const View& view, RenderStats
     return out;
 }
 
+void Renderer::checkVolumeMemory(const View&, uint64_t) const {}
+
 void Renderer::checkFrameMemory(const View& view, uint64_t extraBytes) const {
+    checkVolumeMemory(view, extraBytes);
     const uint64_t need = estimateFrameBytes(view) + extraBytes;
     std::ostringstream what;
     what << "View size " << view.width << "x" << view.height << ": the frame (intermediate and "
@@ -103,6 +106,18 @@ class PipelineRenderer final : public Renderer {
     }
 
     const Image& intermediate() const override { return pipeline_->intermediate(); }
+
+  protected:
+    void checkVolumeMemory(const View& view, uint64_t extraBytes) const override {
+        if constexpr (std::is_same_v<Pipeline, FourierRenderer>) {
+            const uint64_t output =
+                uint64_t(view.width) * uint64_t(view.height) * 4 * sizeof(float);
+            if (output + extraBytes <= availableMemoryBytes())
+                pipeline_->checkFits(view, options(), output + extraBytes);
+        }
+    }
+
+  public:
     uint64_t memoryBytes() const override { return pipeline_->memoryBytes(); }
 
     uint64_t estimateFrameBytes(const View& view) const override {

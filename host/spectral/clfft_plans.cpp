@@ -285,15 +285,15 @@ void clfftExecute(opencl::DeviceContext& ctx, const FftDesc& desc, const cl::Buf
     d.rigor = PlanRigor::Estimate;
     const Key key{ctx.context()(), int(d.kind), int(d.precision), d.dims[0], d.dims[1],
                   d.dims[2],       d.axes};
-    Plan plan;
-    {
-        Cache& c = cache();
-        std::lock_guard<std::mutex> lock(c.mutex);
-        if (c.tornDown) throw Error(describe(d) + ": clFFT was torn down (the process is exiting)");
-        auto it = c.plans.find(key);
-        if (it == c.plans.end()) it = c.plans.emplace(key, makePlan(ctx, d)).first;
-        plan = it->second;
-    }
+    // The lock is held through the enqueue: a plan (its kernels' arguments, its temporary
+    // buffer) is one object that two renderers on two threads may share, and clFFT does not
+    // guard it. The device's one in-order queue then runs the transforms in enqueue order.
+    Cache& c = cache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (c.tornDown) throw Error(describe(d) + ": clFFT was torn down (the process is exiting)");
+    auto it = c.plans.find(key);
+    if (it == c.plans.end()) it = c.plans.emplace(key, makePlan(ctx, d)).first;
+    const Plan plan = it->second;
     cl_command_queue q = ctx.queue()();
     cl_mem inMem = in(), outMem = out();
     checkFft(clfftEnqueueTransform(plan.handle, plan.direction, 1, &q, 0, nullptr, nullptr, &inMem,

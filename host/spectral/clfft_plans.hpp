@@ -33,6 +33,8 @@ bool clfftSupportsLength(int64_t n);
 
 // Enqueues `desc` on ctx.queue(): `in` holds desc.inputElements() and `out`
 // desc.outputElements() elements (complex: 2 reals; real: 1) of desc.precision; in != out.
+// Thread-safe: the cache's lock is held from the plan lookup through the enqueue, so threads
+// sharing a plan (renderers on one device) never enqueue it at once.
 // Throws fsw::Error for an unsupported descriptor or a clFFT failure (status by name).
 void clfftExecute(opencl::DeviceContext& ctx, const FftDesc& desc, const ::cl::Buffer& in,
                   const ::cl::Buffer& out);

@@ -87,6 +87,10 @@ class FSW_API Renderer {
 
   protected:
     explicit Renderer(const RenderOptions& options) : options_(options) {}
+    // checkFrameMemory's first step: a method whose frame holds more than its images (the
+    // Fourier and spatial methods: spectra, K-resampled volumes) throws here, naming the step
+    // or zoom that would fit, when the images alone would fit. The default does nothing.
+    virtual void checkVolumeMemory(const View& view, uint64_t extraBytes) const;
 
   private:
     RenderOptions options_;

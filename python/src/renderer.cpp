@@ -16,10 +16,10 @@ namespace fswpy {
 namespace {
 
 const char* const kOptionNames[] = {
-    "step",       "zoom",    "window", "border", "precision",
-    "classify",   "filter",  "lookup", "buffer", "opacity_correction",
-    "table_size", "shading", "warp",   "ert",    "threads",
-    "skip_empty"};
+    "step",       "zoom",      "window", "border", "precision",
+    "classify",   "filter",    "lookup", "buffer", "opacity_correction",
+    "table_size", "shading",   "warp",   "ert",    "threads",
+    "skip_empty", "max_memory"};
 
 std::string optionList() {
     std::string s;
@@ -130,6 +130,12 @@ fsw::RenderOptions parseOptions(const std::string& method, const std::string& ba
         if (o.threads < 0) inputError("threads=" + reprOf(v) + " (expected >= 0, 0 = all cores)");
     }
     if (auto v = get("skip_empty")) o.skipEmpty = flag(v, "skip_empty");
+    if (auto v = get("max_memory")) {
+        const int64_t bytes = number<int64_t>(v, "max_memory", "a number of bytes >= 0");
+        if (bytes < 0)
+            inputError("max_memory=" + reprOf(v) + " (expected bytes >= 0, 0 = what is available)");
+        o.memoryBudget = uint64_t(bytes);
+    }
     if (o.backend == fsw::Backend::OpenCL) {
         const int requested =
             device.is_none() ? -1 : number<int>(device, "device", "a device index >= 0");
@@ -162,6 +168,7 @@ py::dict optionsDict(const fsw::RenderOptions& o) {
     d["ert"] = o.ertThreshold;
     d["threads"] = o.threads;
     d["skip_empty"] = o.skipEmpty;
+    d["max_memory"] = o.memoryBudget;
     return d;
 }
 
@@ -405,6 +412,9 @@ options of another method's group set away from their defaults):
     ert=0.99            early ray termination opacity (1 = off)
     threads=0           worker threads (0 = all cores)
     skip_empty=True     empty-space skipping (same image; the CLI's --no-skip turns it off)
+    max_memory=0        bytes the renderer may hold (0 = what is available; the CLI's
+                        --max-memory): other axes' slice stacks are dropped to stay under it,
+                        a frame that cannot fit raises fsw.InputError
 Unknown keywords and out-of-range values raise fsw.InputError naming them.
 
 Threads: rendering releases the GIL, so renderers in different Python threads render at

@@ -81,6 +81,18 @@ def test_bad_options(ml41, kw, words):
         assert w in str(e.value), str(e.value)
 
 
+def test_max_memory_bounds_what_a_renderer_holds(ml41):
+    r = fsw.Renderer(ml41, method="classic", threads=1, max_memory=2**30)
+    assert r.options["max_memory"] == 2**30
+    assert r.render("iso-solid", size=32)[..., 3].max() > 0
+    # The built-in volume's slice stack needs more than 1 KiB: refused before allocating.
+    tiny = fsw.Renderer(ml41, method="classic", threads=1, max_memory=1024)
+    with pytest.raises(fsw.InputError, match="memory budget"):
+        tiny.render("iso-solid", size=32)
+    with pytest.raises(fsw.InputError, match="max_memory"):
+        fsw.Renderer(ml41, method="classic", max_memory=-1)
+
+
 def test_option_of_another_method_refused(ml41):
     with pytest.raises(fsw.InputError, match="fourier"):
         fsw.Renderer(ml41, method="classic", step=0.25)

@@ -68,7 +68,8 @@ FourierFrame planFourierFrame(const ShearWarp& sw, int border, double step, doub
         throw InputError(m.str());
     }
     if (border < 0 || border > 64)
-        throw InputError("fourier border is " + std::to_string(border) + " (expected 0..64 voxels)");
+        throw InputError("fourier border is " + std::to_string(border) +
+                         " (expected 0..64 voxels)");
     FourierFrame f;
     f.sw = sw;
     f.border = border;

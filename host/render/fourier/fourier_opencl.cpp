@@ -7,7 +7,6 @@
 // the last, partial batch (its unused slots are zero spectra). Stage times are wall times
 // with the queue finished at each stage boundary (a handful of waits per batch).
 #include "render/fourier/fourier_opencl.hpp"
-#include "render/common/render_control.hpp"
 
 #include <algorithm>
 #include <array>
@@ -22,8 +21,9 @@
 #include "fsw/error.hpp"
 #include "opencl/kernels.hpp"
 #include "opencl/runtime.hpp"
-#include "render/fourier/fourier_slices.hpp"
+#include "render/common/render_control.hpp"
 #include "render/common/render_opencl.hpp"
+#include "render/fourier/fourier_slices.hpp"
 #include "spectral/clfft_plans.hpp"
 #include "spectral/factors.hpp"
 #include "spectral/spectral_opencl.hpp"
@@ -35,7 +35,6 @@ namespace {
 
 // Transforms per batched C2R: 32 slices without shading, 8 with (4 channels each).
 constexpr int kTransforms = 32;
-constexpr std::size_t kProbeSamples = 512;
 
 // The slice record of kernels/fourier.cl (FourierSliceInfo).
 struct SliceInfo {
@@ -72,26 +71,6 @@ struct DeviceBuffer {
     }
 };
 
-// Evenly spaced samples of the spectrum: with pointer, shape, permutation and border they
-// tell whether the host spectrum is the one already on the device (a rebuilt spectrum may
-// reuse the old allocation's address; a different window changes nearly every bin).
-std::vector<std::complex<float>> probe(const spectral::Spectrum<float>& S) {
-    const std::size_t n = S.data.size();
-    std::vector<std::complex<float>> p;
-    if (n == 0) return p;
-    const std::size_t count = std::min(n, kProbeSamples);
-    p.reserve(count);
-    for (std::size_t i = 0; i < count; ++i)
-        p.push_back(S.data[count == 1 ? 0 : i * (n - 1) / (count - 1)]);
-    return p;
-}
-
-bool sameBits(const std::vector<std::complex<float>>& a,
-              const std::vector<std::complex<float>>& b) {
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
-}
-
 }  // namespace
 
 struct FourierOpenCL::State {
@@ -100,13 +79,10 @@ struct FourierOpenCL::State {
     cl::Kernel synthesize, composite, warp;
     std::size_t lx = 16, ly = 8;  // fixed local size (PoCL compiles one per size)
 
-    // The oriented spectrum on the device and what identifies it.
+    // The oriented spectrum on the device and its FourierVolume::orientedId (0: none).
     DeviceBuffer spectrum;
-    const void* specPtr = nullptr;
+    uint64_t specId = 0;
     spectral::SpectrumShape specShape;
-    std::array<int, 3> specPerm{-1, -1, -1};
-    int specBorder = -1;
-    std::vector<std::complex<float>> specProbe;
     uint64_t generation = 0;  // counts uploads
 
     // K resampling: the padded spectrum and the mixed-domain volumes, kept while the
@@ -145,21 +121,15 @@ struct FourierOpenCL::State {
                (fp64 ? sizeof(double) : sizeof(float)) * kShadeParams;
     }
 
-    // Uploads the oriented spectrum unless the device copy is this one.
-    void ensureSpectrum(const spectral::Spectrum<float>& S, const FourierFrame& fr) {
-        std::vector<std::complex<float>> p = probe(S);
-        if (generation > 0 && specPtr == S.ptr() && specShape == S.shape &&
-            specPerm == fr.sw.perm && specBorder == fr.border && sameBits(p, specProbe))
-            return;
-        specPtr = nullptr;
+    // Uploads the oriented spectrum unless the device copy is this one (the same id).
+    void ensureSpectrum(const spectral::Spectrum<float>& S, uint64_t id) {
+        if (id != 0 && id == specId) return;
+        specId = 0;
         const std::size_t b = S.data.size() * sizeof(std::complex<float>);
         spectrum.ensure(ctx, b);
         ctx.write(spectrum.buf, b, S.ptr());
-        specPtr = S.ptr();
         specShape = S.shape;
-        specPerm = fr.sw.perm;
-        specBorder = fr.border;
-        specProbe = std::move(p);
+        specId = id;
         ++generation;
         haveMixed = haveDk = false;
     }
@@ -323,7 +293,7 @@ Image FourierOpenCL::render(const FourierDeviceFrame& df, Image& interImage,
     }
 
     // Spectrum, K resampling, tables, LUT, shading.
-    st.ensureSpectrum(S, fr);
+    st.ensureSpectrum(S, df.orientedId);
     st.ensureMixed(fr, shade, stages);
     st.uploadTables(fr);
     if (df.lut->table() != st.lutHost) {

@@ -5,17 +5,18 @@
 // bordered volume, any length) and the frame planning, and hands over this frame.
 // Float only. The image agrees with the CPU float path within the tolerance its test states
 // (tests/render/fourier/test_fourier_opencl.cpp). Kept on the device between frames: the
-// oriented spectrum (re-uploaded when its pointer, shape, permutation, border or a sample of its
-// bins change) and the mixed-domain volumes (recomputed when the spectrum or Kr changes).
+// oriented spectrum (re-uploaded when its FourierVolume::orientedId changes: a new volume,
+// window, border or principal axis) and the mixed-domain volumes (recomputed when the
+// spectrum or Kr changes).
 #pragma once
 #include <memory>
 
 #include "classify/classification_lut.hpp"
-#include "render/fourier/fourier_renderer.hpp"
 #include "fsw/image.hpp"
 #include "fsw/math.hpp"
 #include "fsw/render.hpp"
 #include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/fourier_renderer.hpp"
 #include "spectral/spectrum.hpp"
 
 namespace fsw {
@@ -23,13 +24,14 @@ namespace fsw {
 // One frame as the CPU renderer prepared it.
 struct FourierDeviceFrame {
     const spectral::Spectrum<float>* oriented = nullptr;  // half along i, {Pi, Pj, Pk}
-    const FourierFrame* frame = nullptr;                  // geometry, slices front to back
+    uint64_t orientedId = 0;                 // FourierVolume::orientedId: the device copy's key
+    const FourierFrame* frame = nullptr;     // geometry, slices front to back
     const ClassificationLut* lut = nullptr;  // corrected for frame->sampleDistancePhysical
     Shading shading;
     Mat4 normalMatrix;  // index-space gradient -> image space (normalMatrix(sw.mPrime))
     double ertThreshold = 0.99;
     WarpFilter warp = WarpFilter::CatmullRom;
-    int width = 0, height = 0;  // output image
+    int width = 0, height = 0;               // output image
     const RenderControl* control = nullptr;  // cancel checked and progress reported per batch
 };
 

@@ -108,6 +108,17 @@ struct FourierRenderer::Impl {
     }
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
+    // Throws InputError when the frame `fr` of `sw`, with `extra` bytes besides, exceeds the
+    // memory budget or what is available, naming the step or zoom that would fit.
+    // `freed`: bytes held now that the frame frees before it allocates.
+    void checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
+                   const RenderOptions& opt, bool haveVolume, uint64_t extra,
+                   uint64_t freed = 0) const;
+    // "; step S fits (N MiB)" or "; zoom Z fits (N MiB)": the nearest larger step (doubling,
+    // up to 64 voxels) or smaller zoom whose frame fits in `limit`, or "" when none does.
+    std::string fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
+                                const RenderOptions& opt, bool haveVolume, uint64_t extra,
+                                uint64_t limit) const;
 };
 
 template <>
@@ -150,6 +161,53 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
     bytes += batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c;
     bytes += image;
     return bytes;
+}
+
+void FourierRenderer::Impl::checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
+                                      const RenderOptions& opt, bool haveVolume, uint64_t extra,
+                                      uint64_t freed) const {
+    const uint64_t need = estimate(fr, opt, haveVolume) + extra;
+    const uint64_t free = availableMemoryBytes();
+    const uint64_t avail = free > UINT64_MAX - freed ? UINT64_MAX : free + freed;
+    const uint64_t limit = opt.memoryBudget ? std::min(opt.memoryBudget, avail) : avail;
+    if (need <= limit) return;
+    const bool budget = limit == opt.memoryBudget;
+    constexpr uint64_t kMiB = 1024 * 1024;
+    std::ostringstream what;
+    what << (opt.method == Method::Spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x"
+         << dims[1] << "x" << dims[2] << " to a " << view.width << "x" << view.height
+         << " image, step " << opt.fourier.step << ", zoom " << fr.zi << ", " << fr.Kr
+         << " slices of " << fr.Iz << "x" << fr.Jz << ") would need " << need / kMiB << " MiB but "
+         << (budget ? "the memory budget (RenderOptions::memoryBudget, --max-memory) is " : "only ")
+         << limit / kMiB << " MiB" << (budget ? "" : " are available")
+         << fittingSettings(sw, fr, opt, haveVolume, extra, limit);
+    throw InputError(what.str());
+}
+
+std::string FourierRenderer::Impl::fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
+                                                   const RenderOptions& opt, bool haveVolume,
+                                                   uint64_t extra, uint64_t limit) const {
+    const FourierOptions& fo = opt.fourier;
+    // The estimate of a frame with this step and zoom (UINT64_MAX where they are invalid).
+    auto need = [&](double step, double zoom) {
+        try {
+            return estimate(planFourierFrame(sw, fo.border, step, zoom), opt, haveVolume) + extra;
+        } catch (const InputError&) {
+            return UINT64_MAX;
+        }
+    };
+    std::ostringstream s;
+    for (double step = fo.step * 2; step <= 64; step *= 2)
+        if (const uint64_t n = need(step, fo.zoom); n <= limit) {
+            s << "; step " << step << " fits (" << n / (1024 * 1024) << " MiB)";
+            return s.str();
+        }
+    for (double zoom = std::min(64.0, std::floor(fr.zi) - 1); zoom >= 1; zoom -= 1)
+        if (const uint64_t n = need(fo.step, zoom); n <= limit) {
+            s << "; zoom " << zoom << " fits (" << n / (1024 * 1024) << " MiB)";
+            return s.str();
+        }
+    return "";
 }
 
 // One CPU frame of the Fourier (or spatial) pipeline, stage by stage: the volume's spectrum
@@ -216,49 +274,15 @@ class FourierFramePass {
         r_.hits.clear();
         rebuild_ = !spatial_ && (!st_.volume || st_.volume->border() != fo.border ||
                                  st_.volume->window() != fo.window);
-        const FourierFrame& fr = frame();
-        const uint64_t need = r_.estimate(fr, opt_, !rebuild_);
-        std::ostringstream what;
-        what << (spatial_ ? "spatial" : "fourier") << " render (" << r_.dims[0] << "x" << r_.dims[1]
-             << "x" << r_.dims[2] << ", step " << fo.step << ", zoom " << fr.zi << ", " << fr.Kr
-             << " slices of " << fr.Iz << "x" << fr.Jz << ")";
-        const uint64_t avail = availableMemoryBytes();
-        const uint64_t limit = opt_.memoryBudget ? std::min(opt_.memoryBudget, avail) : avail;
-        if (need <= limit) return;
-        constexpr uint64_t kMiB = 1024 * 1024;
-        what << " would need " << need / kMiB << " MiB but "
-             << (limit == opt_.memoryBudget ? "the memory budget (RenderOptions::memoryBudget, "
-                                              "--max-memory) is "
-                                            : "only ")
-             << limit / kMiB << " MiB" << (limit == opt_.memoryBudget ? "" : " are available")
-             << fittingSettings(limit);
-        throw InputError(what.str());
-    }
-
-    // "; step S fits (N MiB)" or "; zoom Z fits": the nearest larger step (doubling, up to 64
-    // voxels) or smaller zoom whose frame fits in `limit`, or "" when none does.
-    std::string fittingSettings(uint64_t limit) const {
-        const FourierOptions& fo = opt_.fourier;
-        // The estimate of a frame with this step and zoom (UINT64_MAX where they are invalid).
-        auto need = [&](double step, double zoom) {
-            try {
-                return r_.estimate(planFourierFrame(r_.sw, fo.border, step, zoom), opt_, !rebuild_);
-            } catch (const InputError&) {
-                return UINT64_MAX;
-            }
-        };
-        std::ostringstream s;
-        for (double step = fo.step * 2; step <= 64; step *= 2)
-            if (const uint64_t n = need(step, fo.zoom); n <= limit) {
-                s << "; step " << step << " fits (" << n / (1024 * 1024) << " MiB)";
-                return s.str();
-            }
-        for (double zoom = std::min(64.0, std::floor(frame().zi) - 1); zoom >= 1; zoom -= 1)
-            if (const uint64_t n = need(fo.step, zoom); n <= limit) {
-                s << "; zoom " << zoom << " fits (" << n / (1024 * 1024) << " MiB)";
-                return s.str();
-            }
-        return "";
+        // The estimate counts the spectra this renderer holds already (they are not
+        // available, but not needed anew) and the last frame's mixed volumes, freed before
+        // this frame's are made (makeSources): their bytes count as available.
+        const uint64_t held =
+            rebuild_ || !st_.volume
+                ? 0
+                : st_.volume->bytes() +
+                      (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>);
+        r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0, held);
     }
 
     // The bordered volume's spectrum (cached for border and window), re-indexed to the
@@ -284,6 +308,7 @@ class FourierFramePass {
     void renderOnDevice(const ClassificationLut& lut, Image& image) {
         FourierDeviceFrame df;
         df.oriented = oriented_;  // OpenCL is refused for the spatial method before this
+        df.orientedId = st_.volume->orientedId(r_.sw.perm);
         df.frame = &frame();
         df.lut = &lut;
         df.shading = opt_.shading;
@@ -313,6 +338,11 @@ class FourierFramePass {
                     fr, opt_.fourier.filter, st_.oriented.data(), shade_));
             return;
         }
+        // The last frame's mixed volumes go before the new ones are made, unless they have
+        // the new shape (then kResample writes over them): never both at once.
+        const spectral::Dims3 mixed{fr.Pi, fr.Pj, fr.Kr};
+        if (st_.density.shape.n != mixed) st_.density = spectral::Spectrum<T>();
+        if (!shade_ || st_.dk.shape.n != mixed) st_.dk = spectral::Spectrum<T>();
         KResampleTimes kt;
         kResample(*oriented_, fr.Kr, false, st_.density, threads_, &kt);
         if (shade_)
@@ -666,6 +696,15 @@ uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& o
     const FourierFrame fr =
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
     return impl_->estimate(fr, options, false);
+}
+
+void FourierRenderer::checkFits(const View& view, const RenderOptions& options,
+                                uint64_t extraBytes) const {
+    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
+    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    const FourierFrame fr =
+        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    impl_->checkFits(view, sw, fr, options, false, extraBytes);
 }
 
 const Image& FourierRenderer::intermediate() const {

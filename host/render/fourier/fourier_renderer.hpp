@@ -86,6 +86,9 @@ class FourierRenderer {
 
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
+    // Throws InputError when such a frame, with `extraBytes` besides, would exceed the memory
+    // budget or what is available, naming the step or zoom that would fit.
+    void checkFits(const View& view, const RenderOptions& options, uint64_t extraBytes) const;
 
     // The renderer's state; its frame stages (fourier_renderer.cpp) work on it.
     struct Impl;

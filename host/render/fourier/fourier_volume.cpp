@@ -2,6 +2,7 @@
 #include "render/fourier/fourier_volume.hpp"
 
 #include <algorithm>
+#include <atomic>
 
 #include "spectral/factors.hpp"
 #include "spectral/resize.hpp"
@@ -24,6 +25,12 @@ spectral::Window toWindow(SpectralWindow w) {
             break;
     }
     return spectral::Window::Rectangular;
+}
+
+// The next spectrum id (orientedId): unique in the process, never 0.
+uint64_t nextSpectrumId() {
+    static std::atomic<uint64_t> next{1};
+    return next++;
 }
 
 }  // namespace
@@ -56,6 +63,7 @@ FourierVolume<T>::FourierVolume(const StackSource& source, int border, SpectralW
     }
     if (window != SpectralWindow::Rectangular)
         for (int a = 0; a < 3; ++a) spectral::applyWindow(spectrum_, a, toWindow(window));
+    spectrumId_ = nextSpectrumId();
     preprocessMs_ = t.ms();
 }
 
@@ -76,6 +84,7 @@ const spectral::Spectrum<T>& FourierVolume<T>::oriented(const std::array<int, 3>
     oriented_ = spectral::Spectrum<T>();  // free the old one first
     oriented_ = spectral::Spectrum<T>(shape);
     orientedPerm_ = perm;
+    orientedId_ = nextSpectrumId();
     const int64_t Ih = shape.storedLength(0), Pj = shape.n[1], Pk = shape.n[2];
     const int64_t Sx = spectrum_.shape.storedLength(0);
     const std::complex<T>* X = spectrum_.ptr();

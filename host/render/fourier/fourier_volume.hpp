@@ -41,6 +41,14 @@ class FourierVolume {
     // The spectrum over (i, j, k) = object axes (perm[0], perm[1], perm[2]), halved along
     // i. Cached for the last permutation.
     const spectral::Spectrum<T>& oriented(const std::array<int, 3>& perm, int threads);
+    // An id, unique in the process, of the spectrum oriented(perm) returned last for `perm`
+    // (0 before): a new volume, window, border or re-indexing gets a new one. The device
+    // frame cache keys its copy by it.
+    uint64_t orientedId(const std::array<int, 3>& perm) const {
+        return perm == std::array<int, 3>{0, 1, 2} ? spectrumId_
+               : perm == orientedPerm_             ? orientedId_
+                                                   : 0;
+    }
 
   private:
     int border_;
@@ -48,7 +56,8 @@ class FourierVolume {
     double preprocessMs_ = 0;
     spectral::Spectrum<T> spectrum_;  // x-halved
     std::array<int, 3> orientedPerm_{0, 1, 2};
-    spectral::Spectrum<T> oriented_;  // empty when perm is the identity
+    spectral::Spectrum<T> oriented_;            // empty when perm is the identity
+    uint64_t spectrumId_ = 0, orientedId_ = 0;  // orientedId
 };
 
 // Bytes of a K-resampled (mixed-domain) volume for these lengths.

@@ -23,8 +23,7 @@ namespace fsw {
 // principal axis: out[i + I (j + J k)] with (I, J, K) = permDims, i.e. object index p with
 // p[perm[0]] = i, p[perm[1]] = j, p[perm[2]] = k.
 template <typename T>
-std::vector<T> orientVolume(const StackSource& source, const std::array<int, 3>& perm,
-                            int threads);
+std::vector<T> orientVolume(const StackSource& source, const std::array<int, 3>& perm, int threads);
 
 template <typename T>
 class SpatialSliceSynthesizer : public SliceSource<T> {
