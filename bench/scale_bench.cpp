@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_common.hpp"
 #include "commands.hpp"
 #include "fsw/error.hpp"
 #include "fsw/renderer.hpp"
@@ -28,19 +29,9 @@ namespace fsw::bench {
 
 namespace {
 
-// The process's peak resident set in bytes (/proc/self/status VmHWM), 0 when unknown.
+// The process's peak resident set in bytes (VmHWM), 0 when unknown.
 uint64_t peakResident() {
-    std::ifstream in("/proc/self/status");
-    std::string key;
-    while (in >> key) {
-        if (key == "VmHWM:") {
-            uint64_t kib = 0;
-            in >> kib;
-            return kib * 1024;
-        }
-        std::getline(in, key);
-    }
-    return 0;
+    return uint64_t(peakRssMb() * 1024.0 * 1024.0);
 }
 
 struct Case {
@@ -111,17 +102,26 @@ Result runCase(const Case& c, int size) {
 std::string jsonEscape(const std::string& s) {
     std::string o;
     for (char ch : s) {
-        if (ch == '"' || ch == '\\') o += '\\';
-        o += (ch == '\n' ? ' ' : ch);
+        if (ch == '"' || ch == '\\') {
+            o += '\\';
+            o += ch;
+        } else if (static_cast<unsigned char>(ch) < 0x20) {
+            o += ' ';  // control characters (tabs, newlines) as spaces
+        } else {
+            o += ch;
+        }
     }
     return o;
 }
 
-// One line: status, message (tab-free), then the figures.
+// One line: status, message (tabs and newlines made spaces), then the figures.
 std::string serialize(const Result& r) {
+    std::string message = r.message;
+    for (char& ch : message)
+        if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
     std::ostringstream s;
     s.precision(17);
-    s << r.status << '\t' << r.message << '\t' << r.firstMs << '\t' << r.preprocessMs << '\t'
+    s << r.status << '\t' << message << '\t' << r.firstMs << '\t' << r.preprocessMs << '\t'
       << r.frameMs << '\t' << r.input << '\t' << r.rise << '\t' << r.rendererBytes;
     return s.str();
 }
@@ -143,7 +143,11 @@ Result runForked(const Case& c, int size) {
     if (pipe(fd) != 0) throw Error("fsw-bench scale: pipe() failed");
     std::fflush(stdout);
     const pid_t pid = fork();
-    if (pid < 0) throw Error("fsw-bench scale: fork() failed");
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
+        throw Error("fsw-bench scale: fork() failed");
+    }
     if (pid == 0) {
         close(fd[0]);
         std::string line;

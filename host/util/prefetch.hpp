@@ -40,4 +40,13 @@ inline void prefetchTapRows(const T* p, int64_t offset, int64_t count, int64_t r
 #endif
 }
 
+// prefetchTapRows of a stack row's coded taps where it has them, else of its floats.
+inline void prefetchTapRows(const uint8_t* codes, const float* floats, int64_t offset,
+                            int64_t count, int64_t rowStride, bool topRow) {
+    if (codes)
+        prefetchTapRows(codes, offset, count, rowStride, topRow);
+    else
+        prefetchTapRows(floats, offset, count, rowStride, topRow);
+}
+
 }  // namespace fsw

@@ -111,12 +111,8 @@ FSW_AVX2_INLINE int64_t compositeRow(const ClassicRun& a, const ClassicRowPixels
         if (px.prefetch) {
             int xa, xb;
             row.pixels(w, m0, xa, xb);
-            if (a.codes)
-                prefetchTapRows(a.codes, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
-                                px.prefetchTop);
-            else
-                prefetchTapRows(a.row, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
-                                px.prefetchTop);
+            prefetchTapRows(a.codes, a.row, px.nextSlice + xa + a.off, xb - xa + 2, a.rowStride,
+                            px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
         for (uint64_t m = m0; m; m &= m - 1) {

@@ -37,7 +37,7 @@ namespace {
 // True when every bilinear sample of scalars in [lo, hi] is certainly transparent: the table's
 // own interval test, or the interval lies outside the open interval of scalars that may be
 // visible (the inner loop's pre-test). A constant block samples to exactly its value (with
-// coded taps the blocks hold the codes' samples: SliceStack::buildCodes); otherwise a relative
+// coded taps the blocks hold the codes' samples: SliceStack::addCodes); otherwise a relative
 // margin covers the rounding of the interpolation. Exact for a ramp from 0, whose visible
 // interval starts at 0 and which the table's one-entry margin never calls transparent.
 inline bool transparentBlock(const ClassificationLut& lut, float lo, float hi) {
@@ -255,10 +255,7 @@ int64_t compositeClassicRowPortable(const ClassicFrame& f, const SliceRow& r, bo
         // The next slice's taps for these pixels (those left open are a subset): its row
         // pairs are walked after this band's other rows.
         if (prefetch && u <= runEnd) {
-            if (codes)
-                prefetchTapRows(codes, nextSlice + u + i0OfU0, runEnd - u + 2, S.rowStride, top);
-            else
-                prefetchTapRows(base, nextSlice + u + i0OfU0, runEnd - u + 2, S.rowStride, top);
+            prefetchTapRows(codes, base, nextSlice + u + i0OfU0, runEnd - u + 2, S.rowStride, top);
         }
         while (u <= runEnd) {
             float s;

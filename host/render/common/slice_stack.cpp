@@ -107,7 +107,8 @@ void makeRoomForStack(std::array<std::unique_ptr<SliceStack>, 3>& stacks,
                       std::array<VisibleBlockRuns, 3>& runs, int axis, uint64_t need, uint64_t held,
                       uint64_t budget, const char* who) {
     const uint64_t stacked = stacksBytes(stacks, runs);
-    if (budget == 0) {
+    const bool given = budget != 0;
+    if (!given) {
         const uint64_t avail = availableMemoryBytes();
         budget = avail == UINT64_MAX ? UINT64_MAX : held + stacked + avail;
     }
@@ -120,9 +121,14 @@ void makeRoomForStack(std::array<std::unique_ptr<SliceStack>, 3>& stacks,
         m.precision(1);
         m << std::fixed << who << ": the slice stack of principal axis "
           << "xyz"[a] << " needs " << double(own + need) / kMiB
-          << " MiB besides the renderer's copy of the "
-          << "volume (" << double(held) / kMiB << " MiB), over the memory budget of "
-          << double(budget) / kMiB << " MiB (RenderOptions::memoryBudget, --max-memory)";
+          << " MiB besides the renderer's copy of the volume (" << double(held) / kMiB
+          << " MiB), over ";
+        if (given)
+            m << "the memory budget of " << double(budget) / kMiB
+              << " MiB (RenderOptions::memoryBudget, --max-memory)";
+        else
+            m << "the " << double(budget - held - stacked) / kMiB
+              << " MiB of memory available (besides what the renderer holds)";
         throw InputError(m.str());
     }
     for (std::size_t other = 0; other < 3; ++other)

@@ -110,7 +110,20 @@ struct FourierRenderer::Impl {
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
     // Throws InputError when the frame `fr` of `sw`, with `extra` bytes besides, exceeds the
     // memory budget or what is available, naming the step or zoom that would fit.
-    // `freed`: bytes held now that the frame frees before it allocates.
+    // Whether a frame under `opt` builds the spectrum anew (none yet, another border or window;
+    // never for the spatial method, which has none).
+    template <typename T>
+    bool rebuilds(const RenderOptions& opt) const;
+    // The bytes held now that a frame of principal-axis permutation `perm` under `opt` either
+    // frees before it allocates or reuses while its estimate counts them (estimate with
+    // haveVolume = !rebuild): on a rebuild the whole state (State<T>() goes first); else the
+    // spectrum, its re-indexed copy where the frame has one (perm not the identity: reused,
+    // or freed before the new one), the spatial method's oriented volume of this perm, and on
+    // a CPU frame the last frame's mixed volumes (makeSources frees them first).
+    template <typename T>
+    uint64_t heldForFrame(const RenderOptions& opt, const std::array<int, 3>& perm,
+                          bool rebuild) const;
+    // `freed`: bytes held now that the frame frees before it allocates (heldForFrame).
     void checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
                    const RenderOptions& opt, bool haveVolume, uint64_t extra,
                    uint64_t freed = 0) const;
@@ -120,6 +133,28 @@ struct FourierRenderer::Impl {
                                 const RenderOptions& opt, bool haveVolume, uint64_t extra,
                                 uint64_t limit) const;
 };
+
+template <typename T>
+bool FourierRenderer::Impl::rebuilds(const RenderOptions& opt) const {
+    const State<T>& st = const_cast<Impl*>(this)->state<T>();
+    return opt.method != Method::Spatial &&
+           (!st.volume || st.volume->border() != opt.fourier.border ||
+            st.volume->window() != opt.fourier.window);
+}
+
+template <typename T>
+uint64_t FourierRenderer::Impl::heldForFrame(const RenderOptions& opt,
+                                             const std::array<int, 3>& perm, bool rebuild) const {
+    const State<T>& st = const_cast<Impl*>(this)->state<T>();
+    const uint64_t mixed = (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>);
+    if (opt.method == Method::Spatial)
+        return st.orientedPerm == perm ? st.oriented.size() * sizeof(T) : 0;
+    if (!st.volume) return 0;
+    if (rebuild) return st.volume->bytes() + mixed;
+    const bool reindexed = perm != std::array<int, 3>{0, 1, 2};
+    return st.volume->spectrumBytes() + (reindexed ? st.volume->orientedBytes() : 0) +
+           (opt.backend == Backend::Cpu ? mixed : 0);
+}
 
 template <>
 State<float>& FourierRenderer::Impl::state<float>() {
@@ -171,7 +206,7 @@ void FourierRenderer::Impl::checkFits(const View& view, const ShearWarp& sw, con
     const uint64_t avail = free > UINT64_MAX - freed ? UINT64_MAX : free + freed;
     const uint64_t limit = opt.memoryBudget ? std::min(opt.memoryBudget, avail) : avail;
     if (need <= limit) return;
-    const bool budget = limit == opt.memoryBudget;
+    const bool budget = opt.memoryBudget != 0 && limit == opt.memoryBudget;
     constexpr uint64_t kMiB = 1024 * 1024;
     std::ostringstream what;
     what << (opt.method == Method::Spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x"
@@ -272,17 +307,9 @@ class FourierFramePass {
         r_.sw = factorize(viewMatrix(view_, r_.dims, r_.spacing), r_.dims, r_.spacing);
         r_.frame = planFourierFrame(r_.sw, fo.border, fo.step, fo.zoom);
         r_.hits.clear();
-        rebuild_ = !spatial_ && (!st_.volume || st_.volume->border() != fo.border ||
-                                 st_.volume->window() != fo.window);
-        // The estimate counts the spectra this renderer holds already (they are not
-        // available, but not needed anew) and the last frame's mixed volumes, freed before
-        // this frame's are made (makeSources): their bytes count as available.
-        const uint64_t held =
-            rebuild_ || !st_.volume
-                ? 0
-                : st_.volume->bytes() +
-                      (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>);
-        r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0, held);
+        rebuild_ = r_.rebuilds<T>(opt_);
+        r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0,
+                     r_.heldForFrame<T>(opt_, r_.sw.perm, rebuild_));
     }
 
     // The bordered volume's spectrum (cached for border and window), re-indexed to the
@@ -704,7 +731,16 @@ void FourierRenderer::checkFits(const View& view, const RenderOptions& options,
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     const FourierFrame fr =
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
-    impl_->checkFits(view, sw, fr, options, false, extraBytes);
+    auto check = [&](auto tag) {
+        using T = decltype(tag);
+        const bool rebuild = impl_->rebuilds<T>(options);
+        impl_->checkFits(view, sw, fr, options, !rebuild, extraBytes,
+                         impl_->heldForFrame<T>(options, sw.perm, rebuild));
+    };
+    if (options.fourier.doublePrecision)
+        check(double());
+    else
+        check(float());
 }
 
 const Image& FourierRenderer::intermediate() const {

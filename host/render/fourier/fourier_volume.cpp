@@ -68,11 +68,6 @@ FourierVolume<T>::FourierVolume(const StackSource& source, int border, SpectralW
 }
 
 template <typename T>
-uint64_t FourierVolume<T>::bytes() const {
-    return (spectrum_.data.size() + oriented_.data.size()) * sizeof(std::complex<T>);
-}
-
-template <typename T>
 const spectral::Spectrum<T>& FourierVolume<T>::oriented(const std::array<int, 3>& perm,
                                                         int threads) {
     if (perm == std::array<int, 3>{0, 1, 2}) return spectrum_;

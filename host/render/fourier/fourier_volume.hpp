@@ -36,7 +36,9 @@ class FourierVolume {
     const spectral::Dims3& padded() const { return spectrum_.shape.n; }
     double preprocessMs() const { return preprocessMs_; }
     // Bytes of the spectra held (the x-halved one and the cached re-indexed one).
-    uint64_t bytes() const;
+    uint64_t bytes() const { return spectrumBytes() + orientedBytes(); }
+    uint64_t spectrumBytes() const { return spectrum_.data.size() * sizeof(std::complex<T>); }
+    uint64_t orientedBytes() const { return oriented_.data.size() * sizeof(std::complex<T>); }
 
     // The spectrum over (i, j, k) = object axes (perm[0], perm[1], perm[2]), halved along
     // i. Cached for the last permutation.

@@ -200,12 +200,8 @@ FSW_AVX2_INLINE int64_t compositeSlabRow(const SlabRun& a, const SlabRowPixels& 
         if (px.prefetch) {  // the next slab's back slice (its front is this one's back)
             int xa, xb;
             row.pixels(w, m0, xa, xb);
-            if (a.codesBack)
-                prefetchTapRows(a.codesBack, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
-                                px.prefetchTop);
-            else
-                prefetchTapRows(a.back, px.nextSlice + xa + a.offB, xb - xa + 2, a.rowStride,
-                                px.prefetchTop);
+            prefetchTapRows(a.codesBack, a.back, px.nextSlice + xa + a.offB, xb - xa + 2,
+                            a.rowStride, px.prefetchTop);
         }
         uint64_t closed = 0;  // blocks whose pixels are all opaque now
         for (uint64_t m = m0; m; m &= m - 1) {

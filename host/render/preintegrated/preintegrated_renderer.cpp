@@ -289,12 +289,9 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
                     if (u > b) return;
                     // The next slab's back slice for these pixels (its front slice is this
                     // slab's back one, already read).
-                    if (hasNext && run.codesBack)
-                        prefetchTapRows(run.codesBack, nextSlice + u + tb0, b - u + 2, S.rowStride,
-                                        v == va);
-                    else if (hasNext)
-                        prefetchTapRows(run.back, nextSlice + u + tb0, b - u + 2, S.rowStride,
-                                        v == va);
+                    if (hasNext)
+                        prefetchTapRows(run.codesBack, run.back, nextSlice + u + tb0, b - u + 2,
+                                        S.rowStride, v == va);
                     samples += compositeSlabRunAvx2(run, links, u, b, row);
                 };
                 if (f.skipEmpty && f.runs) {

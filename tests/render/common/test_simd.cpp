@@ -177,13 +177,13 @@ TEST(Simd, PreintegratedAvx2LoopGivesThePortableImage) {
     expectSameImages<PreintegratedRenderer>("pre-integrated", false, true);
 }
 
-// The classic AVX2 loop's planar rows back to interleaved RGBA, whole blocks and a partial one.
 // The same with coded taps (forced on for these small 8-bit volumes).
 TEST(Simd, PreintegratedAvx2LoopGivesThePortableImageFromCodedTaps) {
     test::CodedTaps on(true);
     expectSameImages<PreintegratedRenderer>("pre-integrated, coded taps", false, true);
 }
 
+// The classic AVX2 loop's planar rows back to interleaved RGBA, whole blocks and a partial one.
 TEST(Simd, PlanarRowsConvertToInterleavedPixels) {
     if (!cpuHasAvx2()) GTEST_SKIP() << "no AVX2 on this CPU";
     constexpr int kWidth = 21;

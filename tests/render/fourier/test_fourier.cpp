@@ -352,6 +352,31 @@ TEST(Fourier, RefusesRequestsThatCannotFitBeforeAllocating) {
     }
 }
 
+// A memory budget below the frame's estimate: refused before allocating, naming the budget and
+// the coarser step that fits; the same renderer renders under a budget that holds the frame,
+// and, after a frame, counts the spectrum it holds (and the mixed volumes it frees) as its own:
+// a second frame under the same budget is not refused.
+TEST(Fourier, ABudgetBelowTheFrameNamesTheStepThatFits) {
+    const Volume vol({48, 40, 36}, ScalarType::UInt8);
+    FourierRenderer fd(vol);
+    RenderOptions o = fourierOptions(0.125, 2, true, false);
+    const View view = squareView(30, 20, 64);
+    const uint64_t need = fd.estimateBytes(view, o);
+    o.memoryBudget = need - need / 4;
+    try {
+        fd.render(TransferFunction::preset("grey-ramp"), view, o);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("memory budget"), std::string::npos) << m;
+        EXPECT_NE(m.find("step 0.25 fits"), std::string::npos) << m;
+    }
+    o.memoryBudget = need;
+    EXPECT_GT(fd.render(TransferFunction::preset("grey-ramp"), view, o).width(), 0);
+    EXPECT_GT(fd.render(TransferFunction::preset("grey-ramp"), squareView(35, 20, 64), o).width(),
+              0);
+}
+
 // Gradients by the derivative theorem: exact on a band-limited periodic volume (border 0),
 // and on the Marschner-Lobb iso-surface (thesis Fig. 6.12 setup at 96^2) the angular error
 // against the analytic gradient at the surface (first crossing of opacity 0.5) stays a few
