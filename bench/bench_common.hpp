@@ -1,6 +1,8 @@
 // Shared pieces of the fsw-bench subcommands: statistics, JSON output, peak memory.
 #pragma once
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -23,6 +25,20 @@ inline double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// A smooth n^3 uint8 volume (a radial cosine), x fastest.
+inline std::vector<uint8_t> smoothVolume(int64_t n) {
+    std::vector<uint8_t> v(std::size_t(n * n * n));
+    for (int64_t z = 0; z < n; ++z)
+        for (int64_t y = 0; y < n; ++y)
+            for (int64_t x = 0; x < n; ++x) {
+                const double dx = double(x - n / 2), dy = double(y - n / 2), dz = double(z - n / 2);
+                const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+                v[std::size_t((z * n + y) * n + x)] =
+                    uint8_t(127.5 + 127.5 * std::cos(r * 12.0 / double(n)));
+            }
+    return v;
 }
 
 // Peak resident set size of this process in MiB (VmHWM).

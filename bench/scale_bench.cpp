@@ -47,20 +47,6 @@ struct Result {
     uint64_t input = 0, rise = 0, rendererBytes = 0;
 };
 
-// A smooth n^3 uint8 volume (a radial cosine), x fastest.
-std::vector<uint8_t> smoothVolume(int64_t n) {
-    std::vector<uint8_t> v(std::size_t(n * n * n));
-    for (int64_t z = 0; z < n; ++z)
-        for (int64_t y = 0; y < n; ++y)
-            for (int64_t x = 0; x < n; ++x) {
-                const double dx = double(x - n / 2), dy = double(y - n / 2), dz = double(z - n / 2);
-                const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-                v[std::size_t((z * n + y) * n + x)] =
-                    uint8_t(127.5 + 127.5 * std::cos(r * 12.0 / double(n)));
-            }
-    return v;
-}
-
 // The case in this process: returns its figures (status refused on an fsw InputError).
 Result runCase(const Case& c, int size) {
     Result r;

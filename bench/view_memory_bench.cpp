@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_common.hpp"
 #include "commands.hpp"
 #include "fsw/renderer.hpp"
 #include "util/timer.hpp"
@@ -20,19 +21,9 @@ namespace fsw::bench {
 
 namespace {
 
-// The process's peak resident set in bytes (/proc/self/status VmHWM), 0 when unknown.
+// The process's peak resident set in bytes (VmHWM), 0 when unknown.
 uint64_t peakResidentBytes() {
-    std::ifstream in("/proc/self/status");
-    std::string key;
-    while (in >> key) {
-        if (key == "VmHWM:") {
-            uint64_t kib = 0;
-            in >> kib;
-            return kib * 1024;
-        }
-        std::getline(in, key);
-    }
-    return 0;
+    return uint64_t(peakRssMb() * 1024.0 * 1024.0);
 }
 
 }  // namespace
@@ -52,16 +43,7 @@ BenchAction addViewMemoryBench(CLI::App& app) {
     sub->add_option("--size", a->size, "Image width and height")->capture_default_str();
     return [a]() {
         const int64_t n = a->n;
-        std::vector<uint8_t> buffer(std::size_t(n * n * n));
-        for (int64_t z = 0; z < n; ++z)
-            for (int64_t y = 0; y < n; ++y)
-                for (int64_t x = 0; x < n; ++x) {
-                    const double r =
-                        std::sqrt(double((x - n / 2) * (x - n / 2) + (y - n / 2) * (y - n / 2) +
-                                         (z - n / 2) * (z - n / 2)));
-                    buffer[std::size_t((z * n + y) * n + x)] =
-                        uint8_t(127.5 + 127.5 * std::cos(r * 12.0 / double(n)));
-                }
+        const std::vector<uint8_t> buffer = smoothVolume(n);
         const uint64_t before = peakResidentBytes();
         Timer t;
         const VolumeView view(buffer.data(), ScalarType::UInt8, {n, n, n});
