@@ -47,6 +47,8 @@ find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
 find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake requires /usr/include/opencv4: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Imath's half (IEEE binary16): the lean Fourier frame's k-derivative.
+pkg_check_modules(IMATH REQUIRED IMPORTED_TARGET Imath)
 # Debian 12's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which does not exist:
 # find nifticlib by hand.
 find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
@@ -94,7 +96,7 @@ list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/(cli|research)/")
 file(GLOB FSW_RESEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/research/*.cpp)
 
 set(FSW_PRIVATE_DEPS PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY}
-    PkgConfig::OIIO ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ${GDCM_LIBRARIES}
+    PkgConfig::OIIO PkgConfig::IMATH ${NIFTI_IO_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ${TEEM_LIBRARY} ${GDCM_LIBRARIES}
     ZLIB::ZLIB
     nlohmann_json::nlohmann_json TBB::tbb OpenCL::OpenCL ${FSW_CLFFT_LIBRARY})
 

@@ -36,7 +36,8 @@ uint64_t peakResident() {
 
 struct Case {
     int n = 0;
-    std::string method;  // classic, preintegrated, fourier or fourier-shaded
+    std::string method;   // classic, preintegrated, fourier or fourier-shaded
+    uint64_t budget = 0;  // RenderOptions::memoryBudget (0: what is available)
 };
 
 struct Result {
@@ -61,6 +62,7 @@ Result runCase(const Case& c, int size) {
         RenderOptions o;
         o.method = parseMethod(c.method == "fourier-shaded" ? "fourier" : c.method);
         o.shading.enabled = c.method == "fourier-shaded";
+        o.memoryBudget = c.budget;
         std::unique_ptr<Renderer> renderer = makeRenderer(view, o);
         View v;
         v.azimuth = 30;
@@ -181,15 +183,16 @@ double perVoxel(const Result& r) {
 std::string csvOf(const std::vector<Result>& results) {
     std::ostringstream s;
     s << "method,n,voxels,status,first_image_ms,preprocess_ms,frame_ms,peak_rise_bytes,"
-         "bytes_per_voxel,renderer_bytes\n";
+         "bytes_per_voxel,renderer_bytes,budget_bytes\n";
     for (const Result& r : results) {
         char line[512];
-        std::snprintf(line, sizeof line, "%s,%d,%llu,%s,%.1f,%.1f,%.1f,%llu,%.2f,%llu\n",
+        std::snprintf(line, sizeof line, "%s,%d,%llu,%s,%.1f,%.1f,%.1f,%llu,%.2f,%llu,%llu\n",
                       r.c.method.c_str(), r.c.n,
                       static_cast<unsigned long long>(uint64_t(r.c.n) * r.c.n * r.c.n),
                       r.status.c_str(), r.firstMs, r.preprocessMs, r.frameMs,
                       static_cast<unsigned long long>(r.rise), perVoxel(r),
-                      static_cast<unsigned long long>(r.rendererBytes));
+                      static_cast<unsigned long long>(r.rendererBytes),
+                      static_cast<unsigned long long>(r.c.budget));
         s << line;
     }
     return s.str();
@@ -207,11 +210,12 @@ void writeJson(const std::string& path, const std::vector<Result>& results, int 
             "  {\"method\": \"%s\", \"n\": %d, \"status\": \"%s\", \"message\": \"%s\", "
             "\"first_image_ms\": %.1f, \"preprocess_ms\": %.1f, \"frame_ms\": %.1f, "
             "\"input_bytes\": %llu, \"peak_rise_bytes\": %llu, "
-            "\"bytes_per_voxel\": %.3f, \"renderer_bytes\": %llu}%s\n",
+            "\"bytes_per_voxel\": %.3f, \"renderer_bytes\": %llu, \"budget_bytes\": %llu}%s\n",
             r.c.method.c_str(), r.c.n, r.status.c_str(), jsonEscape(r.message).c_str(), r.firstMs,
             r.preprocessMs, r.frameMs, static_cast<unsigned long long>(r.input),
             static_cast<unsigned long long>(r.rise), perVoxel(r),
-            static_cast<unsigned long long>(r.rendererBytes), i + 1 < results.size() ? "," : "");
+            static_cast<unsigned long long>(r.rendererBytes),
+            static_cast<unsigned long long>(r.c.budget), i + 1 < results.size() ? "," : "");
         out << line;
     }
     out << "]}\n";
@@ -251,6 +255,7 @@ BenchAction addScaleBench(CLI::App& app) {
         int min = 128, max = 512;
         std::string methods = "classic,preintegrated,fourier,fourier-shaded";
         int size = 512;
+        double budgetGib = 0;
         std::string json, plot;
     };
     auto a = std::make_shared<Args>();
@@ -266,6 +271,10 @@ BenchAction addScaleBench(CLI::App& app) {
                     "Comma-separated: classic, preintegrated, fourier, fourier-shaded")
         ->capture_default_str();
     sub->add_option("--size", a->size, "Image width and height")->capture_default_str();
+    sub->add_option("--max-memory-gib", a->budgetGib,
+                    "RenderOptions::memoryBudget in GiB for every case (0: what is available)")
+        ->check(CLI::Range(0.0, 1e6))
+        ->capture_default_str();
     sub->add_option("--json", a->json, "Write the results as JSON");
     sub->add_option("--plot", a->plot, "Write a log-log PNG (python3-matplotlib)");
     return [a]() {
@@ -280,7 +289,8 @@ BenchAction addScaleBench(CLI::App& app) {
         std::vector<Result> results;
         for (int n = a->min; n <= a->max; n *= 2)
             for (const std::string& m : methods) {
-                results.push_back(runForked({n, m}, a->size));
+                const uint64_t budget = uint64_t(a->budgetGib * 1024.0 * 1024.0 * 1024.0);
+                results.push_back(runForked({n, m, budget}, a->size));
                 const Result& r = results.back();
                 std::fprintf(stderr,
                              "scale: %s n=%d %s %.0f ms first, %.0f ms frame, %.2f B/voxel %s\n",

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git ca-certificates
-  zlib1g-dev libfftw3-dev libopenimageio-dev openimageio-tools
+  zlib1g-dev libfftw3-dev libopenimageio-dev openimageio-tools libimath-dev
   libnifti2-dev libteem-dev libvolpack1-dev libgdcm-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev

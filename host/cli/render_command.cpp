@@ -209,16 +209,17 @@ uint64_t parseByteSize(const std::string& text, const std::string& flag) {
     }
     std::string unit = text.substr(used);
     for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
-    if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();
-    if (unit.size() > 1 && unit.back() == 'I') unit.pop_back();
+    // "", "B", or K, M, G, T alone or followed by "B" or "iB" (binary multiples every way).
     const std::string units = "KMGT";
     double scale = 1;
-    if (unit == "B" || unit.empty())
-        scale = 1;
-    else if (unit.size() == 1 && units.find(unit[0]) != std::string::npos)
+    if (!unit.empty() && unit != "B") {
+        const std::string suffix = unit.substr(1);
+        if (units.find(unit[0]) == std::string::npos ||
+            (!suffix.empty() && suffix != "B" && suffix != "IB"))
+            throw bad();
         scale = std::pow(1024.0, double(units.find(unit[0]) + 1));
-    else
-        throw bad();
+    }
+    if (!std::isdigit(static_cast<unsigned char>(text[0])) && text[0] != '.') throw bad();
     const double bytes = value * scale;
     if (!(bytes >= 1) || bytes > 1e18) throw bad();
     return uint64_t(bytes);

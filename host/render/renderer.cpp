@@ -125,7 +125,7 @@ class PipelineRenderer final : public Renderer {
         if constexpr (std::is_same_v<Pipeline, FourierRenderer>) {
             // The pipeline's figure covers its spectra, slices and intermediate image; the
             // output image comes on top.
-            return pipeline_->estimateBytes(view, options()) +
+            return pipeline_->frameBytes(view, options()) +
                    uint64_t(view.width) * uint64_t(view.height) * 4 * sizeof(float);
         } else {
             const ShearWarp sw = factorize(viewMatrix(view, dims_, spacing_), dims_, spacing_);

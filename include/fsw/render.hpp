@@ -107,7 +107,14 @@ struct FSW_API RenderOptions {
     // keep the slice stack of each principal axis they have rendered while they fit, and drop
     // the other axes' stacks when a new one would not; a frame whose own stack (with the
     // renderer's copy of the volume) exceeds the budget is refused before allocating
-    // (InputError naming both figures).
+    // (InputError naming both figures). The Fourier method on the CPU in float, when its
+    // standard frame (the spectrum cached, whole mixed-domain volumes) would not fit, renders
+    // a lean frame instead: the spectrum taken in the view's axis order, the mixed volumes
+    // made for a group of slices at a time (the fewest groups that fit, or without a budget
+    // that leave a quarter of what is available free; each group costs one K resampling)
+    // with the k-derivative in half precision (shaded images within 2e-3 of the
+    // standard frame's); a frame that fits neither way is refused naming the step or zoom
+    // that would.
     uint64_t memoryBudget = 0;
     FourierOptions fourier;
     PreintegratedOptions preintegrated;

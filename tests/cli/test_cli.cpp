@@ -50,15 +50,15 @@ TEST(Cli, RendersTheBuiltInVolumeAndSaysWhere) {
 
 TEST(Cli, BackendAutoSaysWhatItChose) {
     const fs::path out = tempDir() / "auto.png";
-    const Result r = runCli("render --method classic --backend auto -o " + out.string() +
-                            " --size 48x48");
+    const Result r =
+        runCli("render --method classic --backend auto -o " + out.string() + " --size 48x48");
     ASSERT_EQ(r.code, 0) << r.output;
     int gpu = -1;
     const bool opencl = fsw::autoBackend(&gpu) == fsw::Backend::OpenCL;
-    EXPECT_NE(r.output.find(opencl ? "--backend auto: the OpenCL GPU opencl device " +
-                                         std::to_string(gpu)
-                                   : std::string("--backend auto: the CPU (no OpenCL GPU found)")),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find(opencl ? "--backend auto: the OpenCL GPU opencl device " + std::to_string(gpu)
+                             : std::string("--backend auto: the CPU (no OpenCL GPU found)")),
+        std::string::npos)
         << r.output;
     EXPECT_TRUE(fs::exists(out));
 }
@@ -132,6 +132,8 @@ TEST(Cli, BadInputExitsTwoWithAMessageNamingIt) {
         {"render --magnify -1 -o " + out.string(), "--magnify"},
         {"render --max-memory 12Q -o " + out.string(), "--max-memory"},
         {"render --max-memory -5G -o " + out.string(), "--max-memory"},
+        {"render --max-memory 8BB -o " + out.string(), "--max-memory"},
+        {"render --max-memory 8iB -o " + out.string(), "--max-memory"},
         // The built-in volume's stacks need more than 1 KiB: refused before allocating.
         {"render --method classic --max-memory 1K -o " + out.string(), "memory budget"},
         {"render --method fourier --max-memory 1K -o " + out.string(), "memory budget"},

@@ -26,6 +26,7 @@
 #include "render/fourier/fourier_opencl.hpp"
 #include "render/fourier/fourier_slices.hpp"
 #include "render/fourier/fourier_volume.hpp"
+#include "render/fourier/lean_mixed.hpp"
 #include "render/fourier/spatial_slices.hpp"
 #include "render/warp/warp.hpp"
 #include "util/memory.hpp"
@@ -41,7 +42,13 @@ template <typename T>
 struct State {
     std::unique_ptr<FourierVolume<T>> volume;
     spectral::Spectrum<T> density, dk;  // mixed-domain volumes of the last frame
-    spectral::AlignedVector<T> store;   // batch of real slices, kept between frames
+    HalfMixedVolume dkHalf;             // the lean frame's k-derivative (dk empty then)
+    // The lean frame's spectrum in view order, and what it was made for.
+    spectral::Spectrum<T> leanSpectrum;
+    std::array<int, 3> leanPerm{-1, -1, -1};
+    int leanBorder = -1;
+    SpectralWindow leanWindow = SpectralWindow::Rectangular;
+    spectral::AlignedVector<T> store;  // batch of real slices, kept between frames
     std::vector<int32_t> links;
     std::vector<float> previous;  // pre-integrated classification: last sample per pixel
     // The pruned slice inverse (FFTW_MEASURE plans), rebuilt only when the slice size changes.
@@ -50,6 +57,15 @@ struct State {
     std::vector<T> oriented;
     std::array<int, 3> orientedPerm{-1, -1, -1};
 };
+
+// A frame in one precision frees the other's state first (planFrame): its bytes count as freed.
+template <typename T>
+uint64_t otherPrecisionBytes(const State<T>& st) {
+    return (st.volume ? st.volume->bytes() : 0) +
+           (st.density.data.size() + st.dk.data.size() + st.leanSpectrum.data.size()) *
+               sizeof(std::complex<T>) +
+           st.dkHalf.bytes() + st.oriented.size() * sizeof(T) + st.store.size() * sizeof(T);
+}
 
 int64_t roundUp16(int64_t n) {
     return (n + 15) / 16 * 16;
@@ -108,8 +124,15 @@ struct FourierRenderer::Impl {
     }
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
-    // Throws InputError when the frame `fr` of `sw`, with `extra` bytes besides, exceeds the
-    // memory budget or what is available, naming the step or zoom that would fit.
+    // The lean frame (lean_mixed.hpp): CPU, float, the Fourier method only.
+    static bool leanAllowed(const RenderOptions& opt) {
+        return opt.backend == Backend::Cpu && !opt.fourier.doublePrecision &&
+               opt.method == Method::Fourier;
+    }
+    // A lean frame composited in `groups` groups of slices.
+    uint64_t estimateLean(const FourierFrame& fr, const RenderOptions& opt, int groups) const;
+    // The frame's own buffers besides its volumes (slice slots, slice spectra, the image).
+    uint64_t frameBuffers(const FourierFrame& fr, const RenderOptions& opt) const;
     // Whether a frame under `opt` builds the spectrum anew (none yet, another border or window;
     // never for the spatial method, which has none).
     template <typename T>
@@ -123,10 +146,28 @@ struct FourierRenderer::Impl {
     template <typename T>
     uint64_t heldForFrame(const RenderOptions& opt, const std::array<int, 3>& perm,
                           bool rebuild) const;
-    // `freed`: bytes held now that the frame frees before it allocates (heldForFrame).
-    void checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
-                   const RenderOptions& opt, bool haveVolume, uint64_t extra,
-                   uint64_t freed = 0) const;
+    // Every byte of the state's volumes (what a lean frame frees before it allocates).
+    template <typename T>
+    uint64_t heldVolumes() const;
+    // How the frame `fr` of `sw`, with `extra` bytes besides, runs: 0 when the standard frame
+    // fits the memory budget or what is available, else in G >= 1 lean groups, the fewest
+    // that fit; throws InputError naming the step or zoom that would fit when none does.
+    // `freed`: bytes held now that the standard frame frees before it allocates
+    // (heldForFrame); `freedLean`: those the lean frame frees (heldVolumes).
+    int checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
+                  const RenderOptions& opt, bool haveVolume, uint64_t extra, uint64_t freed = 0,
+                  uint64_t freedLean = 0) const;
+    // min(budget, available + freed).
+    static uint64_t limitFor(const RenderOptions& opt, uint64_t freed);
+    // The frame checkFits chooses: whether it fits, its groups (0: standard) and bytes (the
+    // standard frame's when nothing fits), and the leanest frame's bytes (0: lean not tried).
+    struct Plan {
+        bool fits = false;
+        int groups = 0;
+        uint64_t bytes = 0, leanBytes = 0;
+    };
+    Plan plan(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume, uint64_t extra,
+              uint64_t freed, uint64_t freedLean) const;
     // "; step S fits (N MiB)" or "; zoom Z fits (N MiB)": the nearest larger step (doubling,
     // up to 64 voxels) or smaller zoom whose frame fits in `limit`, or "" when none does.
     std::string fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
@@ -146,14 +187,29 @@ template <typename T>
 uint64_t FourierRenderer::Impl::heldForFrame(const RenderOptions& opt,
                                              const std::array<int, 3>& perm, bool rebuild) const {
     const State<T>& st = const_cast<Impl*>(this)->state<T>();
-    const uint64_t mixed = (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>);
+    const uint64_t mixed =
+        (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) + st.dkHalf.bytes();
+    const uint64_t other =
+        std::is_same_v<T, float> ? otherPrecisionBytes(f64) : otherPrecisionBytes(f32);
     if (opt.method == Method::Spatial)
-        return st.orientedPerm == perm ? st.oriented.size() * sizeof(T) : 0;
-    if (!st.volume) return 0;
-    if (rebuild) return st.volume->bytes() + mixed;
+        return other + (st.orientedPerm == perm ? st.oriented.size() * sizeof(T) : 0);
+    if (rebuild)
+        return other + (st.volume ? st.volume->bytes() : 0) + mixed +
+               st.leanSpectrum.data.size() * sizeof(std::complex<T>);
     const bool reindexed = perm != std::array<int, 3>{0, 1, 2};
-    return st.volume->spectrumBytes() + (reindexed ? st.volume->orientedBytes() : 0) +
+    return other + st.volume->spectrumBytes() + (reindexed ? st.volume->orientedBytes() : 0) +
            (opt.backend == Backend::Cpu ? mixed : 0);
+}
+
+template <typename T>
+uint64_t FourierRenderer::Impl::heldVolumes() const {
+    const State<T>& st = const_cast<Impl*>(this)->state<T>();
+    const uint64_t other =
+        std::is_same_v<T, float> ? otherPrecisionBytes(f64) : otherPrecisionBytes(f32);
+    return other + (st.volume ? st.volume->bytes() : 0) +
+           (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
+           st.dkHalf.bytes() + st.oriented.size() * sizeof(T) +
+           st.leanSpectrum.data.size() * sizeof(std::complex<T>);
 }
 
 template <>
@@ -192,29 +248,80 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
     if (fr.sw.perm != std::array<int, 3>{0, 1, 2}) bytes += spectrum;  // re-indexed copy
     const uint64_t mixed = uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Pj) * uint64_t(fr.Kr) * c;
     bytes += mixed * (shade ? 2 : 1);
-    bytes += slots;
-    bytes += batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c;
-    bytes += image;
-    return bytes;
+    return bytes + frameBuffers(fr, opt);
 }
 
-void FourierRenderer::Impl::checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
-                                      const RenderOptions& opt, bool haveVolume, uint64_t extra,
-                                      uint64_t freed) const {
-    const uint64_t need = estimate(fr, opt, haveVolume) + extra;
+uint64_t FourierRenderer::Impl::frameBuffers(const FourierFrame& fr,
+                                             const RenderOptions& opt) const {
+    const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
+    const bool shade = opt.shading.enabled;
+    const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
+    const uint64_t slots =
+        batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
+    const uint64_t image = uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
+    return slots + batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c + image;
+}
+
+uint64_t FourierRenderer::Impl::estimateLean(const FourierFrame& fr, const RenderOptions& opt,
+                                             int groups) const {
+    const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
+    const int threads = resolveThreads(opt.threads);
+    return leanFrameBytes(fr, leanGroups(fr, batchSize(threads), groups), opt.shading.enabled,
+                          threads, c) +
+           frameBuffers(fr, opt);
+}
+
+uint64_t FourierRenderer::Impl::limitFor(const RenderOptions& opt, uint64_t freed) {
     const uint64_t free = availableMemoryBytes();
     const uint64_t avail = free > UINT64_MAX - freed ? UINT64_MAX : free + freed;
-    const uint64_t limit = opt.memoryBudget ? std::min(opt.memoryBudget, avail) : avail;
-    if (need <= limit) return;
-    const bool budget = opt.memoryBudget != 0 && limit == opt.memoryBudget;
+    return opt.memoryBudget ? std::min(opt.memoryBudget, avail) : avail;
+}
+
+FourierRenderer::Impl::Plan FourierRenderer::Impl::plan(const FourierFrame& fr,
+                                                        const RenderOptions& opt, bool haveVolume,
+                                                        uint64_t extra, uint64_t freed,
+                                                        uint64_t freedLean) const {
+    Plan p;
+    p.bytes = estimate(fr, opt, haveVolume) + extra;
+    p.fits = p.bytes <= limitFor(opt, freed);
+    if (p.fits || !leanAllowed(opt)) return p;
+    // Without a budget a lean frame leaves a quarter of what is available free: more groups
+    // cost little (one K resampling each) against the page cache and other processes.
+    const uint64_t leanLimit =
+        opt.memoryBudget ? limitFor(opt, freedLean) : limitFor(opt, freedLean) / 4 * 3;
+    const int batch = batchSize(resolveThreads(opt.threads));
+    const int batches = (int(fr.slices.size()) + batch - 1) / batch;
+    for (int g = 1;; g = std::min(2 * g, batches)) {
+        p.leanBytes = estimateLean(fr, opt, g) + extra;
+        if (p.leanBytes <= leanLimit) {
+            p.fits = true;
+            p.groups = g;
+            p.bytes = p.leanBytes;
+            return p;
+        }
+        if (g >= batches) return p;
+    }
+}
+
+int FourierRenderer::Impl::checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
+                                     const RenderOptions& opt, bool haveVolume, uint64_t extra,
+                                     uint64_t freed, uint64_t freedLean) const {
+    const Plan p = plan(fr, opt, haveVolume, extra, freed, freedLean);
+    if (p.fits) return p.groups;
+    const uint64_t need = p.bytes, limit = limitFor(opt, freed);
     constexpr uint64_t kMiB = 1024 * 1024;
+    std::string lean;
+    if (p.leanBytes)
+        lean = "; a lean frame (mixed volumes a batch of slices at a time) would need " +
+               std::to_string(p.leanBytes / kMiB) + " MiB";
+    const bool budget = opt.memoryBudget != 0 && limit == opt.memoryBudget;
     std::ostringstream what;
     what << (opt.method == Method::Spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x"
          << dims[1] << "x" << dims[2] << " to a " << view.width << "x" << view.height
          << " image, step " << opt.fourier.step << ", zoom " << fr.zi << ", " << fr.Kr
          << " slices of " << fr.Iz << "x" << fr.Jz << ") would need " << need / kMiB << " MiB but "
          << (budget ? "the memory budget (RenderOptions::memoryBudget, --max-memory) is " : "only ")
-         << limit / kMiB << " MiB" << (budget ? "" : " are available")
+         << limit / kMiB << " MiB" << (budget ? "" : " are available") << lean
          << fittingSettings(sw, fr, opt, haveVolume, extra, limit);
     throw InputError(what.str());
 }
@@ -226,7 +333,11 @@ std::string FourierRenderer::Impl::fittingSettings(const ShearWarp& sw, const Fo
     // The estimate of a frame with this step and zoom (UINT64_MAX where they are invalid).
     auto need = [&](double step, double zoom) {
         try {
-            return estimate(planFourierFrame(sw, fo.border, step, zoom), opt, haveVolume) + extra;
+            const FourierFrame f = planFourierFrame(sw, fo.border, step, zoom);
+            const uint64_t standard = estimate(f, opt, haveVolume);
+            const int most = int(f.slices.size());  // one group a batch at most
+            return (leanAllowed(opt) ? std::min(standard, estimateLean(f, opt, most)) : standard) +
+                   extra;
         } catch (const InputError&) {
             return UINT64_MAX;
         }
@@ -307,15 +418,22 @@ class FourierFramePass {
         r_.sw = factorize(viewMatrix(view_, r_.dims, r_.spacing), r_.dims, r_.spacing);
         r_.frame = planFourierFrame(r_.sw, fo.border, fo.step, fo.zoom);
         r_.hits.clear();
+        using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
+        r_.state<Other>() = State<Other>();  // counted as freed by checkFits
         rebuild_ = r_.rebuilds<T>(opt_);
-        r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0,
-                     r_.heldForFrame<T>(opt_, r_.sw.perm, rebuild_));
+        leanGroups_ =
+            r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0,
+                         r_.heldForFrame<T>(opt_, r_.sw.perm, rebuild_), r_.heldVolumes<T>());
     }
 
     // The bordered volume's spectrum (cached for border and window), re-indexed to the
     // principal axis; the spatial method's volume oriented to it instead.
     void prepareVolume() {
         const FourierOptions& fo = opt_.fourier;
+        if (leanGroups_ > 0) {
+            prepareLeanSpectrum();
+            return;
+        }
         if (rebuild_) {
             st_ = State<T>();
             st_.volume =
@@ -329,6 +447,40 @@ class FourierFramePass {
             st_.orientedPerm = r_.sw.perm;
         }
         r_.stages.reindexMs = tr.ms();
+    }
+
+    // The lean frame's spectrum in view order (kept for the principal axis, border and
+    // window); the standard frame's volumes and every mixed volume freed first.
+    void prepareLeanSpectrum() {
+        const FourierOptions& fo = opt_.fourier;
+        st_.volume.reset();
+        st_.density = spectral::Spectrum<T>();
+        st_.dk = spectral::Spectrum<T>();
+        st_.dkHalf = HalfMixedVolume();
+        if (!st_.leanSpectrum.data.empty() && st_.leanPerm == r_.sw.perm &&
+            st_.leanBorder == fo.border && st_.leanWindow == fo.window)
+            return;
+        LeanTimes lt;
+        orientedSpectrum(r_.source, fo.border, fo.window, r_.sw.perm, st_.leanSpectrum, threads_,
+                         &lt);
+        st_.leanPerm = r_.sw.perm;
+        st_.leanBorder = fo.border;
+        st_.leanWindow = fo.window;
+        r_.stages.preprocessMs = lt.readMs + lt.fftMs + lt.windowMs;
+    }
+
+    // Before the batch of slices from position `first`: the lean frame's mixed slices of the
+    // group that starts there.
+    void enterGroup(int first) {
+        if (leanGroups_ == 0) return;
+        const auto g = std::find_if(groups_.begin(), groups_.end(),
+                                    [&](const LeanGroup& lg) { return lg.first == first; });
+        if (g == groups_.end()) return;
+        KResampleTimes kt;
+        mixedSlices(st_.leanSpectrum, frame().Kr, g->k0, g->k1, st_.density,
+                    shade_ ? &st_.dkHalf : nullptr, threads_, &kt);
+        r_.stages.kInverseMs += kt.inverseMs;
+        for (SliceSynthesizer<T>* s : synthesizers_) s->setFirstSlice(g->k0);
     }
 
     // The OpenCL twin of the slice batches and the warp (float only).
@@ -365,17 +517,26 @@ class FourierFramePass {
                     fr, opt_.fourier.filter, st_.oriented.data(), shade_));
             return;
         }
-        // The last frame's mixed volumes go before the new ones are made, unless they have
-        // the new shape (then kResample writes over them): never both at once.
-        const spectral::Dims3 mixed{fr.Pi, fr.Pj, fr.Kr};
-        if (st_.density.shape.n != mixed) st_.density = spectral::Spectrum<T>();
-        if (!shade_ || st_.dk.shape.n != mixed) st_.dk = spectral::Spectrum<T>();
         KResampleTimes kt;
-        kResample(*oriented_, fr.Kr, false, st_.density, threads_, &kt);
-        if (shade_)
-            kResample(*oriented_, fr.Kr, true, st_.dk, threads_, &kt);
-        else
-            st_.dk = spectral::Spectrum<T>();
+        if (leanGroups_ > 0) {  // storage for the largest group; enterGroup fills it
+            groups_ = leanGroups(fr, B, leanGroups_);
+            spectral::SpectrumShape shape = st_.leanSpectrum.shape;
+            shape.n[2] = leanGroupSlices(groups_);
+            st_.density = spectral::Spectrum<T>(shape);
+            if (shade_) st_.dkHalf.resize(shape.storedLength(0), shape.n[1], shape.n[2]);
+        } else {
+            // The last frame's mixed volumes go before the new ones are made, unless they
+            // have the new shape (then kResample writes over them): never both at once.
+            const spectral::Dims3 mixed{fr.Pi, fr.Pj, fr.Kr};
+            st_.dkHalf = HalfMixedVolume();
+            if (st_.density.shape.n != mixed) st_.density = spectral::Spectrum<T>();
+            if (!shade_ || st_.dk.shape.n != mixed) st_.dk = spectral::Spectrum<T>();
+            kResample(*oriented_, fr.Kr, false, st_.density, threads_, &kt);
+            if (shade_)
+                kResample(*oriented_, fr.Kr, true, st_.dk, threads_, &kt);
+            else
+                st_.dk = spectral::Spectrum<T>();
+        }
         r_.stages.kPadMs = kt.padMs;
         r_.stages.kDeriveMs = kt.deriveMs;
         r_.stages.kInverseMs = kt.inverseMs;
@@ -385,9 +546,14 @@ class FourierFramePass {
             st_.inverse =
                 std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map_.cols);
         const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
-        for (int s = 0; s < B; ++s)
-            sources_.push_back(std::make_unique<SliceSynthesizer<T>>(
-                fr, map_, *st_.inverse, scale, st_.density.ptr(), shade_ ? st_.dk.ptr() : nullptr));
+        const bool lean = leanGroups_ > 0;
+        for (int s = 0; s < B; ++s) {
+            auto synthesizer = std::make_unique<SliceSynthesizer<T>>(
+                fr, map_, *st_.inverse, scale, st_.density.ptr(),
+                shade_ && !lean ? st_.dk.ptr() : nullptr, shade_ && lean ? &st_.dkHalf : nullptr);
+            synthesizers_.push_back(synthesizer.get());
+            sources_.push_back(std::move(synthesizer));
+        }
     }
 
     // Pre-integrated classification: the table of the slab `length` (rebuilt when the transfer
@@ -435,8 +601,11 @@ class FourierFramePass {
     State<T>& st_;
     const bool spatial_, shade_;
     bool rebuild_ = false;
+    int leanGroups_ = 0;  // 0: the standard frame
+    std::vector<LeanGroup> groups_;
     const spectral::Spectrum<T>* oriented_ = nullptr;
     std::vector<std::unique_ptr<SliceSource<T>>> sources_;
+    std::vector<SliceSynthesizer<T>*> synthesizers_;  // the spectral sources among them
     ZoomMap map_;
 };
 
@@ -488,6 +657,7 @@ class FourierFramePass<T>::Batches {
         for (int b0 = 0; b0 < n; b0 += B_) {
             checkCancel(p_.control_);
             const int nb = std::min(B_, n - b0);
+            p_.enterGroup(b0);
             Timer ts;
             // A cancel also stops the batch between its slices (a slice's inverse FFT at zoom 4
             // of a 256^3 volume takes tens of milliseconds; a whole batch several of them).
@@ -683,7 +853,9 @@ void FourierFramePass<T>::recordStages(const Batches& b) {
     stages.Jz = fr.Jz;
     stages.bytes = (st_.volume ? st_.volume->bytes() : st_.oriented.size() * sizeof(T)) +
                    (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>) +
+                   st_.dkHalf.bytes() + st_.leanSpectrum.data.size() * sizeof(std::complex<T>) +
                    b.storeSize() * sizeof(T);
+    stages.leanGroups = leanGroups_;
 }
 
 FourierRenderer::FourierRenderer(const VolumeView& volume, int threads)
@@ -725,6 +897,32 @@ uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& o
     return impl_->estimate(fr, options, false);
 }
 
+uint64_t FourierRenderer::estimateLeanBytes(const View& view, const RenderOptions& options,
+                                            int groups) const {
+    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
+    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    return impl_->estimateLean(
+        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom),
+        options, groups);
+}
+
+uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& options) const {
+    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
+    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    const FourierFrame fr =
+        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    auto bytes = [&](auto tag) {
+        using T = decltype(tag);
+        const bool rebuild = impl_->rebuilds<T>(options);
+        const uint64_t freed = impl_->heldForFrame<T>(options, sw.perm, rebuild),
+                       freedLean = impl_->heldVolumes<T>();
+        const Impl::Plan p = impl_->plan(fr, options, !rebuild, 0, freed, freedLean);
+        const uint64_t credit = p.groups > 0 ? freedLean : freed;  // held now and reused
+        return p.bytes > credit ? p.bytes - credit : 0;
+    };
+    return options.fourier.doublePrecision ? bytes(double()) : bytes(float());
+}
+
 void FourierRenderer::checkFits(const View& view, const RenderOptions& options,
                                 uint64_t extraBytes) const {
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
@@ -735,7 +933,8 @@ void FourierRenderer::checkFits(const View& view, const RenderOptions& options,
         using T = decltype(tag);
         const bool rebuild = impl_->rebuilds<T>(options);
         impl_->checkFits(view, sw, fr, options, !rebuild, extraBytes,
-                         impl_->heldForFrame<T>(options, sw.perm, rebuild));
+                         impl_->heldForFrame<T>(options, sw.perm, rebuild),
+                         impl_->heldVolumes<T>());
     };
     if (options.fourier.doublePrecision)
         check(double());

@@ -57,8 +57,15 @@ ZoomMap ZoomMap::make(const FourierFrame& f) {
 template <typename T>
 SliceSynthesizer<T>::SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
                                       const spectral::PrunedSliceInverse<T>& inverse, double scale,
-                                      const std::complex<T>* density, const std::complex<T>* dk)
-    : f_(f), map_(map), inv_(inverse), scale_(scale), density_(density), dk_(dk) {
+                                      const std::complex<T>* density, const std::complex<T>* dk,
+                                      const HalfMixedVolume* dkHalf)
+    : f_(f),
+      map_(map),
+      inv_(inverse),
+      scale_(scale),
+      density_(density),
+      dk_(dk),
+      dkHalf_(dk ? nullptr : dkHalf) {
     phI_.resize(std::size_t(map.cols));
     phJ_.resize(map.rows.size());
     for (auto& b : buf_) b.resize(std::size_t(map.cols * f.Jz));
@@ -85,6 +92,17 @@ void SliceSynthesizer<T>::pad(const std::complex<T>* src, Channel c) {
         const double w = r.weight * scale_;
         for (int64_t q = 0; q < cols; ++q) d[q] = s[q] * T(w * map_.colWeight[std::size_t(q)]);
     }
+    times.padMs += t.ms();
+}
+
+template <typename T>
+void SliceSynthesizer<T>::pad(const HalfMixedVolume& src, int64_t k, Channel c) {
+    Timer t;
+    auto& B = buf_[c];
+    std::fill(B.begin(), B.end(), std::complex<T>(0));
+    for (const ZoomMap::Target& r : map_.rows)
+        src.decodeRow(r.src, k, map_.cols, map_.colWeight.data(), r.weight * scale_,
+                      B.data() + r.dst * map_.cols);
     times.padMs += t.ms();
 }
 
@@ -138,9 +156,9 @@ template <typename T>
 void SliceSynthesizer<T>::begin(const FourierSlice& s) {
     index_ = s.index;
     setShift(s);
-    pad(density_ + int64_t(s.index) * map_.cols * f_.Pj, Density);
+    pad(density_ + (int64_t(s.index) - first_) * map_.cols * f_.Pj, Density);
     phaseShift(Density);
-    if (dk_) derive();
+    if (dk_ || dkHalf_) derive();
 }
 
 template <typename T>
@@ -153,7 +171,10 @@ void SliceSynthesizer<T>::gradients(const std::vector<int>& rows, T* di, T* dj, 
                                     int64_t rowStride) {
     inverse(DI, rows, di, rowStride);
     inverse(DJ, rows, dj, rowStride);
-    pad(dk_ + int64_t(index_) * map_.cols * f_.Pj, DK);
+    if (dk_)
+        pad(dk_ + (int64_t(index_) - first_) * map_.cols * f_.Pj, DK);
+    else
+        pad(*dkHalf_, int64_t(index_) - first_, DK);
     phaseShift(DK);
     inverse(DK, rows, dk, rowStride);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/half_mixed.hpp"
 #include "render/fourier/slice_source.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
@@ -41,10 +42,12 @@ class SliceSynthesizer : public SliceSource<T> {
 
     // `scale`: the factor that turns the mixed volume's bins into samples (1 / (Kr Pi Pj)).
     // `density`, `dk`: the K-resampled mixed volumes (cols x Pj per slice, half along i);
-    // dk may be null when no gradients are wanted.
+    // dk may be null when no gradients are wanted; `dkHalf`, the k-derivative in half
+    // precision (the lean frame), is used in its place when dk is null.
     SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
                      const spectral::PrunedSliceInverse<T>& inverse, double scale,
-                     const std::complex<T>* density, const std::complex<T>* dk);
+                     const std::complex<T>* density, const std::complex<T>* dk,
+                     const HalfMixedVolume* dkHalf = nullptr);
 
     // SliceSource: setShift + pad + phaseShift (+ derive); inverse of the density; the
     // gradient channels (the k derivative padded and shifted on demand).
@@ -52,11 +55,16 @@ class SliceSynthesizer : public SliceSource<T> {
     void density(const std::vector<int>& rows, T* out, int64_t rowStride) override;
     void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk, int64_t rowStride) override;
 
+    // The lean frame (lean_mixed.hpp): the mixed volumes hold slices from k0 on.
+    void setFirstSlice(int64_t k0) { first_ = k0; }
+
     // Sets the slice's phase factors (per column and per target row).
     void setShift(const FourierSlice& s);
     // zeroPad + phaseShift of a source slice (cols x Pj, half along i) into channel c's
     // compact spectrum (Density or DK).
     void pad(const std::complex<T>* src, Channel c);
+    // The same from slice `k` of a half-precision mixed volume.
+    void pad(const HalfMixedVolume& src, int64_t k, Channel c);
     void phaseShift(Channel c);
     // DI and DJ from the (padded, shifted) density spectrum.
     void derive();
@@ -72,7 +80,9 @@ class SliceSynthesizer : public SliceSource<T> {
     const spectral::PrunedSliceInverse<T>& inv_;
     double scale_;
     const std::complex<T>*density_, *dk_;
+    const HalfMixedVolume* dkHalf_;
     int index_ = 0;                           // the current slice
+    int64_t first_ = 0;                       // the mixed volumes' first slice
     std::vector<std::complex<T>> phI_, phJ_;  // per column, per target
     spectral::AlignedVector<std::complex<T>> buf_[4];
     spectral::AlignedVector<std::complex<T>> scratch_;

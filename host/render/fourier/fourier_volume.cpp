@@ -13,7 +13,15 @@ namespace fsw {
 
 namespace {
 
-spectral::Window toWindow(SpectralWindow w) {
+// The next spectrum id (orientedId): unique in the process, never 0.
+uint64_t nextSpectrumId() {
+    static std::atomic<uint64_t> next{1};
+    return next++;
+}
+
+}  // namespace
+
+spectral::Window toSpectralWindow(SpectralWindow w) {
     switch (w) {
         case SpectralWindow::Bartlett:
             return spectral::Window::Bartlett;
@@ -26,14 +34,6 @@ spectral::Window toWindow(SpectralWindow w) {
     }
     return spectral::Window::Rectangular;
 }
-
-// The next spectrum id (orientedId): unique in the process, never 0.
-uint64_t nextSpectrumId() {
-    static std::atomic<uint64_t> next{1};
-    return next++;
-}
-
-}  // namespace
 
 template <typename T>
 FourierVolume<T>::FourierVolume(const StackSource& source, int border, SpectralWindow window,
@@ -62,7 +62,7 @@ FourierVolume<T>::FourierVolume(const StackSource& source, int border, SpectralW
         spectrum_ = spectral::forwardHalf<T>(x.data(), P, threads);
     }
     if (window != SpectralWindow::Rectangular)
-        for (int a = 0; a < 3; ++a) spectral::applyWindow(spectrum_, a, toWindow(window));
+        for (int a = 0; a < 3; ++a) spectral::applyWindow(spectrum_, a, toSpectralWindow(window));
     spectrumId_ = nextSpectrumId();
     preprocessMs_ = t.ms();
 }

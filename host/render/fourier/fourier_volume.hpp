@@ -16,6 +16,7 @@
 #include "fsw/render.hpp"
 #include "fsw/volume.hpp"
 #include "render/common/slice_stack.hpp"
+#include "spectral/factors.hpp"
 #include "spectral/spectrum.hpp"
 
 namespace fsw {
@@ -61,6 +62,9 @@ class FourierVolume {
     spectral::Spectrum<T> oriented_;            // empty when perm is the identity
     uint64_t spectrumId_ = 0, orientedId_ = 0;  // orientedId
 };
+
+// The window's factors (spectral/factors.hpp) for the renderer's option.
+spectral::Window toSpectralWindow(SpectralWindow w);
 
 // Bytes of a K-resampled (mixed-domain) volume for these lengths.
 template <typename T>

@@ -1,0 +1,65 @@
+// The lean Fourier frame: the mixed-domain volumes made a range of slices at a time. The
+// Fourier renderer takes it when the standard frame (the x-halved spectrum, its re-indexed
+// copy, whole float mixed volumes) would not fit the memory budget but this one does.
+//
+// - The spectrum is taken straight in the view's (i, j, k) order: the bordered volume read
+//   re-indexed, rows padded to 2 (Pi / 2 + 1) reals, an in-place R2C, the window. It is the
+//   x-halved spectrum re-indexed and halved along i (the DFT of the re-indexed volume), so
+//   no x-halved copy is held. It is kept between frames of one principal axis.
+// - The frame's slices are composited in G groups of whole batches (front to back); before
+//   each group, the slices [k0, k1) it uses are made from the spectrum one row j at a time
+//   through a per-thread buffer: the bins zero padded (or cropped) along k from Pk to Kr
+//   (padSource / cropSource of resize.hpp), the inverse C2C along k, the same bins as
+//   kResample's (fourier_volume.hpp) up to rounding; with a derivative the ramp of kResample
+//   first, the result kept in half precision (half_mixed.hpp).
+// G is the smallest that fits: each group costs one K resampling of every column.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "fsw/render.hpp"
+#include "render/common/slice_stack.hpp"
+#include "render/fourier/fourier_frame.hpp"
+#include "render/fourier/fourier_volume.hpp"
+#include "render/fourier/half_mixed.hpp"
+#include "spectral/spectrum.hpp"
+
+namespace fsw {
+
+struct LeanTimes {
+    double readMs = 0, fftMs = 0, windowMs = 0;  // the volume in view order; 3D R2C; window
+};
+
+// The bordered volume's spectrum over (i, j, k) = object axes (perm[0], perm[1], perm[2]),
+// halved along i, windowed; `out` is freed first.
+template <typename T>
+void orientedSpectrum(const StackSource& source, int border, SpectralWindow window,
+                      const std::array<int, 3>& perm, spectral::Spectrum<T>& out, int threads,
+                      LeanTimes* times = nullptr);
+
+// A group of a lean frame: the frame's slices [first, end) (positions in FourierFrame::slices)
+// and the slice indices [k0, k1) they read.
+struct LeanGroup {
+    int first = 0, end = 0;
+    int64_t k0 = 0, k1 = 0;
+};
+// The frame's slices in `groups` groups of whole batches of `batch` slices (fewer when
+// there are fewer batches).
+std::vector<LeanGroup> leanGroups(const FourierFrame& f, int batch, int groups);
+// The most slices one of them reads.
+int64_t leanGroupSlices(const std::vector<LeanGroup>& groups);
+
+// Bytes a lean frame of these groups holds: the spectrum, one group's density slices and
+// (derivative) half k-derivative, the per-thread row buffers.
+uint64_t leanFrameBytes(const FourierFrame& f, const std::vector<LeanGroup>& groups,
+                        bool derivative, int threads, uint64_t complexBytes);
+
+// Slices [k0, k1) of the mixed-domain density into `density` (slice k at k - k0; its storage
+// kept when it has room for them, else made {Pi, Pj, k1 - k0}) and, with `dk`, of the
+// k-derivative in half precision (resized likewise).
+template <typename T>
+void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, int64_t k1,
+                 spectral::Spectrum<T>& density, HalfMixedVolume* dk, int threads,
+                 KResampleTimes* times = nullptr);
+
+}  // namespace fsw
