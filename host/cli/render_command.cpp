@@ -209,13 +209,13 @@ uint64_t parseByteSize(const std::string& text, const std::string& flag) {
     }
     std::string unit = text.substr(used);
     for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
-    // "", "B", or K, M, G, T alone or followed by "B" or "iB" (binary multiples every way).
+    // "", "B", or K, M, G, T alone or followed by "B", "i" or "iB" (binary multiples every way).
     const std::string units = "KMGT";
     double scale = 1;
     if (!unit.empty() && unit != "B") {
         const std::string suffix = unit.substr(1);
         if (units.find(unit[0]) == std::string::npos ||
-            (!suffix.empty() && suffix != "B" && suffix != "IB"))
+            (!suffix.empty() && suffix != "B" && suffix != "I" && suffix != "IB"))
             throw bad();
         scale = std::pow(1024.0, double(units.find(unit[0]) + 1));
     }

@@ -124,13 +124,16 @@ struct FourierRenderer::Impl {
     }
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
-    // The lean frame (lean_mixed.hpp): CPU, float, the Fourier method only.
+    // The view-order frame (lean_mixed.hpp): CPU, float, the Fourier method. The others
+    // (OpenCL, double precision, the spatial method) are the frame of fourier_volume.hpp.
     static bool leanAllowed(const RenderOptions& opt) {
         return opt.backend == Backend::Cpu && !opt.fourier.doublePrecision &&
                opt.method == Method::Fourier;
     }
-    // A lean frame composited in `groups` groups of slices.
-    uint64_t estimateLean(const FourierFrame& fr, const RenderOptions& opt, int groups) const;
+    // A view-order frame composited in `groups` groups of slices, its k-derivative (when
+    // shaded) in half precision or not.
+    uint64_t estimateLean(const FourierFrame& fr, const RenderOptions& opt, int groups,
+                          bool halfDerivative) const;
     // The frame's own buffers besides its volumes (slice slots, slice spectra, the image).
     uint64_t frameBuffers(const FourierFrame& fr, const RenderOptions& opt) const;
     // Whether a frame under `opt` builds the spectrum anew (none yet, another border or window;
@@ -149,30 +152,33 @@ struct FourierRenderer::Impl {
     // Every byte of the state's volumes (what a lean frame frees before it allocates).
     template <typename T>
     uint64_t heldVolumes() const;
-    // How the frame `fr` of `sw`, with `extra` bytes besides, runs: 0 when the standard frame
-    // fits the memory budget or what is available, else in G >= 1 lean groups, the fewest
-    // that fit; throws InputError naming the step or zoom that would fit when none does.
-    // `freed`: bytes held now that the standard frame frees before it allocates
-    // (heldForFrame); `freedLean`: those the lean frame frees (heldVolumes).
-    int checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
-                  const RenderOptions& opt, bool haveVolume, uint64_t extra, uint64_t freed = 0,
-                  uint64_t freedLean = 0) const;
-    // min(budget, available + freed).
-    static uint64_t limitFor(const RenderOptions& opt, uint64_t freed);
-    // The frame checkFits chooses: whether it fits, its groups (0: standard) and bytes (the
-    // standard frame's when nothing fits), and the leanest frame's bytes (0: lean not tried).
+    // The frame checkFits chooses: whether it fits, its groups (0: the frame of
+    // fourier_volume.hpp), whether its k-derivative is in half precision, and its bytes.
     struct Plan {
         bool fits = false;
         int groups = 0;
-        uint64_t bytes = 0, leanBytes = 0;
+        bool halfDerivative = false;
+        uint64_t bytes = 0;
     };
+    // How the frame `fr` of `sw`, with `extra` bytes besides, runs within the memory budget or
+    // what is available: a view-order frame (leanAllowed) in the fewest groups that fit, at
+    // each count its k-derivative in float if that fits, else in half precision; else the frame
+    // of fourier_volume.hpp. Throws InputError naming the step or zoom that would fit when it
+    // does not. `freed`: bytes held now that the frame of fourier_volume.hpp frees before it
+    // allocates (heldForFrame); `freedLean`: those the view-order frame frees (heldVolumes).
+    Plan checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
+                   const RenderOptions& opt, bool haveVolume, uint64_t extra, uint64_t freed = 0,
+                   uint64_t freedLean = 0) const;
+    // min(budget, available + freed).
+    static uint64_t limitFor(const RenderOptions& opt, uint64_t freed);
+    // The same without throwing (bytes: the leanest frame's when none fits).
     Plan plan(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume, uint64_t extra,
               uint64_t freed, uint64_t freedLean) const;
     // "; step S fits (N MiB)" or "; zoom Z fits (N MiB)": the nearest larger step (doubling,
-    // up to 64 voxels) or smaller zoom whose frame fits in `limit`, or "" when none does.
+    // up to 64 voxels) or smaller zoom whose frame plan() fits, or "" when none does.
     std::string fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
                                 const RenderOptions& opt, bool haveVolume, uint64_t extra,
-                                uint64_t limit) const;
+                                uint64_t freed, uint64_t freedLean) const;
 };
 
 template <typename T>
@@ -263,11 +269,13 @@ uint64_t FourierRenderer::Impl::frameBuffers(const FourierFrame& fr,
 }
 
 uint64_t FourierRenderer::Impl::estimateLean(const FourierFrame& fr, const RenderOptions& opt,
-                                             int groups) const {
+                                             int groups, bool halfDerivative) const {
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
     const int threads = resolveThreads(opt.threads);
-    return leanFrameBytes(fr, leanGroups(fr, batchSize(threads), groups), opt.shading.enabled,
-                          threads, c) +
+    const Derivative d = !opt.shading.enabled ? Derivative::None
+                         : halfDerivative     ? Derivative::Half
+                                              : Derivative::Full;
+    return leanFrameBytes(fr, leanGroups(fr, batchSize(threads), groups), d, threads, c) +
            frameBuffers(fr, opt);
 }
 
@@ -282,75 +290,78 @@ FourierRenderer::Impl::Plan FourierRenderer::Impl::plan(const FourierFrame& fr,
                                                         uint64_t extra, uint64_t freed,
                                                         uint64_t freedLean) const {
     Plan p;
-    p.bytes = estimate(fr, opt, haveVolume) + extra;
-    p.fits = p.bytes <= limitFor(opt, freed);
-    if (p.fits || !leanAllowed(opt)) return p;
-    // Without a budget a lean frame leaves a quarter of what is available free: more groups
-    // cost little (one K resampling each) against the page cache and other processes.
-    const uint64_t leanLimit =
-        opt.memoryBudget ? limitFor(opt, freedLean) : limitFor(opt, freedLean) / 4 * 3;
+    if (!leanAllowed(opt)) {
+        p.bytes = estimate(fr, opt, haveVolume) + extra;
+        p.fits = p.bytes <= limitFor(opt, freed);
+        return p;
+    }
+    // Without a budget a frame that does not fit whole leaves a quarter of what is available
+    // free: more groups cost little (one K resampling each) against the page cache and other
+    // processes.
+    const uint64_t limit = limitFor(opt, freedLean);
     const int batch = batchSize(resolveThreads(opt.threads));
     const int batches = (int(fr.slices.size()) + batch - 1) / batch;
     for (int g = 1;; g = std::min(2 * g, batches)) {
-        p.leanBytes = estimateLean(fr, opt, g) + extra;
-        if (p.leanBytes <= leanLimit) {
-            p.fits = true;
-            p.groups = g;
-            p.bytes = p.leanBytes;
-            return p;
+        const uint64_t room = g == 1 || opt.memoryBudget ? limit : limit / 4 * 3;
+        for (bool half : {false, true}) {
+            if (half && !opt.shading.enabled) break;
+            p.bytes = estimateLean(fr, opt, g, half) + extra;
+            if (p.bytes <= room) {
+                p.fits = true;
+                p.groups = g;
+                p.halfDerivative = half;
+                return p;
+            }
         }
         if (g >= batches) return p;
     }
 }
 
-int FourierRenderer::Impl::checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
-                                     const RenderOptions& opt, bool haveVolume, uint64_t extra,
-                                     uint64_t freed, uint64_t freedLean) const {
+FourierRenderer::Impl::Plan FourierRenderer::Impl::checkFits(
+    const View& view, const ShearWarp& sw, const FourierFrame& fr, const RenderOptions& opt,
+    bool haveVolume, uint64_t extra, uint64_t freed, uint64_t freedLean) const {
     const Plan p = plan(fr, opt, haveVolume, extra, freed, freedLean);
-    if (p.fits) return p.groups;
-    const uint64_t need = p.bytes, limit = limitFor(opt, freed);
+    if (p.fits) return p;
+    const uint64_t need = p.bytes, limit = limitFor(opt, leanAllowed(opt) ? freedLean : freed);
     constexpr uint64_t kMiB = 1024 * 1024;
-    std::string lean;
-    if (p.leanBytes)
-        lean = "; a lean frame (mixed volumes a batch of slices at a time) would need " +
-               std::to_string(p.leanBytes / kMiB) + " MiB";
+    const std::string lean =
+        leanAllowed(opt) ? " (its mixed volumes a batch of slices at a time)" : "";
     const bool budget = opt.memoryBudget != 0 && limit == opt.memoryBudget;
     std::ostringstream what;
     what << (opt.method == Method::Spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x"
          << dims[1] << "x" << dims[2] << " to a " << view.width << "x" << view.height
          << " image, step " << opt.fourier.step << ", zoom " << fr.zi << ", " << fr.Kr
-         << " slices of " << fr.Iz << "x" << fr.Jz << ") would need " << need / kMiB << " MiB but "
+         << " slices of " << fr.Iz << "x" << fr.Jz << ") would need " << need / kMiB << " MiB"
+         << lean << " but "
          << (budget ? "the memory budget (RenderOptions::memoryBudget, --max-memory) is " : "only ")
-         << limit / kMiB << " MiB" << (budget ? "" : " are available") << lean
-         << fittingSettings(sw, fr, opt, haveVolume, extra, limit);
+         << limit / kMiB << " MiB" << (budget ? "" : " are available")
+         << fittingSettings(sw, fr, opt, haveVolume, extra, freed, freedLean);
     throw InputError(what.str());
 }
 
 std::string FourierRenderer::Impl::fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
                                                    const RenderOptions& opt, bool haveVolume,
-                                                   uint64_t extra, uint64_t limit) const {
+                                                   uint64_t extra, uint64_t freed,
+                                                   uint64_t freedLean) const {
     const FourierOptions& fo = opt.fourier;
-    // The estimate of a frame with this step and zoom (UINT64_MAX where they are invalid).
-    auto need = [&](double step, double zoom) {
+    // The plan of a frame with this step and zoom (not fitting where they are invalid).
+    auto plan = [&](double step, double zoom) {
         try {
-            const FourierFrame f = planFourierFrame(sw, fo.border, step, zoom);
-            const uint64_t standard = estimate(f, opt, haveVolume);
-            const int most = int(f.slices.size());  // one group a batch at most
-            return (leanAllowed(opt) ? std::min(standard, estimateLean(f, opt, most)) : standard) +
-                   extra;
+            return this->plan(planFourierFrame(sw, fo.border, step, zoom), opt, haveVolume, extra,
+                              freed, freedLean);
         } catch (const InputError&) {
-            return UINT64_MAX;
+            return Plan();
         }
     };
     std::ostringstream s;
     for (double step = fo.step * 2; step <= 64; step *= 2)
-        if (const uint64_t n = need(step, fo.zoom); n <= limit) {
-            s << "; step " << step << " fits (" << n / (1024 * 1024) << " MiB)";
+        if (const Plan p = plan(step, fo.zoom); p.fits) {
+            s << "; step " << step << " fits (" << p.bytes / (1024 * 1024) << " MiB)";
             return s.str();
         }
     for (double zoom = std::min(64.0, std::floor(fr.zi) - 1); zoom >= 1; zoom -= 1)
-        if (const uint64_t n = need(fo.step, zoom); n <= limit) {
-            s << "; zoom " << zoom << " fits (" << n / (1024 * 1024) << " MiB)";
+        if (const Plan p = plan(fo.step, zoom); p.fits) {
+            s << "; zoom " << zoom << " fits (" << p.bytes / (1024 * 1024) << " MiB)";
             return s.str();
         }
     return "";
@@ -421,9 +432,13 @@ class FourierFramePass {
         using Other = std::conditional_t<std::is_same_v<T, float>, double, float>;
         r_.state<Other>() = State<Other>();  // counted as freed by checkFits
         rebuild_ = r_.rebuilds<T>(opt_);
-        leanGroups_ =
-            r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, 0,
+        // The output image is made at the warp, while the frame's volumes are still held.
+        const uint64_t output = uint64_t(view_.width) * uint64_t(view_.height) * 4 * sizeof(float);
+        const auto plan =
+            r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, output,
                          r_.heldForFrame<T>(opt_, r_.sw.perm, rebuild_), r_.heldVolumes<T>());
+        leanGroups_ = plan.groups;
+        halfDerivative_ = plan.halfDerivative;
     }
 
     // The bordered volume's spectrum (cached for border and window), re-indexed to the
@@ -457,6 +472,8 @@ class FourierFramePass {
         st_.density = spectral::Spectrum<T>();
         st_.dk = spectral::Spectrum<T>();
         st_.dkHalf = HalfMixedVolume();
+        st_.oriented = std::vector<T>();
+        st_.orientedPerm = {-1, -1, -1};
         if (!st_.leanSpectrum.data.empty() && st_.leanPerm == r_.sw.perm &&
             st_.leanBorder == fo.border && st_.leanWindow == fo.window)
             return;
@@ -478,7 +495,8 @@ class FourierFramePass {
         if (g == groups_.end()) return;
         KResampleTimes kt;
         mixedSlices(st_.leanSpectrum, frame().Kr, g->k0, g->k1, st_.density,
-                    shade_ ? &st_.dkHalf : nullptr, threads_, &kt);
+                    shade_ && !halfDerivative_ ? &st_.dk : nullptr,
+                    shade_ && halfDerivative_ ? &st_.dkHalf : nullptr, threads_, &kt);
         r_.stages.kInverseMs += kt.inverseMs;
         for (SliceSynthesizer<T>* s : synthesizers_) s->setFirstSlice(g->k0);
     }
@@ -523,7 +541,10 @@ class FourierFramePass {
             spectral::SpectrumShape shape = st_.leanSpectrum.shape;
             shape.n[2] = leanGroupSlices(groups_);
             st_.density = spectral::Spectrum<T>(shape);
-            if (shade_) st_.dkHalf.resize(shape.storedLength(0), shape.n[1], shape.n[2]);
+            if (shade_ && halfDerivative_)
+                st_.dkHalf.resize(shape.storedLength(0), shape.n[1], shape.n[2]);
+            else if (shade_)
+                st_.dk = spectral::Spectrum<T>(shape);
         } else {
             // The last frame's mixed volumes go before the new ones are made, unless they
             // have the new shape (then kResample writes over them): never both at once.
@@ -546,11 +567,11 @@ class FourierFramePass {
             st_.inverse =
                 std::make_unique<spectral::PrunedSliceInverse<T>>(fr.Iz, fr.Jz, map_.cols);
         const double scale = 1.0 / (double(fr.Kr) * double(fr.Pi) * double(fr.Pj));
-        const bool lean = leanGroups_ > 0;
+        const bool half = shade_ && halfDerivative_;
         for (int s = 0; s < B; ++s) {
             auto synthesizer = std::make_unique<SliceSynthesizer<T>>(
                 fr, map_, *st_.inverse, scale, st_.density.ptr(),
-                shade_ && !lean ? st_.dk.ptr() : nullptr, shade_ && lean ? &st_.dkHalf : nullptr);
+                shade_ && !half ? st_.dk.ptr() : nullptr, half ? &st_.dkHalf : nullptr);
             synthesizers_.push_back(synthesizer.get());
             sources_.push_back(std::move(synthesizer));
         }
@@ -601,7 +622,8 @@ class FourierFramePass {
     State<T>& st_;
     const bool spatial_, shade_;
     bool rebuild_ = false;
-    int leanGroups_ = 0;  // 0: the standard frame
+    int leanGroups_ = 0;  // 0: the frame of fourier_volume.hpp
+    bool halfDerivative_ = false;
     std::vector<LeanGroup> groups_;
     const spectral::Spectrum<T>* oriented_ = nullptr;
     std::vector<std::unique_ptr<SliceSource<T>>> sources_;
@@ -856,6 +878,7 @@ void FourierFramePass<T>::recordStages(const Batches& b) {
                    st_.dkHalf.bytes() + st_.leanSpectrum.data.size() * sizeof(std::complex<T>) +
                    b.storeSize() * sizeof(T);
     stages.leanGroups = leanGroups_;
+    stages.halfDerivative = halfDerivative_ && shade_;
 }
 
 FourierRenderer::FourierRenderer(const VolumeView& volume, int threads)
@@ -894,16 +917,17 @@ uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& o
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     const FourierFrame fr =
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
-    return impl_->estimate(fr, options, false);
+    return Impl::leanAllowed(options) ? impl_->estimateLean(fr, options, 1, false)
+                                      : impl_->estimate(fr, options, false);
 }
 
 uint64_t FourierRenderer::estimateLeanBytes(const View& view, const RenderOptions& options,
-                                            int groups) const {
+                                            int groups, bool halfDerivative) const {
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     return impl_->estimateLean(
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom),
-        options, groups);
+        options, groups, halfDerivative);
 }
 
 uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& options) const {

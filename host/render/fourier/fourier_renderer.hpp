@@ -30,11 +30,11 @@ struct FourierStageTimes {
     int64_t columnsPerPass = 0;
     int64_t rowTransforms = 0;  // C2R rows of length Iz
     uint64_t bytes = 0;         // spectra and buffers held by the renderer
-    // The frame ran lean in this many groups of slices (lean_mixed.hpp; 0: the standard
-    // frame): the standard one did not fit the memory budget or what was available.
-    // preprocessMs is then the view-order spectrum's (when made this frame); kInverseMs the
-    // groups' K resampling.
+    // A view-order frame (lean_mixed.hpp: CPU, float, the Fourier method) in this many groups
+    // of slices; 0: the frame of fourier_volume.hpp. preprocessMs is then the view-order
+    // spectrum's (when made this frame); kInverseMs the groups' K resampling.
     int leanGroups = 0;
+    bool halfDerivative = false;  // its k-derivative was kept in half precision
 };
 
 // Where a ray of the intermediate image reached the surface: the first sample at which its
@@ -91,11 +91,11 @@ class FourierRenderer {
 
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
-    // The same for the lean frame in `groups` groups of slices (lean_mixed.hpp), which the
-    // renderer takes on the CPU in float for the Fourier method, in the fewest groups that
-    // fit, when the standard frame does not fit.
-    uint64_t estimateLeanBytes(const View& view, const RenderOptions& options,
-                               int groups = 1) const;
+    // (CPU float Fourier frames: the view-order frame of lean_mixed.hpp in one group, its
+    // k-derivative in float.) The same for a view-order frame in `groups` groups of slices,
+    // its k-derivative in half precision or not: the renderer takes the fewest groups that fit.
+    uint64_t estimateLeanBytes(const View& view, const RenderOptions& options, int groups = 1,
+                               bool halfDerivative = false) const;
     // The bytes the frame it would render now takes: the standard frame's (estimateBytes, less
     // what it holds and reuses) when that fits, else the lean frame's in the fewest groups
     // that fit, else the standard frame's.

@@ -38,7 +38,9 @@ void HalfMixedVolume::storeColumn(int64_t i, int64_t j, const std::complex<T>* v
     double peak = 0;
     for (int64_t k = 0; k < slices; ++k) {
         const std::complex<T> v = values[k * stride];
-        peak = std::max({peak, std::abs(double(v.real())), std::abs(double(v.imag()))});
+        const double m = std::max(std::abs(double(v.real())), std::abs(double(v.imag())));
+        peak = std::isnan(m) ? m : std::max(peak, m);  // a NaN makes the peak NaN
+        if (std::isnan(peak)) break;
     }
     const std::size_t column = std::size_t(j * cols + i);
     if (!(peak > 0) || !std::isfinite(peak)) {  // zero column (or garbage: stored as zero)

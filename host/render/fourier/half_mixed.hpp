@@ -22,7 +22,9 @@ struct HalfMixedVolume {
     // Keeps the storage when it has room (the bins are then stale until stored).
     void resize(int64_t cols, int64_t rows, int64_t slices);
     bool empty() const { return bins.empty(); }
-    uint64_t bytes() const { return bins.size() * sizeof(uint16_t) + scale.size() * sizeof(float); }
+    uint64_t bytes() const {
+        return bins.capacity() * sizeof(uint16_t) + scale.capacity() * sizeof(float);
+    }
     static uint64_t bytesFor(int64_t cols, int64_t rows, int64_t slices) {
         return uint64_t(cols) * uint64_t(rows) * (uint64_t(slices) * 4 + 4);
     }

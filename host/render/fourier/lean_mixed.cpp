@@ -99,6 +99,15 @@ void orientedSpectrum(const StackSource& source, int border, SpectralWindow wind
     const Dims& dims = source.dims;
     const Dims3 P{dims[std::size_t(perm[0])] + 2 * b, dims[std::size_t(perm[1])] + 2 * b,
                   dims[std::size_t(perm[2])] + 2 * b};
+    spectral::FftDesc d;
+    d.kind = spectral::FftKind::R2C;
+    d.precision = spectral::precisionOf<T>();
+    d.dims = P;
+    d.axes = 7u;
+    d.inPlace = true;
+    d.threads = threads;
+    // Planned before the spectrum is made: a new plan is made on scratch arrays of its size.
+    const std::shared_ptr<const spectral::FftPlan> plan = spectral::getPlan(d);
     spectral::SpectrumShape shape;
     shape.n = P;
     shape.layout = spectral::Layout::Half;
@@ -108,14 +117,7 @@ void orientedSpectrum(const StackSource& source, int border, SpectralWindow wind
     LeanTimes lt;
     lt.readMs = t.ms();
     t.reset();
-    spectral::FftDesc d;
-    d.kind = spectral::FftKind::R2C;
-    d.precision = spectral::precisionOf<T>();
-    d.dims = P;
-    d.axes = 7u;
-    d.inPlace = true;
-    d.threads = threads;
-    spectral::getPlan(d)->execute(real, out.ptr());
+    plan->execute(real, out.ptr());
     lt.fftMs = t.ms();
     t.reset();
     if (window != SpectralWindow::Rectangular)
@@ -152,31 +154,45 @@ int64_t leanGroupSlices(const std::vector<LeanGroup>& groups) {
 }
 
 uint64_t leanFrameBytes(const FourierFrame& f, const std::vector<LeanGroup>& groups,
-                        bool derivative, int threads, uint64_t complexBytes) {
+                        Derivative derivative, int threads, uint64_t complexBytes) {
     const uint64_t cols = uint64_t(spectral::halfLength(f.Pi)), plane = cols * uint64_t(f.Pj);
     const uint64_t slices = uint64_t(leanGroupSlices(groups));
     uint64_t bytes = plane * uint64_t(f.Pk) * complexBytes + plane * slices * complexBytes;
-    const uint64_t rowBuffers = derivative ? 2 : 1;
+    const uint64_t rowBuffers = derivative == Derivative::None ? 1 : 2;
     bytes += uint64_t(std::max(1, threads)) * rowBuffers * cols * uint64_t(f.Kr) * complexBytes;
-    if (derivative) bytes += HalfMixedVolume::bytesFor(int64_t(cols), f.Pj, int64_t(slices));
+    if (derivative == Derivative::Full) bytes += plane * slices * complexBytes;
+    if (derivative == Derivative::Half)
+        bytes += HalfMixedVolume::bytesFor(int64_t(cols), f.Pj, int64_t(slices));
     return bytes;
 }
 
+namespace {
+
+// `X` given storage for `shape` (kept when it has room) and that shape.
+template <typename T>
+void reshape(spectral::Spectrum<T>& X, const spectral::SpectrumShape& shape) {
+    if (X.data.size() < std::size_t(shape.storedSize())) {
+        X = spectral::Spectrum<T>();
+        X = spectral::Spectrum<T>(shape);
+    }
+    X.shape = shape;
+}
+
+}  // namespace
+
 template <typename T>
 void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, int64_t k1,
-                 spectral::Spectrum<T>& density, HalfMixedVolume* dk, int threads,
-                 KResampleTimes* times) {
+                 spectral::Spectrum<T>& density, spectral::Spectrum<T>* dkFull,
+                 HalfMixedVolume* dkHalf, int threads, KResampleTimes* times) {
     Timer t;
     const spectral::SpectrumShape& in = spectrum.shape;
     const int64_t cols = in.storedLength(0), Pj = in.n[1], Pk = in.n[2], plane = cols * Pj;
     const int64_t n = k1 - k0;
     const spectral::SpectrumShape shape = in.withLength(2, n);
-    if (density.data.size() < std::size_t(shape.storedSize())) {
-        density = spectral::Spectrum<T>();
-        density = spectral::Spectrum<T>(shape);
-    }
-    density.shape = shape;
-    if (dk) dk->resize(cols, Pj, n);
+    reshape(density, shape);
+    if (dkFull) reshape(*dkFull, shape);
+    if (dkHalf) dkHalf->resize(cols, Pj, n);
+    const bool dk = dkFull || dkHalf;
     const std::vector<std::complex<T>> ramp =
         dk ? kRamp<T>(Kr, Pk) : std::vector<std::complex<T>>();
     spectral::FftDesc d;
@@ -188,6 +204,7 @@ void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, 
     const std::shared_ptr<const spectral::FftPlan> plan = spectral::getPlan(d);
     const std::complex<T>* X = spectrum.ptr();
     std::complex<T>* D = density.ptr();
+    std::complex<T>* DK = dkFull ? dkFull->ptr() : nullptr;
     const int workers = std::max(1, std::min<int>(threads, int(Pj)));
     parallelFor(workers, workers, 1, [&](int64_t w0, int64_t w1) {
         spectral::AlignedVector<std::complex<T>> row(std::size_t(cols * Kr));
@@ -203,8 +220,13 @@ void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, 
                         for (int64_t i = 0; i < cols; ++i) r[i] = s[i] * f;
                     }
                     plan->execute(drow.data(), drow.data());
-                    for (int64_t i = 0; i < cols; ++i)
-                        dk->storeColumn(i, j, drow.data() + k0 * cols + i, cols);
+                    if (dkHalf)
+                        for (int64_t i = 0; i < cols; ++i)
+                            dkHalf->storeColumn(i, j, drow.data() + k0 * cols + i, cols);
+                    else
+                        for (int64_t k = k0; k < k1; ++k)
+                            std::copy(drow.data() + k * cols, drow.data() + (k + 1) * cols,
+                                      DK + (k - k0) * plane + j * cols);
                 }
                 plan->execute(row.data(), row.data());
                 for (int64_t k = k0; k < k1; ++k)
@@ -222,10 +244,10 @@ template void orientedSpectrum<double>(const StackSource&, int, SpectralWindow,
                                        const std::array<int, 3>&, spectral::Spectrum<double>&, int,
                                        LeanTimes*);
 template void mixedSlices<float>(const spectral::Spectrum<float>&, int64_t, int64_t, int64_t,
-                                 spectral::Spectrum<float>&, HalfMixedVolume*, int,
-                                 KResampleTimes*);
+                                 spectral::Spectrum<float>&, spectral::Spectrum<float>*,
+                                 HalfMixedVolume*, int, KResampleTimes*);
 template void mixedSlices<double>(const spectral::Spectrum<double>&, int64_t, int64_t, int64_t,
-                                  spectral::Spectrum<double>&, HalfMixedVolume*, int,
-                                  KResampleTimes*);
+                                  spectral::Spectrum<double>&, spectral::Spectrum<double>*,
+                                  HalfMixedVolume*, int, KResampleTimes*);
 
 }  // namespace fsw

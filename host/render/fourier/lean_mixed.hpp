@@ -1,6 +1,10 @@
-// The lean Fourier frame: the mixed-domain volumes made a range of slices at a time. The
-// Fourier renderer takes it when the standard frame (the x-halved spectrum, its re-indexed
-// copy, whole float mixed volumes) would not fit the memory budget but this one does.
+// The Fourier frame on the CPU in float (the view-order frame): the spectrum taken in the
+// view's axis order and the mixed-domain volumes made a range of slices at a time. Against the
+// frame of fourier_volume.hpp (the x-halved spectrum, its re-indexed copy, whole mixed
+// volumes), which OpenCL and double-precision frames keep, it holds no x-halved spectrum nor
+// re-indexed copy, and its K resampling goes a row j at a time through contiguous buffers
+// (measured at 512^3: first image 8.2 s against 11.1 s, 11.0 against 16.3 B/voxel); a new
+// principal axis costs a 3D FFT instead of a re-indexing.
 //
 // - The spectrum is taken straight in the view's (i, j, k) order: the bordered volume read
 //   re-indexed, rows padded to 2 (Pi / 2 + 1) reals, an in-place R2C, the window. It is the
@@ -11,7 +15,8 @@
 //   through a per-thread buffer: the bins zero padded (or cropped) along k from Pk to Kr
 //   (padSource / cropSource of resize.hpp), the inverse C2C along k, the same bins as
 //   kResample's (fourier_volume.hpp) up to rounding; with a derivative the ramp of kResample
-//   first, the result kept in half precision (half_mixed.hpp).
+//   first, kept in float or, where float would need more groups, in half precision
+//   (half_mixed.hpp).
 // G is the smallest that fits: each group costs one K resampling of every column.
 #pragma once
 #include <array>
@@ -49,17 +54,20 @@ std::vector<LeanGroup> leanGroups(const FourierFrame& f, int batch, int groups);
 // The most slices one of them reads.
 int64_t leanGroupSlices(const std::vector<LeanGroup>& groups);
 
-// Bytes a lean frame of these groups holds: the spectrum, one group's density slices and
-// (derivative) half k-derivative, the per-thread row buffers.
+// The k-derivative of a view-order frame: none, in float (complex<T>) or in half precision.
+enum class Derivative { None, Full, Half };
+
+// Bytes a view-order frame of these groups holds: the spectrum, one group's density and
+// k-derivative slices, the per-thread row buffers.
 uint64_t leanFrameBytes(const FourierFrame& f, const std::vector<LeanGroup>& groups,
-                        bool derivative, int threads, uint64_t complexBytes);
+                        Derivative derivative, int threads, uint64_t complexBytes);
 
 // Slices [k0, k1) of the mixed-domain density into `density` (slice k at k - k0; its storage
-// kept when it has room for them, else made {Pi, Pj, k1 - k0}) and, with `dk`, of the
-// k-derivative in half precision (resized likewise).
+// kept when it has room for them, else made {Pi, Pj, k1 - k0}) and of the k-derivative into
+// `dk` (float) or `dkHalf` (half precision), likewise, where one is given.
 template <typename T>
 void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, int64_t k1,
-                 spectral::Spectrum<T>& density, HalfMixedVolume* dk, int threads,
-                 KResampleTimes* times = nullptr);
+                 spectral::Spectrum<T>& density, spectral::Spectrum<T>* dk, HalfMixedVolume* dkHalf,
+                 int threads, KResampleTimes* times = nullptr);
 
 }  // namespace fsw

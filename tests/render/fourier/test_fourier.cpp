@@ -14,6 +14,7 @@
 #include "render/fourier/fourier_frame.hpp"
 #include "render/fourier/fourier_renderer.hpp"
 #include "render/fourier/half_mixed.hpp"
+#include "render/fourier/lean_mixed.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/smooth.hpp"
@@ -365,24 +366,28 @@ TEST(Fourier, ABudgetBelowTheFrameNamesTheStepThatFits) {
     RenderOptions o = fourierOptions(0.125, 2, true, false);
     const View view = squareView(30, 20, 64);
     const uint64_t need = fd.estimateBytes(view, o);
-    const uint64_t leanest = fd.estimateLeanBytes(view, o, 1 << 20);  // a batch a group
+    const uint64_t leanest = fd.estimateLeanBytes(view, o, 1 << 20, true);  // a batch a group
     ASSERT_LT(leanest, need);
-    o.memoryBudget = leanest - leanest / 8;  // below the lean frame too
+    o.memoryBudget = leanest - leanest / 8;  // below the leanest frame too
+    const TransferFunction tf = TransferFunction::preset("grey-ramp");
     try {
-        fd.render(TransferFunction::preset("grey-ramp"), view, o);
+        fd.render(tf, view, o);
         FAIL() << "expected InputError";
     } catch (const InputError& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("memory budget"), std::string::npos) << m;
-        EXPECT_TRUE(std::regex_search(m, std::regex("; step (0.25|0.5|1|2) fits"))) << m;
-        EXPECT_NE(m.find("a lean frame (mixed volumes a batch of slices at a time) would need"),
-                  std::string::npos)
+        EXPECT_NE(m.find("(its mixed volumes a batch of slices at a time)"), std::string::npos)
             << m;
+        std::smatch step;
+        ASSERT_TRUE(std::regex_search(m, step, std::regex("; step ([0-9.]+) fits"))) << m;
+        RenderOptions coarser = o;  // the step named renders under the same budget
+        coarser.fourier.step = std::stod(step[1].str());
+        EXPECT_GT(coarser.fourier.step, o.fourier.step);
+        EXPECT_GT(fd.render(tf, view, coarser).width(), 0);
     }
     o.memoryBudget = need;
-    EXPECT_GT(fd.render(TransferFunction::preset("grey-ramp"), view, o).width(), 0);
-    EXPECT_GT(fd.render(TransferFunction::preset("grey-ramp"), squareView(35, 20, 64), o).width(),
-              0);
+    EXPECT_GT(fd.render(tf, view, o).width(), 0);
+    EXPECT_GT(fd.render(tf, squareView(35, 20, 64), o).width(), 0);
 }
 
 // Half-precision mixed volumes: every component comes back within 2^-11 of its own magnitude
@@ -420,16 +425,79 @@ TEST(HalfMixed, StoresEachComponentWithinItsOwnRounding) {
     EXPECT_EQ(h.bytes(), HalfMixedVolume::bytesFor(cols, rows, slices));
 }
 
-// A budget between the lean frame's estimate and the standard frame's: the lean frame (the
-// spectrum by one 3D FFT of the volume in view order, the mixed volumes a group of slices at a
-// time, the k-derivative in half precision) gives the standard frame's image, on identity and
-// re-indexed principal axes,
-// padding and cropping along k (steps 0.5 and 2), with a window, from floats and from 8-bit
-// codes. Unshaded the two differ only by rounding (max abs 1e-5 asked; measured 0 on the
-// identity axis, 5.4e-6 re-indexed); shaded, by the half k-derivative (max abs 2e-3 asked;
-// measured 9.2e-4 on Marschner-Lobb, rmse 4.7e-5; float against double differ by up to 2e-4,
-// Fourier.FloatMatchesDoubleAndThreadsAgree). Without a budget the renderer is standard again.
-TEST(Fourier, ALeanFrameGivesTheStandardImage) {
+// The view-order frame's mixed volumes (lean_mixed.hpp: the spectrum by an R2C of the volume
+// read in (i, j, k) order, the slices a group at a time) are kResample's of the re-indexed
+// x-halved spectrum (fourier_volume.hpp), in double to 1e-12 of the largest bin: on a
+// re-indexed and the identity axis, padded (Kr > Pk) and cropped (Kr < Pk) along k, windowed,
+// from floats and from codes; the half-precision k-derivative to 2^-11 of each column's
+// largest component (decodeRow, as the slices read it).
+TEST(FourierLean, MixedSlicesAreKResampleOfTheReindexedSpectrum) {
+    const Volume ml = MarschnerLobbField::standard(17).sample();
+    Volume coded({14, 11, 9}, ScalarType::UInt8);
+    for (int64_t q = 0; q < coded.voxelCount(); ++q) coded.setValueAt(q, double((q * 37) % 251));
+    struct Case {
+        const Volume* volume;
+        std::array<int, 3> perm;
+        int64_t Kr;
+        SpectralWindow window;
+    };
+    const Case cases[] = {{&ml, {2, 0, 1}, 44, SpectralWindow::Hann},
+                          {&ml, {0, 1, 2}, 12, SpectralWindow::Rectangular},
+                          {&coded, {1, 2, 0}, 30, SpectralWindow::Hamming},
+                          {&coded, {2, 1, 0}, 9, SpectralWindow::Rectangular}};
+    for (const Case& c : cases) {
+        SCOPED_TRACE(::testing::Message()
+                     << "Kr " << c.Kr << " perm " << c.perm[0] << c.perm[1] << c.perm[2]);
+        const StackSource src = StackSource::of(*c.volume, 1);
+        FourierVolume<double> fv(src, 2, c.window, 1);
+        const spectral::Spectrum<double>& oriented = fv.oriented(c.perm, 1);
+        spectral::Spectrum<double> density, dk, viewOrder;
+        kResample(oriented, c.Kr, false, density, 1);
+        kResample(oriented, c.Kr, true, dk, 1);
+        orientedSpectrum(src, 2, c.window, c.perm, viewOrder, 1);
+        ASSERT_EQ(viewOrder.shape, oriented.shape);
+        const int64_t cols = oriented.shape.storedLength(0), Pj = oriented.shape.n[1];
+        const int64_t k0 = c.Kr / 3, k1 = c.Kr - 1;
+        spectral::Spectrum<double> part, partDk;
+        HalfMixedVolume half;
+        mixedSlices(viewOrder, c.Kr, k0, k1, part, &partDk, nullptr, 2);
+        spectral::Spectrum<double> again;
+        mixedSlices<double>(viewOrder, c.Kr, k0, k1, again, nullptr, &half, 2);
+        double peak = 0, err = 0, errDk = 0;
+        for (const auto& v : density.data) peak = std::max(peak, std::abs(v));
+        const std::vector<double> ones(std::size_t(cols), 1.0);
+        std::vector<std::complex<double>> row(static_cast<std::size_t>(cols));
+        for (int64_t k = k0; k < k1; ++k)
+            for (int64_t j = 0; j < Pj; ++j) {
+                const std::size_t at = std::size_t((k * Pj + j) * cols);
+                const std::size_t local = std::size_t(((k - k0) * Pj + j) * cols);
+                half.decodeRow(j, k - k0, cols, ones.data(), 1.0, row.data());
+                for (int64_t i = 0; i < cols; ++i) {
+                    err = std::max(err, std::abs(part.data[local + i] - density.data[at + i]));
+                    errDk = std::max(errDk, std::abs(partDk.data[local + i] - dk.data[at + i]));
+                    double colPeak = 0;
+                    for (int64_t q = k0; q < k1; ++q) {
+                        const auto v = dk.data[std::size_t((q * Pj + j) * cols + i)];
+                        colPeak = std::max({colPeak, std::abs(v.real()), std::abs(v.imag())});
+                    }
+                    const auto want = dk.data[at + i], got = row[std::size_t(i)];
+                    EXPECT_LE(std::abs(got.real() - want.real()), colPeak * 5e-4 + 1e-300);
+                    EXPECT_LE(std::abs(got.imag() - want.imag()), colPeak * 5e-4 + 1e-300);
+                }
+            }
+        EXPECT_LT(err, 1e-12 * peak);
+        EXPECT_LT(errDk, 1e-12 * peak);
+    }
+}
+
+// The CPU float Fourier frame (view-order) against the double frame (the re-indexed spectrum)
+// within float rounding; a budget that holds only part of the slices at once: more groups, each
+// its own K resampling, the same image bit for bit; a budget below the float k-derivative's
+// frame in one group: the derivative in half precision, within 2e-3 of the float one (max abs,
+// premultiplied RGBA; measured 9.2e-4 on Marschner-Lobb, rmse 4.7e-5; float against double
+// differ by up to 2e-4, Fourier.FloatMatchesDoubleAndThreadsAgree). Without a budget the same
+// renderer is back to one group in float.
+TEST(Fourier, AViewOrderFrameInGroupsOrHalfPrecisionGivesTheSameImage) {
     const Volume ml = MarschnerLobbField::standard(33).sample();
     Volume coded({30, 26, 34}, ScalarType::UInt8);
     for (int64_t q = 0; q < coded.voxelCount(); ++q) {
@@ -451,60 +519,61 @@ TEST(Fourier, ALeanFrameGivesTheStandardImage) {
         {&coded, 5, 5, 2.0, SpectralWindow::Rectangular, true},
     };
     const TransferFunction tf = TransferFunction::preset("iso-solid");
+    constexpr uint64_t kOutput = 64 * 64 * 16;  // the output image, made while volumes are held
     for (const Case& c : cases) {
         SCOPED_TRACE(::testing::Message() << "az " << c.az << " el " << c.el << " step " << c.step
                                           << " shade " << c.shade);
         FourierRenderer fd(*c.volume);
-        RenderOptions o = fourierOptions(c.step, 1.5, c.shade, false);
+        RenderOptions o = fourierOptions(c.step, 1.5, c.shade, true);
         o.fourier.window = c.window;
+        o.ertThreshold = 0.98;
         const View view = squareView(c.az, c.el, 64);
-        const Image standard = fd.render(tf, view, o);
-        EXPECT_FALSE(fd.lastStages().leanGroups > 0);
-        const uint64_t need = fd.estimateBytes(view, o), lean = fd.estimateLeanBytes(view, o);
-        ASSERT_LT(lean, need);
-        // A renderer that holds no spectrum yet (one that does may fit the standard frame).
-        FourierRenderer fl(*c.volume);
-        o.memoryBudget = (lean + need) / 2;
-        const Image leanImage = fl.render(tf, view, o);
-        EXPECT_TRUE(fl.lastStages().leanGroups > 0);
-        const ImageDiff d = compareImages(leanImage, standard);
-        EXPECT_LT(d.maxError, c.shade ? 2e-3 : 1e-5) << "rmse " << d.rmse;
-        EXPECT_EQ(fl.lastStages().leanGroups, 1);
-        EXPECT_GT(fl.lastStages().bytes, 0u);
-        EXPECT_LE(fl.lastStages().bytes, lean);
-        // A budget that holds only a quarter of the slices at once: more groups, each its own
-        // K resampling; the same density bins (unshaded: the same image).
-        const uint64_t quarter = fl.estimateLeanBytes(view, o, 4);
-        ASSERT_LT(quarter, lean);
+        const Image reindexed = fd.render(tf, view, o);
+        EXPECT_EQ(fd.lastStages().leanGroups, 0);  // double: the re-indexed spectrum
+        o.fourier.doublePrecision = false;
+        const Image whole = fd.render(tf, view, o);
+        EXPECT_EQ(fd.lastStages().leanGroups, 1);
+        EXPECT_FALSE(fd.lastStages().halfDerivative);
+        EXPECT_LT(compareImages(whole, reindexed).maxError, 2e-4);  // float against double
+
+        const uint64_t quarter = fd.estimateLeanBytes(view, o, 4) + kOutput;
+        ASSERT_LT(quarter, fd.estimateLeanBytes(view, o, 1) + kOutput);
         o.memoryBudget = quarter;
-        const Image grouped = fl.render(tf, view, o);
-        EXPECT_GE(fl.lastStages().leanGroups, 2);
-        EXPECT_LE(fl.lastStages().leanGroups, 4);
-        EXPECT_LE(fl.lastStages().bytes, quarter);
-        const ImageDiff dg = compareImages(grouped, leanImage);
-        EXPECT_LE(dg.maxError, c.shade ? 2e-3 : 0.0) << "rmse " << dg.rmse;
-        // Back to the standard frame once it fits again.
+        const Image grouped = fd.render(tf, view, o);
+        EXPECT_GE(fd.lastStages().leanGroups, 2);
+        EXPECT_LE(fd.lastStages().leanGroups, 4);
+        EXPECT_LE(compareImages(grouped, whole).maxError, 0.0);
+
+        if (c.shade) {
+            const uint64_t half = fd.estimateLeanBytes(view, o, 1, true) + kOutput;
+            ASSERT_LT(half, fd.estimateLeanBytes(view, o, 1, false) + kOutput);
+            o.memoryBudget = half;
+            const ImageDiff d = compareImages(fd.render(tf, view, o), whole);
+            EXPECT_EQ(fd.lastStages().leanGroups, 1);
+            EXPECT_TRUE(fd.lastStages().halfDerivative);
+            EXPECT_LT(d.maxError, 2e-3) << "rmse " << d.rmse;
+            EXPECT_LE(fd.lastStages().bytes, half);
+        }
         o.memoryBudget = 0;
-        const ImageDiff back = compareImages(fl.render(tf, view, o), standard);
-        EXPECT_FALSE(fl.lastStages().leanGroups > 0);
-        EXPECT_LE(back.maxError, 0.0);
+        EXPECT_LE(compareImages(fd.render(tf, view, o), whole).maxError, 0.0);
+        EXPECT_EQ(fd.lastStages().leanGroups, 1);
     }
 }
 
-// The lean frame's half-precision k-derivative keeps the gradients' angular error at the
-// surface of the band-limited field (exact in the standard frame: mean 3.0e-5 degrees,
+// The half-precision k-derivative keeps the gradients' angular error at the surface of the
+// band-limited field (exact in the float frame: mean 3.0e-5 degrees in double,
 // Fourier.GradientAngularErrorAtTheSurface) within a hundredth of a degree: measured mean
 // 0.0039, p95 0.010, max 0.14 degrees (the Marschner-Lobb surface's own error is 7.6 mean).
-TEST(Fourier, ALeanFramesHalfDerivativeKeepsTheAngularError) {
+TEST(Fourier, AHalfPrecisionDerivativeKeepsTheAngularError) {
     const BandLimitedField f = BandLimitedField::standard({24, 24, 24});
     FourierRenderer fd(f.sample());
     fd.recordSurfaceHits(0.5);
     RenderOptions o = fourierOptions(0.25, 4, true, false);
     o.fourier.border = 0;
     const View view = squareView(30, 20, 64);
-    o.memoryBudget = (fd.estimateLeanBytes(view, o) + fd.estimateBytes(view, o)) / 2;
+    o.memoryBudget = fd.estimateLeanBytes(view, o, 1, true) + 64 * 64 * 16;
     fd.render(test::smoothTF(), view, o);
-    ASSERT_TRUE(fd.lastStages().leanGroups > 0);
+    ASSERT_TRUE(fd.lastStages().halfDerivative);
     const AngularError e = fd.gradientError(f);
     EXPECT_GT(e.count, 1000);
     EXPECT_LT(e.mean, 1e-2) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
