@@ -107,14 +107,13 @@ struct FSW_API RenderOptions {
     // keep the slice stack of each principal axis they have rendered while they fit, and drop
     // the other axes' stacks when a new one would not; a frame whose own stack (with the
     // renderer's copy of the volume) exceeds the budget is refused before allocating
-    // (InputError naming both figures). The Fourier method on the CPU in float, when its
-    // standard frame (the spectrum cached, whole mixed-domain volumes) would not fit, renders
-    // a lean frame instead: the spectrum taken in the view's axis order, the mixed volumes
-    // made for a group of slices at a time (the fewest groups that fit, or without a budget
-    // that leave a quarter of what is available free; each group costs one K resampling)
-    // with the k-derivative in half precision (shaded images within 2e-3 of the
-    // standard frame's); a frame that fits neither way is refused naming the step or zoom
-    // that would.
+    // (InputError naming both figures). The Fourier method on the CPU in float makes its
+    // mixed-domain volumes for as many slices at a time as fit: all of them, else groups of
+    // them (the fewest of 1, 2, 4, ... that fit; without a budget, unless all fit at once,
+    // leaving a quarter of what is available free; each group costs one K resampling),
+    // keeping the k-derivative in half precision where that saves doubling the groups (shaded
+    // images within 2e-3 of the float derivative's). A frame that fits no way is refused
+    // naming the step or zoom that would fit.
     uint64_t memoryBudget = 0;
     FourierOptions fourier;
     PreintegratedOptions preintegrated;

@@ -26,8 +26,8 @@
 #include "render/fourier/fourier_opencl.hpp"
 #include "render/fourier/fourier_slices.hpp"
 #include "render/fourier/fourier_volume.hpp"
-#include "render/fourier/lean_mixed.hpp"
 #include "render/fourier/spatial_slices.hpp"
+#include "render/fourier/view_order.hpp"
 #include "render/warp/warp.hpp"
 #include "util/memory.hpp"
 #include "util/parallel.hpp"
@@ -42,12 +42,12 @@ template <typename T>
 struct State {
     std::unique_ptr<FourierVolume<T>> volume;
     spectral::Spectrum<T> density, dk;  // mixed-domain volumes of the last frame
-    HalfMixedVolume dkHalf;             // the lean frame's k-derivative (dk empty then)
-    // The lean frame's spectrum in view order, and what it was made for.
-    spectral::Spectrum<T> leanSpectrum;
-    std::array<int, 3> leanPerm{-1, -1, -1};
-    int leanBorder = -1;
-    SpectralWindow leanWindow = SpectralWindow::Rectangular;
+    HalfMixedVolume dkHalf;             // a view-order frame's half k-derivative (dk empty then)
+    // A view-order frame's spectrum, and what it was made for.
+    spectral::Spectrum<T> viewSpectrum;
+    std::array<int, 3> viewPerm{-1, -1, -1};
+    int viewBorder = -1;
+    SpectralWindow viewWindow = SpectralWindow::Rectangular;
     spectral::AlignedVector<T> store;  // batch of real slices, kept between frames
     std::vector<int32_t> links;
     std::vector<float> previous;  // pre-integrated classification: last sample per pixel
@@ -62,7 +62,7 @@ struct State {
 template <typename T>
 uint64_t otherPrecisionBytes(const State<T>& st) {
     return (st.volume ? st.volume->bytes() : 0) +
-           (st.density.data.size() + st.dk.data.size() + st.leanSpectrum.data.size()) *
+           (st.density.data.size() + st.dk.data.size() + st.viewSpectrum.data.size()) *
                sizeof(std::complex<T>) +
            st.dkHalf.bytes() + st.oriented.size() * sizeof(T) + st.store.size() * sizeof(T);
 }
@@ -124,16 +124,16 @@ struct FourierRenderer::Impl {
     }
 
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
-    // The view-order frame (lean_mixed.hpp): CPU, float, the Fourier method. The others
+    // The view-order frame (view_order.hpp): CPU, float, the Fourier method. The others
     // (OpenCL, double precision, the spatial method) are the frame of fourier_volume.hpp.
-    static bool leanAllowed(const RenderOptions& opt) {
+    static bool viewOrder(const RenderOptions& opt) {
         return opt.backend == Backend::Cpu && !opt.fourier.doublePrecision &&
                opt.method == Method::Fourier;
     }
     // A view-order frame composited in `groups` groups of slices, its k-derivative (when
     // shaded) in half precision or not.
-    uint64_t estimateLean(const FourierFrame& fr, const RenderOptions& opt, int groups,
-                          bool halfDerivative) const;
+    uint64_t estimateViewOrder(const FourierFrame& fr, const RenderOptions& opt, int groups,
+                               bool halfDerivative) const;
     // The frame's own buffers besides its volumes (slice slots, slice spectra, the image).
     uint64_t frameBuffers(const FourierFrame& fr, const RenderOptions& opt) const;
     // Whether a frame under `opt` builds the spectrum anew (none yet, another border or window;
@@ -149,7 +149,7 @@ struct FourierRenderer::Impl {
     template <typename T>
     uint64_t heldForFrame(const RenderOptions& opt, const std::array<int, 3>& perm,
                           bool rebuild) const;
-    // Every byte of the state's volumes (what a lean frame frees before it allocates).
+    // Every byte of the state's volumes (what a view-order frame frees before it allocates).
     template <typename T>
     uint64_t heldVolumes() const;
     // The frame checkFits chooses: whether it fits, its groups (0: the frame of
@@ -161,24 +161,25 @@ struct FourierRenderer::Impl {
         uint64_t bytes = 0;
     };
     // How the frame `fr` of `sw`, with `extra` bytes besides, runs within the memory budget or
-    // what is available: a view-order frame (leanAllowed) in the fewest groups that fit, at
-    // each count its k-derivative in float if that fits, else in half precision; else the frame
-    // of fourier_volume.hpp. Throws InputError naming the step or zoom that would fit when it
-    // does not. `freed`: bytes held now that the frame of fourier_volume.hpp frees before it
-    // allocates (heldForFrame); `freedLean`: those the view-order frame frees (heldVolumes).
+    // what is available: a view-order frame (viewOrder) in the fewest of 1, 2, 4, ... groups
+    // that fit, at each count its k-derivative in float if that fits, else in half precision;
+    // else the frame of fourier_volume.hpp. Throws InputError naming the step or zoom that would
+    // fit when it does not. `freed`: bytes held now that the frame of fourier_volume.hpp frees
+    // before it allocates (heldForFrame); `freedViewOrder`: those the view-order frame frees
+    // (heldVolumes).
     Plan checkFits(const View& view, const ShearWarp& sw, const FourierFrame& fr,
                    const RenderOptions& opt, bool haveVolume, uint64_t extra, uint64_t freed = 0,
-                   uint64_t freedLean = 0) const;
+                   uint64_t freedViewOrder = 0) const;
     // min(budget, available + freed).
     static uint64_t limitFor(const RenderOptions& opt, uint64_t freed);
     // The same without throwing (bytes: the leanest frame's when none fits).
     Plan plan(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume, uint64_t extra,
-              uint64_t freed, uint64_t freedLean) const;
+              uint64_t freed, uint64_t freedViewOrder) const;
     // "; step S fits (N MiB)" or "; zoom Z fits (N MiB)": the nearest larger step (doubling,
     // up to 64 voxels) or smaller zoom whose frame plan() fits, or "" when none does.
     std::string fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
                                 const RenderOptions& opt, bool haveVolume, uint64_t extra,
-                                uint64_t freed, uint64_t freedLean) const;
+                                uint64_t freed, uint64_t freedViewOrder) const;
 };
 
 template <typename T>
@@ -201,7 +202,7 @@ uint64_t FourierRenderer::Impl::heldForFrame(const RenderOptions& opt,
         return other + (st.orientedPerm == perm ? st.oriented.size() * sizeof(T) : 0);
     if (rebuild)
         return other + (st.volume ? st.volume->bytes() : 0) + mixed +
-               st.leanSpectrum.data.size() * sizeof(std::complex<T>);
+               st.viewSpectrum.data.size() * sizeof(std::complex<T>);
     const bool reindexed = perm != std::array<int, 3>{0, 1, 2};
     return other + st.volume->spectrumBytes() + (reindexed ? st.volume->orientedBytes() : 0) +
            (opt.backend == Backend::Cpu ? mixed : 0);
@@ -215,7 +216,7 @@ uint64_t FourierRenderer::Impl::heldVolumes() const {
     return other + (st.volume ? st.volume->bytes() : 0) +
            (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
            st.dkHalf.bytes() + st.oriented.size() * sizeof(T) +
-           st.leanSpectrum.data.size() * sizeof(std::complex<T>);
+           st.viewSpectrum.data.size() * sizeof(std::complex<T>);
 }
 
 template <>
@@ -268,14 +269,14 @@ uint64_t FourierRenderer::Impl::frameBuffers(const FourierFrame& fr,
     return slots + batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c + image;
 }
 
-uint64_t FourierRenderer::Impl::estimateLean(const FourierFrame& fr, const RenderOptions& opt,
-                                             int groups, bool halfDerivative) const {
+uint64_t FourierRenderer::Impl::estimateViewOrder(const FourierFrame& fr, const RenderOptions& opt,
+                                                  int groups, bool halfDerivative) const {
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
     const int threads = resolveThreads(opt.threads);
     const Derivative d = !opt.shading.enabled ? Derivative::None
                          : halfDerivative     ? Derivative::Half
                                               : Derivative::Full;
-    return leanFrameBytes(fr, leanGroups(fr, batchSize(threads), groups), d, threads, c) +
+    return viewOrderFrameBytes(fr, sliceGroups(fr, batchSize(threads), groups), d, threads, c) +
            frameBuffers(fr, opt);
 }
 
@@ -288,24 +289,26 @@ uint64_t FourierRenderer::Impl::limitFor(const RenderOptions& opt, uint64_t free
 FourierRenderer::Impl::Plan FourierRenderer::Impl::plan(const FourierFrame& fr,
                                                         const RenderOptions& opt, bool haveVolume,
                                                         uint64_t extra, uint64_t freed,
-                                                        uint64_t freedLean) const {
+                                                        uint64_t freedViewOrder) const {
     Plan p;
-    if (!leanAllowed(opt)) {
+    if (!viewOrder(opt)) {
         p.bytes = estimate(fr, opt, haveVolume) + extra;
         p.fits = p.bytes <= limitFor(opt, freed);
         return p;
     }
-    // Without a budget a frame that does not fit whole leaves a quarter of what is available
-    // free: more groups cost little (one K resampling each) against the page cache and other
-    // processes.
-    const uint64_t limit = limitFor(opt, freedLean);
+    // Without a budget a frame that does not fit whole (one group, the derivative in float)
+    // leaves a quarter of what is available free: more groups cost little (one K resampling
+    // each; at 1024^3 shaded, one group with a half derivative measured 135 s a frame, two in
+    // float 146 s) against the page cache and other processes.
+    const uint64_t limit = limitFor(opt, freedViewOrder);
     const int batch = batchSize(resolveThreads(opt.threads));
     const int batches = (int(fr.slices.size()) + batch - 1) / batch;
     for (int g = 1;; g = std::min(2 * g, batches)) {
-        const uint64_t room = g == 1 || opt.memoryBudget ? limit : limit / 4 * 3;
         for (bool half : {false, true}) {
             if (half && !opt.shading.enabled) break;
-            p.bytes = estimateLean(fr, opt, g, half) + extra;
+            const bool whole = g == 1 && !half;
+            const uint64_t room = whole || opt.memoryBudget ? limit : limit / 4 * 3;
+            p.bytes = estimateViewOrder(fr, opt, g, half) + extra;
             if (p.bytes <= room) {
                 p.fits = true;
                 p.groups = g;
@@ -319,36 +322,36 @@ FourierRenderer::Impl::Plan FourierRenderer::Impl::plan(const FourierFrame& fr,
 
 FourierRenderer::Impl::Plan FourierRenderer::Impl::checkFits(
     const View& view, const ShearWarp& sw, const FourierFrame& fr, const RenderOptions& opt,
-    bool haveVolume, uint64_t extra, uint64_t freed, uint64_t freedLean) const {
-    const Plan p = plan(fr, opt, haveVolume, extra, freed, freedLean);
+    bool haveVolume, uint64_t extra, uint64_t freed, uint64_t freedViewOrder) const {
+    const Plan p = plan(fr, opt, haveVolume, extra, freed, freedViewOrder);
     if (p.fits) return p;
-    const uint64_t need = p.bytes, limit = limitFor(opt, leanAllowed(opt) ? freedLean : freed);
+    const uint64_t need = p.bytes, limit = limitFor(opt, viewOrder(opt) ? freedViewOrder : freed);
     constexpr uint64_t kMiB = 1024 * 1024;
-    const std::string lean =
-        leanAllowed(opt) ? " (its mixed volumes a batch of slices at a time)" : "";
+    const std::string grouping =
+        viewOrder(opt) ? " (its mixed volumes a batch of slices at a time)" : "";
     const bool budget = opt.memoryBudget != 0 && limit == opt.memoryBudget;
     std::ostringstream what;
     what << (opt.method == Method::Spatial ? "spatial" : "fourier") << " render (" << dims[0] << "x"
          << dims[1] << "x" << dims[2] << " to a " << view.width << "x" << view.height
          << " image, step " << opt.fourier.step << ", zoom " << fr.zi << ", " << fr.Kr
          << " slices of " << fr.Iz << "x" << fr.Jz << ") would need " << need / kMiB << " MiB"
-         << lean << " but "
+         << grouping << " but "
          << (budget ? "the memory budget (RenderOptions::memoryBudget, --max-memory) is " : "only ")
          << limit / kMiB << " MiB" << (budget ? "" : " are available")
-         << fittingSettings(sw, fr, opt, haveVolume, extra, freed, freedLean);
+         << fittingSettings(sw, fr, opt, haveVolume, extra, freed, freedViewOrder);
     throw InputError(what.str());
 }
 
 std::string FourierRenderer::Impl::fittingSettings(const ShearWarp& sw, const FourierFrame& fr,
                                                    const RenderOptions& opt, bool haveVolume,
                                                    uint64_t extra, uint64_t freed,
-                                                   uint64_t freedLean) const {
+                                                   uint64_t freedViewOrder) const {
     const FourierOptions& fo = opt.fourier;
     // The plan of a frame with this step and zoom (not fitting where they are invalid).
     auto plan = [&](double step, double zoom) {
         try {
             return this->plan(planFourierFrame(sw, fo.border, step, zoom), opt, haveVolume, extra,
-                              freed, freedLean);
+                              freed, freedViewOrder);
         } catch (const InputError&) {
             return Plan();
         }
@@ -437,7 +440,7 @@ class FourierFramePass {
         const auto plan =
             r_.checkFits(view_, r_.sw, frame(), opt_, !rebuild_, output,
                          r_.heldForFrame<T>(opt_, r_.sw.perm, rebuild_), r_.heldVolumes<T>());
-        leanGroups_ = plan.groups;
+        groupCount_ = plan.groups;
         halfDerivative_ = plan.halfDerivative;
     }
 
@@ -445,8 +448,8 @@ class FourierFramePass {
     // principal axis; the spatial method's volume oriented to it instead.
     void prepareVolume() {
         const FourierOptions& fo = opt_.fourier;
-        if (leanGroups_ > 0) {
-            prepareLeanSpectrum();
+        if (groupCount_ > 0) {
+            prepareViewSpectrum();
             return;
         }
         if (rebuild_) {
@@ -464,9 +467,9 @@ class FourierFramePass {
         r_.stages.reindexMs = tr.ms();
     }
 
-    // The lean frame's spectrum in view order (kept for the principal axis, border and
-    // window); the standard frame's volumes and every mixed volume freed first.
-    void prepareLeanSpectrum() {
+    // The view-order frame's spectrum (kept for the principal axis, border and
+    // window); the re-indexed frame's volumes and every mixed volume freed first.
+    void prepareViewSpectrum() {
         const FourierOptions& fo = opt_.fourier;
         st_.volume.reset();
         st_.density = spectral::Spectrum<T>();
@@ -474,27 +477,27 @@ class FourierFramePass {
         st_.dkHalf = HalfMixedVolume();
         st_.oriented = std::vector<T>();
         st_.orientedPerm = {-1, -1, -1};
-        if (!st_.leanSpectrum.data.empty() && st_.leanPerm == r_.sw.perm &&
-            st_.leanBorder == fo.border && st_.leanWindow == fo.window)
+        if (!st_.viewSpectrum.data.empty() && st_.viewPerm == r_.sw.perm &&
+            st_.viewBorder == fo.border && st_.viewWindow == fo.window)
             return;
-        LeanTimes lt;
-        orientedSpectrum(r_.source, fo.border, fo.window, r_.sw.perm, st_.leanSpectrum, threads_,
+        ViewOrderTimes lt;
+        orientedSpectrum(r_.source, fo.border, fo.window, r_.sw.perm, st_.viewSpectrum, threads_,
                          &lt);
-        st_.leanPerm = r_.sw.perm;
-        st_.leanBorder = fo.border;
-        st_.leanWindow = fo.window;
+        st_.viewPerm = r_.sw.perm;
+        st_.viewBorder = fo.border;
+        st_.viewWindow = fo.window;
         r_.stages.preprocessMs = lt.readMs + lt.fftMs + lt.windowMs;
     }
 
-    // Before the batch of slices from position `first`: the lean frame's mixed slices of the
+    // Before the batch of slices from position `first`: the view-order frame's mixed slices of the
     // group that starts there.
     void enterGroup(int first) {
-        if (leanGroups_ == 0) return;
+        if (groupCount_ == 0) return;
         const auto g = std::find_if(groups_.begin(), groups_.end(),
-                                    [&](const LeanGroup& lg) { return lg.first == first; });
+                                    [&](const SliceGroup& lg) { return lg.first == first; });
         if (g == groups_.end()) return;
         KResampleTimes kt;
-        mixedSlices(st_.leanSpectrum, frame().Kr, g->k0, g->k1, st_.density,
+        mixedSlices(st_.viewSpectrum, frame().Kr, g->k0, g->k1, st_.density,
                     shade_ && !halfDerivative_ ? &st_.dk : nullptr,
                     shade_ && halfDerivative_ ? &st_.dkHalf : nullptr, threads_, &kt);
         r_.stages.kInverseMs += kt.inverseMs;
@@ -536,10 +539,10 @@ class FourierFramePass {
             return;
         }
         KResampleTimes kt;
-        if (leanGroups_ > 0) {  // storage for the largest group; enterGroup fills it
-            groups_ = leanGroups(fr, B, leanGroups_);
-            spectral::SpectrumShape shape = st_.leanSpectrum.shape;
-            shape.n[2] = leanGroupSlices(groups_);
+        if (groupCount_ > 0) {  // storage for the largest group; enterGroup fills it
+            groups_ = sliceGroups(fr, B, groupCount_);
+            spectral::SpectrumShape shape = st_.viewSpectrum.shape;
+            shape.n[2] = mostGroupSlices(groups_);
             st_.density = spectral::Spectrum<T>(shape);
             if (shade_ && halfDerivative_)
                 st_.dkHalf.resize(shape.storedLength(0), shape.n[1], shape.n[2]);
@@ -622,9 +625,9 @@ class FourierFramePass {
     State<T>& st_;
     const bool spatial_, shade_;
     bool rebuild_ = false;
-    int leanGroups_ = 0;  // 0: the frame of fourier_volume.hpp
+    int groupCount_ = 0;  // 0: the frame of fourier_volume.hpp
     bool halfDerivative_ = false;
-    std::vector<LeanGroup> groups_;
+    std::vector<SliceGroup> groups_;
     const spectral::Spectrum<T>* oriented_ = nullptr;
     std::vector<std::unique_ptr<SliceSource<T>>> sources_;
     std::vector<SliceSynthesizer<T>*> synthesizers_;  // the spectral sources among them
@@ -875,9 +878,9 @@ void FourierFramePass<T>::recordStages(const Batches& b) {
     stages.Jz = fr.Jz;
     stages.bytes = (st_.volume ? st_.volume->bytes() : st_.oriented.size() * sizeof(T)) +
                    (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>) +
-                   st_.dkHalf.bytes() + st_.leanSpectrum.data.size() * sizeof(std::complex<T>) +
+                   st_.dkHalf.bytes() + st_.viewSpectrum.data.size() * sizeof(std::complex<T>) +
                    b.storeSize() * sizeof(T);
-    stages.leanGroups = leanGroups_;
+    stages.sliceGroups = groupCount_;
     stages.halfDerivative = halfDerivative_ && shade_;
 }
 
@@ -917,15 +920,15 @@ uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& o
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
     const FourierFrame fr =
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
-    return Impl::leanAllowed(options) ? impl_->estimateLean(fr, options, 1, false)
-                                      : impl_->estimate(fr, options, false);
+    return Impl::viewOrder(options) ? impl_->estimateViewOrder(fr, options, 1, false)
+                                    : impl_->estimate(fr, options, false);
 }
 
-uint64_t FourierRenderer::estimateLeanBytes(const View& view, const RenderOptions& options,
-                                            int groups, bool halfDerivative) const {
+uint64_t FourierRenderer::estimateViewOrderBytes(const View& view, const RenderOptions& options,
+                                                 int groups, bool halfDerivative) const {
     const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
     const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
-    return impl_->estimateLean(
+    return impl_->estimateViewOrder(
         planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom),
         options, groups, halfDerivative);
 }
@@ -939,9 +942,9 @@ uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& opti
         using T = decltype(tag);
         const bool rebuild = impl_->rebuilds<T>(options);
         const uint64_t freed = impl_->heldForFrame<T>(options, sw.perm, rebuild),
-                       freedLean = impl_->heldVolumes<T>();
-        const Impl::Plan p = impl_->plan(fr, options, !rebuild, 0, freed, freedLean);
-        const uint64_t credit = p.groups > 0 ? freedLean : freed;  // held now and reused
+                       freedViewOrder = impl_->heldVolumes<T>();
+        const Impl::Plan p = impl_->plan(fr, options, !rebuild, 0, freed, freedViewOrder);
+        const uint64_t credit = p.groups > 0 ? freedViewOrder : freed;  // held now and reused
         return p.bytes > credit ? p.bytes - credit : 0;
     };
     return options.fourier.doublePrecision ? bytes(double()) : bytes(float());

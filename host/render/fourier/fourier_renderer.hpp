@@ -30,10 +30,10 @@ struct FourierStageTimes {
     int64_t columnsPerPass = 0;
     int64_t rowTransforms = 0;  // C2R rows of length Iz
     uint64_t bytes = 0;         // spectra and buffers held by the renderer
-    // A view-order frame (lean_mixed.hpp: CPU, float, the Fourier method) in this many groups
+    // A view-order frame (view_order.hpp: CPU, float, the Fourier method) in this many groups
     // of slices; 0: the frame of fourier_volume.hpp. preprocessMs is then the view-order
     // spectrum's (when made this frame); kInverseMs the groups' K resampling.
-    int leanGroups = 0;
+    int sliceGroups = 0;
     bool halfDerivative = false;  // its k-derivative was kept in half precision
 };
 
@@ -91,18 +91,19 @@ class FourierRenderer {
 
     // The bytes a frame with these options would hold (spectra, mixed volumes, buffers).
     uint64_t estimateBytes(const View& view, const RenderOptions& options) const;
-    // (CPU float Fourier frames: the view-order frame of lean_mixed.hpp in one group, its
+    // (CPU float Fourier frames: the view-order frame of view_order.hpp in one group, its
     // k-derivative in float.) The same for a view-order frame in `groups` groups of slices,
-    // its k-derivative in half precision or not: the renderer takes the fewest groups that fit.
-    uint64_t estimateLeanBytes(const View& view, const RenderOptions& options, int groups = 1,
-                               bool halfDerivative = false) const;
-    // The bytes the frame it would render now takes: the standard frame's (estimateBytes, less
-    // what it holds and reuses) when that fits, else the lean frame's in the fewest groups
-    // that fit, else the standard frame's.
+    // its k-derivative in half precision or not: the renderer takes the fewest of 1, 2, 4, ...
+    // groups that fit.
+    uint64_t estimateViewOrderBytes(const View& view, const RenderOptions& options, int groups = 1,
+                                    bool halfDerivative = false) const;
+    // The bytes the frame it would render now takes, less what it holds and reuses: the
+    // view-order frame's in the groups it would take (CPU float Fourier frames), else
+    // estimateBytes's; the leanest's when none fits.
     uint64_t frameBytes(const View& view, const RenderOptions& options) const;
     // Throws InputError when such a frame, with `extraBytes` besides, would exceed the memory
-    // budget or what is available (the lean frame's too, where it is allowed), naming the
-    // step or zoom that would fit.
+    // budget or what is available (the view-order frame's in its leanest groups, where it is
+    // allowed), naming the step or zoom that would fit.
     void checkFits(const View& view, const RenderOptions& options, uint64_t extraBytes) const;
 
     // The renderer's state; its frame stages (fourier_renderer.cpp) work on it.

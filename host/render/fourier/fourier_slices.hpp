@@ -43,7 +43,7 @@ class SliceSynthesizer : public SliceSource<T> {
     // `scale`: the factor that turns the mixed volume's bins into samples (1 / (Kr Pi Pj)).
     // `density`, `dk`: the K-resampled mixed volumes (cols x Pj per slice, half along i);
     // dk may be null when no gradients are wanted; `dkHalf`, the k-derivative in half
-    // precision (the lean frame), is used in its place when dk is null.
+    // precision (a view-order frame), is used in its place when dk is null.
     SliceSynthesizer(const FourierFrame& f, const ZoomMap& map,
                      const spectral::PrunedSliceInverse<T>& inverse, double scale,
                      const std::complex<T>* density, const std::complex<T>* dk,
@@ -55,7 +55,7 @@ class SliceSynthesizer : public SliceSource<T> {
     void density(const std::vector<int>& rows, T* out, int64_t rowStride) override;
     void gradients(const std::vector<int>& rows, T* di, T* dj, T* dk, int64_t rowStride) override;
 
-    // The lean frame (lean_mixed.hpp): the mixed volumes hold slices from k0 on.
+    // A view-order frame (view_order.hpp): the mixed volumes hold slices from k0 on.
     void setFirstSlice(int64_t k0) { first_ = k0; }
 
     // Sets the slice's phase factors (per column and per target row).

@@ -1,6 +1,6 @@
 // A K-resampled (mixed-domain) volume kept in half precision: the Fourier pipeline's
-// k-derivative when the memory budget leaves no room for it in float (the lean frame,
-// lean_mixed.hpp). Each bin is two IEEE binary16 numbers (Imath's half), scaled per (i, j)
+// k-derivative when the memory budget leaves no room for it in float (the view-order frame,
+// view_order.hpp). Each bin is two IEEE binary16 numbers (Imath's half), scaled per (i, j)
 // column so that the column's largest component is 2^15: each component is then rounded to
 // 2^-11 of its own magnitude down to 2^-29 of the column's largest (below that, subnormals:
 // to 2^-40 of it), and no column can overflow the half's range (65504).

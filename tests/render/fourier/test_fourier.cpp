@@ -14,7 +14,7 @@
 #include "render/fourier/fourier_frame.hpp"
 #include "render/fourier/fourier_renderer.hpp"
 #include "render/fourier/half_mixed.hpp"
-#include "render/fourier/lean_mixed.hpp"
+#include "render/fourier/view_order.hpp"
 #include "spectral/fftw_plans.hpp"
 #include "spectral/pruned_inverse.hpp"
 #include "spectral/smooth.hpp"
@@ -356,17 +356,17 @@ TEST(Fourier, RefusesRequestsThatCannotFitBeforeAllocating) {
 }
 
 // A memory budget below the frame's estimate and the leanest frame's (a batch of slices a
-// group): refused before allocating, naming the budget, the lean frame's need and a coarser
-// step that fits; the same renderer renders under a budget that holds the frame,
-// and, after a frame, counts the spectrum it holds (and the mixed volumes it frees) as its own:
-// a second frame under the same budget is not refused.
+// group): refused before allocating, naming the budget, the view-order frame's grouping and a
+// coarser step that fits; the same renderer renders under a budget that holds the frame, and, after
+// a frame, counts the spectrum it holds (and the mixed volumes it frees) as its own: a second frame
+// under the same budget is not refused.
 TEST(Fourier, ABudgetBelowTheFrameNamesTheStepThatFits) {
     const Volume vol({48, 40, 36}, ScalarType::UInt8);
     FourierRenderer fd(vol);
     RenderOptions o = fourierOptions(0.125, 2, true, false);
     const View view = squareView(30, 20, 64);
     const uint64_t need = fd.estimateBytes(view, o);
-    const uint64_t leanest = fd.estimateLeanBytes(view, o, 1 << 20, true);  // a batch a group
+    const uint64_t leanest = fd.estimateViewOrderBytes(view, o, 1 << 20, true);  // a batch a group
     ASSERT_LT(leanest, need);
     o.memoryBudget = leanest - leanest / 8;  // below the leanest frame too
     const TransferFunction tf = TransferFunction::preset("grey-ramp");
@@ -425,13 +425,13 @@ TEST(HalfMixed, StoresEachComponentWithinItsOwnRounding) {
     EXPECT_EQ(h.bytes(), HalfMixedVolume::bytesFor(cols, rows, slices));
 }
 
-// The view-order frame's mixed volumes (lean_mixed.hpp: the spectrum by an R2C of the volume
+// The view-order frame's mixed volumes (view_order.hpp: the spectrum by an R2C of the volume
 // read in (i, j, k) order, the slices a group at a time) are kResample's of the re-indexed
 // x-halved spectrum (fourier_volume.hpp), in double to 1e-12 of the largest bin: on a
 // re-indexed and the identity axis, padded (Kr > Pk) and cropped (Kr < Pk) along k, windowed,
 // from floats and from codes; the half-precision k-derivative to 2^-11 of each column's
 // largest component (decodeRow, as the slices read it).
-TEST(FourierLean, MixedSlicesAreKResampleOfTheReindexedSpectrum) {
+TEST(FourierViewOrder, MixedSlicesAreKResampleOfTheReindexedSpectrum) {
     const Volume ml = MarschnerLobbField::standard(17).sample();
     Volume coded({14, 11, 9}, ScalarType::UInt8);
     for (int64_t q = 0; q < coded.voxelCount(); ++q) coded.setValueAt(q, double((q * 37) % 251));
@@ -529,34 +529,34 @@ TEST(Fourier, AViewOrderFrameInGroupsOrHalfPrecisionGivesTheSameImage) {
         o.ertThreshold = 0.98;
         const View view = squareView(c.az, c.el, 64);
         const Image reindexed = fd.render(tf, view, o);
-        EXPECT_EQ(fd.lastStages().leanGroups, 0);  // double: the re-indexed spectrum
+        EXPECT_EQ(fd.lastStages().sliceGroups, 0);  // double: the re-indexed spectrum
         o.fourier.doublePrecision = false;
         const Image whole = fd.render(tf, view, o);
-        EXPECT_EQ(fd.lastStages().leanGroups, 1);
+        EXPECT_EQ(fd.lastStages().sliceGroups, 1);
         EXPECT_FALSE(fd.lastStages().halfDerivative);
         EXPECT_LT(compareImages(whole, reindexed).maxError, 2e-4);  // float against double
 
-        const uint64_t quarter = fd.estimateLeanBytes(view, o, 4) + kOutput;
-        ASSERT_LT(quarter, fd.estimateLeanBytes(view, o, 1) + kOutput);
+        const uint64_t quarter = fd.estimateViewOrderBytes(view, o, 4) + kOutput;
+        ASSERT_LT(quarter, fd.estimateViewOrderBytes(view, o, 1) + kOutput);
         o.memoryBudget = quarter;
         const Image grouped = fd.render(tf, view, o);
-        EXPECT_GE(fd.lastStages().leanGroups, 2);
-        EXPECT_LE(fd.lastStages().leanGroups, 4);
+        EXPECT_GE(fd.lastStages().sliceGroups, 2);
+        EXPECT_LE(fd.lastStages().sliceGroups, 4);
         EXPECT_LE(compareImages(grouped, whole).maxError, 0.0);
 
         if (c.shade) {
-            const uint64_t half = fd.estimateLeanBytes(view, o, 1, true) + kOutput;
-            ASSERT_LT(half, fd.estimateLeanBytes(view, o, 1, false) + kOutput);
+            const uint64_t half = fd.estimateViewOrderBytes(view, o, 1, true) + kOutput;
+            ASSERT_LT(half, fd.estimateViewOrderBytes(view, o, 1, false) + kOutput);
             o.memoryBudget = half;
             const ImageDiff d = compareImages(fd.render(tf, view, o), whole);
-            EXPECT_EQ(fd.lastStages().leanGroups, 1);
+            EXPECT_EQ(fd.lastStages().sliceGroups, 1);
             EXPECT_TRUE(fd.lastStages().halfDerivative);
             EXPECT_LT(d.maxError, 2e-3) << "rmse " << d.rmse;
             EXPECT_LE(fd.lastStages().bytes, half);
         }
         o.memoryBudget = 0;
         EXPECT_LE(compareImages(fd.render(tf, view, o), whole).maxError, 0.0);
-        EXPECT_EQ(fd.lastStages().leanGroups, 1);
+        EXPECT_EQ(fd.lastStages().sliceGroups, 1);
     }
 }
 
@@ -571,7 +571,7 @@ TEST(Fourier, AHalfPrecisionDerivativeKeepsTheAngularError) {
     RenderOptions o = fourierOptions(0.25, 4, true, false);
     o.fourier.border = 0;
     const View view = squareView(30, 20, 64);
-    o.memoryBudget = fd.estimateLeanBytes(view, o, 1, true) + 64 * 64 * 16;
+    o.memoryBudget = fd.estimateViewOrderBytes(view, o, 1, true) + 64 * 64 * 16;
     fd.render(test::smoothTF(), view, o);
     ASSERT_TRUE(fd.lastStages().halfDerivative);
     const AngularError e = fd.gradientError(f);

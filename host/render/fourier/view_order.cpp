@@ -1,5 +1,5 @@
-// The lean Fourier frame's spectrum and mixed-domain slices (lean_mixed.hpp).
-#include "render/fourier/lean_mixed.hpp"
+// The view-order Fourier frame's spectrum and mixed-domain slices (view_order.hpp).
+#include "render/fourier/view_order.hpp"
 
 #include <algorithm>
 
@@ -92,7 +92,7 @@ std::vector<std::complex<T>> kRamp(int64_t Kr, int64_t Pk) {
 template <typename T>
 void orientedSpectrum(const StackSource& source, int border, SpectralWindow window,
                       const std::array<int, 3>& perm, spectral::Spectrum<T>& out, int threads,
-                      LeanTimes* times) {
+                      ViewOrderTimes* times) {
     out = spectral::Spectrum<T>();
     Timer t;
     const int64_t b = border;
@@ -114,7 +114,7 @@ void orientedSpectrum(const StackSource& source, int border, SpectralWindow wind
     out = spectral::Spectrum<T>(shape);
     T* real = reinterpret_cast<T*>(out.ptr());
     readOriented(source, b, perm, P, 2 * shape.storedLength(0), real, threads);
-    LeanTimes lt;
+    ViewOrderTimes lt;
     lt.readMs = t.ms();
     t.reset();
     plan->execute(real, out.ptr());
@@ -126,14 +126,14 @@ void orientedSpectrum(const StackSource& source, int border, SpectralWindow wind
     if (times) *times = lt;
 }
 
-std::vector<LeanGroup> leanGroups(const FourierFrame& f, int batch, int groups) {
+std::vector<SliceGroup> sliceGroups(const FourierFrame& f, int batch, int groups) {
     const int n = int(f.slices.size());
     const int batches = (n + batch - 1) / batch;
     const int g = std::max(1, std::min(groups, batches));
     const int perGroup = (batches + g - 1) / g * batch;
-    std::vector<LeanGroup> out;
+    std::vector<SliceGroup> out;
     for (int first = 0; first < n; first += perGroup) {
-        LeanGroup lg;
+        SliceGroup lg;
         lg.first = first;
         lg.end = std::min(n, first + perGroup);
         lg.k0 = INT64_MAX;
@@ -147,16 +147,16 @@ std::vector<LeanGroup> leanGroups(const FourierFrame& f, int batch, int groups) 
     return out;
 }
 
-int64_t leanGroupSlices(const std::vector<LeanGroup>& groups) {
+int64_t mostGroupSlices(const std::vector<SliceGroup>& groups) {
     int64_t most = 0;
-    for (const LeanGroup& g : groups) most = std::max(most, g.k1 - g.k0);
+    for (const SliceGroup& g : groups) most = std::max(most, g.k1 - g.k0);
     return most;
 }
 
-uint64_t leanFrameBytes(const FourierFrame& f, const std::vector<LeanGroup>& groups,
-                        Derivative derivative, int threads, uint64_t complexBytes) {
+uint64_t viewOrderFrameBytes(const FourierFrame& f, const std::vector<SliceGroup>& groups,
+                             Derivative derivative, int threads, uint64_t complexBytes) {
     const uint64_t cols = uint64_t(spectral::halfLength(f.Pi)), plane = cols * uint64_t(f.Pj);
-    const uint64_t slices = uint64_t(leanGroupSlices(groups));
+    const uint64_t slices = uint64_t(mostGroupSlices(groups));
     uint64_t bytes = plane * uint64_t(f.Pk) * complexBytes + plane * slices * complexBytes;
     const uint64_t rowBuffers = derivative == Derivative::None ? 1 : 2;
     bytes += uint64_t(std::max(1, threads)) * rowBuffers * cols * uint64_t(f.Kr) * complexBytes;
@@ -239,10 +239,10 @@ void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, 
 
 template void orientedSpectrum<float>(const StackSource&, int, SpectralWindow,
                                       const std::array<int, 3>&, spectral::Spectrum<float>&, int,
-                                      LeanTimes*);
+                                      ViewOrderTimes*);
 template void orientedSpectrum<double>(const StackSource&, int, SpectralWindow,
                                        const std::array<int, 3>&, spectral::Spectrum<double>&, int,
-                                       LeanTimes*);
+                                       ViewOrderTimes*);
 template void mixedSlices<float>(const spectral::Spectrum<float>&, int64_t, int64_t, int64_t,
                                  spectral::Spectrum<float>&, spectral::Spectrum<float>*,
                                  HalfMixedVolume*, int, KResampleTimes*);

@@ -3,8 +3,8 @@
 // frame of fourier_volume.hpp (the x-halved spectrum, its re-indexed copy, whole mixed
 // volumes), which OpenCL and double-precision frames keep, it holds no x-halved spectrum nor
 // re-indexed copy, and its K resampling goes a row j at a time through contiguous buffers
-// (measured at 512^3: first image 8.2 s against 11.1 s, 11.0 against 16.3 B/voxel); a new
-// principal axis costs a 3D FFT instead of a re-indexing.
+// (measured at 512^3 unshaded, fsw-bench scale: first image 7.3 s against 11.1 s, a second
+// frame 3.9 s against 9.9 s); a new principal axis costs a 3D FFT instead of a re-indexing.
 //
 // - The spectrum is taken straight in the view's (i, j, k) order: the bordered volume read
 //   re-indexed, rows padded to 2 (Pi / 2 + 1) reals, an in-place R2C, the window. It is the
@@ -31,7 +31,7 @@
 
 namespace fsw {
 
-struct LeanTimes {
+struct ViewOrderTimes {
     double readMs = 0, fftMs = 0, windowMs = 0;  // the volume in view order; 3D R2C; window
 };
 
@@ -40,27 +40,27 @@ struct LeanTimes {
 template <typename T>
 void orientedSpectrum(const StackSource& source, int border, SpectralWindow window,
                       const std::array<int, 3>& perm, spectral::Spectrum<T>& out, int threads,
-                      LeanTimes* times = nullptr);
+                      ViewOrderTimes* times = nullptr);
 
-// A group of a lean frame: the frame's slices [first, end) (positions in FourierFrame::slices)
-// and the slice indices [k0, k1) they read.
-struct LeanGroup {
+// A group of a view-order frame: the frame's slices [first, end) (positions in
+// FourierFrame::slices) and the slice indices [k0, k1) they read.
+struct SliceGroup {
     int first = 0, end = 0;
     int64_t k0 = 0, k1 = 0;
 };
 // The frame's slices in `groups` groups of whole batches of `batch` slices (fewer when
 // there are fewer batches).
-std::vector<LeanGroup> leanGroups(const FourierFrame& f, int batch, int groups);
+std::vector<SliceGroup> sliceGroups(const FourierFrame& f, int batch, int groups);
 // The most slices one of them reads.
-int64_t leanGroupSlices(const std::vector<LeanGroup>& groups);
+int64_t mostGroupSlices(const std::vector<SliceGroup>& groups);
 
 // The k-derivative of a view-order frame: none, in float (complex<T>) or in half precision.
 enum class Derivative { None, Full, Half };
 
 // Bytes a view-order frame of these groups holds: the spectrum, one group's density and
 // k-derivative slices, the per-thread row buffers.
-uint64_t leanFrameBytes(const FourierFrame& f, const std::vector<LeanGroup>& groups,
-                        Derivative derivative, int threads, uint64_t complexBytes);
+uint64_t viewOrderFrameBytes(const FourierFrame& f, const std::vector<SliceGroup>& groups,
+                             Derivative derivative, int threads, uint64_t complexBytes);
 
 // Slices [k0, k1) of the mixed-domain density into `density` (slice k at k - k0; its storage
 // kept when it has room for them, else made {Pi, Pj, k1 - k0}) and of the k-derivative into
