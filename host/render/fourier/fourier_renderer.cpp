@@ -123,6 +123,11 @@ struct FourierRenderer::Impl {
         return *gpu;
     }
 
+    // The factorization and frame geometry of `view` under `opt` (FourierFrame::sw).
+    FourierFrame frameOf(const View& view, const RenderOptions& opt) const {
+        const ShearWarp sw = factorize(viewMatrix(view, dims, spacing), dims, spacing);
+        return planFourierFrame(sw, opt.fourier.border, opt.fourier.step, opt.fourier.zoom);
+    }
     uint64_t estimate(const FourierFrame& fr, const RenderOptions& opt, bool haveVolume) const;
     // The view-order frame (view_order.hpp): CPU, float, the Fourier method. The others
     // (OpenCL, double precision, the spatial method) are the frame of fourier_volume.hpp.
@@ -916,28 +921,20 @@ Image FourierRenderer::render(const TransferFunction& tf, const View& view,
 }
 
 uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& options) const {
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
-    const FourierFrame fr =
-        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    const FourierFrame fr = impl_->frameOf(view, options);
     return Impl::viewOrder(options) ? impl_->estimateViewOrder(fr, options, 1, false)
                                     : impl_->estimate(fr, options, false);
 }
 
 uint64_t FourierRenderer::estimateViewOrderBytes(const View& view, const RenderOptions& options,
                                                  int groups, bool halfDerivative) const {
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
-    return impl_->estimateViewOrder(
-        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom),
-        options, groups, halfDerivative);
+    return impl_->estimateViewOrder(impl_->frameOf(view, options), options, groups,
+                                    halfDerivative);
 }
 
 uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& options) const {
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
-    const FourierFrame fr =
-        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    const FourierFrame fr = impl_->frameOf(view, options);
+    const ShearWarp& sw = fr.sw;
     auto bytes = [&](auto tag) {
         using T = decltype(tag);
         const bool rebuild = impl_->rebuilds<T>(options);
@@ -952,10 +949,8 @@ uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& opti
 
 void FourierRenderer::checkFits(const View& view, const RenderOptions& options,
                                 uint64_t extraBytes) const {
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
-    const FourierFrame fr =
-        planFourierFrame(sw, options.fourier.border, options.fourier.step, options.fourier.zoom);
+    const FourierFrame fr = impl_->frameOf(view, options);
+    const ShearWarp& sw = fr.sw;
     auto check = [&](auto tag) {
         using T = decltype(tag);
         const bool rebuild = impl_->rebuilds<T>(options);
