@@ -928,8 +928,7 @@ uint64_t FourierRenderer::estimateBytes(const View& view, const RenderOptions& o
 
 uint64_t FourierRenderer::estimateViewOrderBytes(const View& view, const RenderOptions& options,
                                                  int groups, bool halfDerivative) const {
-    return impl_->estimateViewOrder(impl_->frameOf(view, options), options, groups,
-                                    halfDerivative);
+    return impl_->estimateViewOrder(impl_->frameOf(view, options), options, groups, halfDerivative);
 }
 
 uint64_t FourierRenderer::frameBytes(const View& view, const RenderOptions& options) const {
