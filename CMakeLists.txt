@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(fsw VERSION 1.0.0 LANGUAGES C CXX
+project(fsw VERSION 2.0.0 LANGUAGES C CXX
         DESCRIPTION "Fourier-domain and pre-integrated shear-warp volume rendering")
 
 # include/fsw/version.hpp is the one place of the version; the project's must agree.
