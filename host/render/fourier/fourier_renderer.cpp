@@ -58,13 +58,19 @@ struct State {
     std::array<int, 3> orientedPerm{-1, -1, -1};
 };
 
-// A frame in one precision frees the other's state first (planFrame): its bytes count as freed.
+// The bytes of a state's volumes: spectra, mixed volumes, the spatial method's volume.
 template <typename T>
-uint64_t otherPrecisionBytes(const State<T>& st) {
+uint64_t volumeBytes(const State<T>& st) {
     return (st.volume ? st.volume->bytes() : 0) +
            (st.density.data.size() + st.dk.data.size() + st.viewSpectrum.data.size()) *
                sizeof(std::complex<T>) +
-           st.dkHalf.bytes() + st.oriented.size() * sizeof(T) + st.store.size() * sizeof(T);
+           st.dkHalf.bytes() + st.oriented.size() * sizeof(T);
+}
+
+// A frame in one precision frees the other's state first (planFrame): its bytes count as freed.
+template <typename T>
+uint64_t otherPrecisionBytes(const State<T>& st) {
+    return volumeBytes(st) + st.store.size() * sizeof(T);
 }
 
 int64_t roundUp16(int64_t n) {
@@ -139,8 +145,10 @@ struct FourierRenderer::Impl {
     // shaded) in half precision or not.
     uint64_t estimateViewOrder(const FourierFrame& fr, const RenderOptions& opt, int groups,
                                bool halfDerivative) const;
-    // The frame's own buffers besides its volumes (slice slots, slice spectra, the image).
-    uint64_t frameBuffers(const FourierFrame& fr, const RenderOptions& opt) const;
+    // The frame's own buffers besides its volumes: slice slots, the intermediate image and,
+    // for the spectral sources, their slice spectra.
+    uint64_t frameBuffers(const FourierFrame& fr, const RenderOptions& opt,
+                          bool sliceSpectra) const;
     // Whether a frame under `opt` builds the spectrum anew (none yet, another border or window;
     // never for the spatial method, which has none).
     template <typename T>
@@ -154,6 +162,11 @@ struct FourierRenderer::Impl {
     template <typename T>
     uint64_t heldForFrame(const RenderOptions& opt, const std::array<int, 3>& perm,
                           bool rebuild) const;
+    // The other precision's state (a frame frees it first: planFrame).
+    template <typename T>
+    uint64_t otherPrecisionHeld() const {
+        return std::is_same_v<T, float> ? otherPrecisionBytes(f64) : otherPrecisionBytes(f32);
+    }
     // Every byte of the state's volumes (what a view-order frame frees before it allocates).
     template <typename T>
     uint64_t heldVolumes() const;
@@ -201,8 +214,7 @@ uint64_t FourierRenderer::Impl::heldForFrame(const RenderOptions& opt,
     const State<T>& st = const_cast<Impl*>(this)->state<T>();
     const uint64_t mixed =
         (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) + st.dkHalf.bytes();
-    const uint64_t other =
-        std::is_same_v<T, float> ? otherPrecisionBytes(f64) : otherPrecisionBytes(f32);
+    const uint64_t other = otherPrecisionHeld<T>();
     if (opt.method == Method::Spatial)
         return other + (st.orientedPerm == perm ? st.oriented.size() * sizeof(T) : 0);
     if (rebuild)
@@ -216,12 +228,8 @@ uint64_t FourierRenderer::Impl::heldForFrame(const RenderOptions& opt,
 template <typename T>
 uint64_t FourierRenderer::Impl::heldVolumes() const {
     const State<T>& st = const_cast<Impl*>(this)->state<T>();
-    const uint64_t other =
-        std::is_same_v<T, float> ? otherPrecisionBytes(f64) : otherPrecisionBytes(f32);
-    return other + (st.volume ? st.volume->bytes() : 0) +
-           (st.density.data.size() + st.dk.data.size()) * sizeof(std::complex<T>) +
-           st.dkHalf.bytes() + st.oriented.size() * sizeof(T) +
-           st.viewSpectrum.data.size() * sizeof(std::complex<T>);
+    const uint64_t other = otherPrecisionHeld<T>();
+    return other + volumeBytes(st);
 }
 
 template <>
@@ -236,17 +244,13 @@ State<double>& FourierRenderer::Impl::state<double>() {
 uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOptions& opt,
                                          bool haveVolume) const {
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
-    const bool shade = opt.shading.enabled;
-    const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
-    const uint64_t slots =
-        batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
-    const uint64_t image = uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
     if (opt.method == Method::Spatial) {  // oriented volume, per-thread planes and rows
+        const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
         const uint64_t volume = uint64_t(fr.I) * uint64_t(fr.J) * uint64_t(fr.K) * (c / 2);
         const uint64_t perSource =
             (uint64_t(fr.I + 8) * uint64_t(fr.J) * 2 + uint64_t(fr.J) * uint64_t(fr.Iz) * 3) *
             (c / 2);
-        return volume + slots + batch * perSource + image;
+        return volume + batch * perSource + frameBuffers(fr, opt, false);
     }
     const uint64_t b = uint64_t(opt.fourier.border);
     const uint64_t Px = uint64_t(dims[0]) + 2 * b, Py = uint64_t(dims[1]) + 2 * b,
@@ -259,19 +263,20 @@ uint64_t FourierRenderer::Impl::estimate(const FourierFrame& fr, const RenderOpt
         bytes += spectrum;
     if (fr.sw.perm != std::array<int, 3>{0, 1, 2}) bytes += spectrum;  // re-indexed copy
     const uint64_t mixed = uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Pj) * uint64_t(fr.Kr) * c;
-    bytes += mixed * (shade ? 2 : 1);
-    return bytes + frameBuffers(fr, opt);
+    bytes += mixed * (opt.shading.enabled ? 2 : 1);
+    return bytes + frameBuffers(fr, opt, true);
 }
 
-uint64_t FourierRenderer::Impl::frameBuffers(const FourierFrame& fr,
-                                             const RenderOptions& opt) const {
+uint64_t FourierRenderer::Impl::frameBuffers(const FourierFrame& fr, const RenderOptions& opt,
+                                             bool sliceSpectra) const {
     const uint64_t c = opt.fourier.doublePrecision ? 16 : 8;
-    const bool shade = opt.shading.enabled;
     const uint64_t batch = uint64_t(batchSize(resolveThreads(opt.threads)));
-    const uint64_t slots =
-        batch * (shade ? 4 : 1) * uint64_t(fr.Jz) * uint64_t(roundUp16(fr.Iz)) * (c / 2);
+    const uint64_t slots = batch * (opt.shading.enabled ? 4 : 1) * uint64_t(fr.Jz) *
+                           uint64_t(roundUp16(fr.Iz)) * (c / 2);
     const uint64_t image = uint64_t(fr.W) * uint64_t(fr.H) * (16 + 4);
-    return slots + batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c + image;
+    const uint64_t spectra =
+        sliceSpectra ? batch * 4 * uint64_t(fr.Pi / 2 + 1) * uint64_t(fr.Jz) * c : 0;
+    return slots + spectra + image;
 }
 
 uint64_t FourierRenderer::Impl::estimateViewOrder(const FourierFrame& fr, const RenderOptions& opt,
@@ -282,7 +287,7 @@ uint64_t FourierRenderer::Impl::estimateViewOrder(const FourierFrame& fr, const 
                          : halfDerivative     ? Derivative::Half
                                               : Derivative::Full;
     return viewOrderFrameBytes(fr, sliceGroups(fr, batchSize(threads), groups), d, threads, c) +
-           frameBuffers(fr, opt);
+           frameBuffers(fr, opt, true);
 }
 
 uint64_t FourierRenderer::Impl::limitFor(const RenderOptions& opt, uint64_t freed) {
@@ -477,14 +482,14 @@ class FourierFramePass {
     void prepareViewSpectrum() {
         const FourierOptions& fo = opt_.fourier;
         st_.volume.reset();
-        st_.density = spectral::Spectrum<T>();
-        st_.dk = spectral::Spectrum<T>();
-        st_.dkHalf = HalfMixedVolume();
         st_.oriented = std::vector<T>();
         st_.orientedPerm = {-1, -1, -1};
         if (!st_.viewSpectrum.data.empty() && st_.viewPerm == r_.sw.perm &&
             st_.viewBorder == fo.border && st_.viewWindow == fo.window)
-            return;
+            return;  // the mixed volumes stay for makeSources to reuse
+        st_.density = spectral::Spectrum<T>();
+        st_.dk = spectral::Spectrum<T>();
+        st_.dkHalf = HalfMixedVolume();
         ViewOrderTimes lt;
         orientedSpectrum(r_.source, fo.border, fo.window, r_.sw.perm, st_.viewSpectrum, threads_,
                          &lt);
@@ -492,6 +497,16 @@ class FourierFramePass {
         st_.viewBorder = fo.border;
         st_.viewWindow = fo.window;
         r_.stages.preprocessMs = lt.readMs + lt.fftMs + lt.windowMs;
+    }
+
+    // `X` with storage for exactly `shape`: the last frame's kept when it is that size (the
+    // mixed volumes of a view-order frame are rewritten group by group), else freed first.
+    static void keepOrRemake(spectral::Spectrum<T>& X, const spectral::SpectrumShape& shape) {
+        if (X.data.size() != std::size_t(shape.storedSize())) {
+            X = spectral::Spectrum<T>();
+            X = spectral::Spectrum<T>(shape);
+        }
+        X.shape = shape;
     }
 
     // Before the batch of slices from position `first`: the view-order frame's mixed slices of the
@@ -548,16 +563,20 @@ class FourierFramePass {
             groups_ = sliceGroups(fr, B, groupCount_);
             spectral::SpectrumShape shape = st_.viewSpectrum.shape;
             shape.n[2] = mostGroupSlices(groups_);
-            st_.density = spectral::Spectrum<T>(shape);
-            if (shade_ && halfDerivative_)
+            const bool half = shade_ && halfDerivative_;
+            keepOrRemake(st_.density, shape);
+            if (shade_ && !half)
+                keepOrRemake(st_.dk, shape);
+            else
+                st_.dk = spectral::Spectrum<T>();
+            if (half)
                 st_.dkHalf.resize(shape.storedLength(0), shape.n[1], shape.n[2]);
-            else if (shade_)
-                st_.dk = spectral::Spectrum<T>(shape);
+            else
+                st_.dkHalf = HalfMixedVolume();
         } else {
             // The last frame's mixed volumes go before the new ones are made, unless they
             // have the new shape (then kResample writes over them): never both at once.
             const spectral::Dims3 mixed{fr.Pi, fr.Pj, fr.Kr};
-            st_.dkHalf = HalfMixedVolume();
             if (st_.density.shape.n != mixed) st_.density = spectral::Spectrum<T>();
             if (!shade_ || st_.dk.shape.n != mixed) st_.dk = spectral::Spectrum<T>();
             kResample(*oriented_, fr.Kr, false, st_.density, threads_, &kt);
@@ -881,10 +900,7 @@ void FourierFramePass<T>::recordStages(const Batches& b) {
     stages.sliceCount = fr.Kr;
     stages.Iz = fr.Iz;
     stages.Jz = fr.Jz;
-    stages.bytes = (st_.volume ? st_.volume->bytes() : st_.oriented.size() * sizeof(T)) +
-                   (st_.density.data.size() + st_.dk.data.size()) * sizeof(std::complex<T>) +
-                   st_.dkHalf.bytes() + st_.viewSpectrum.data.size() * sizeof(std::complex<T>) +
-                   b.storeSize() * sizeof(T);
+    stages.bytes = volumeBytes(st_) + b.storeSize() * sizeof(T);
     stages.sliceGroups = groupCount_;
     stages.halfDerivative = halfDerivative_ && shade_;
 }

@@ -107,6 +107,16 @@ const spectral::Spectrum<T>& FourierVolume<T>::oriented(const std::array<int, 3>
 }
 
 template <typename T>
+std::vector<std::complex<T>> kDerivativeRamp(int64_t Kr, int64_t Pk) {
+    std::vector<std::complex<T>> ramp = spectral::derivativeFactors<T>(Kr, Pk);
+    if (Pk % 2 == 0 && Kr > Pk) {  // the split halves of the original Nyquist bin
+        ramp[std::size_t(Pk / 2)] = 0;
+        ramp[std::size_t(Kr - Pk / 2)] = 0;
+    }
+    return ramp;
+}
+
+template <typename T>
 void kResample(const spectral::Spectrum<T>& in, int64_t Kr, bool derivative,
                spectral::Spectrum<T>& out, int threads, KResampleTimes* times) {
     const spectral::SpectrumShape outShape = in.shape.withLength(2, Kr);
@@ -121,11 +131,7 @@ void kResample(const spectral::Spectrum<T>& in, int64_t Kr, bool derivative,
     if (times) times->padMs += t.ms();
     if (derivative) {
         t.reset();
-        std::vector<std::complex<T>> ramp = spectral::derivativeFactors<T>(Kr, Pk);
-        if (Pk % 2 == 0 && Kr > Pk) {  // the split halves of the original Nyquist bin
-            ramp[std::size_t(Pk / 2)] = 0;
-            ramp[std::size_t(Kr - Pk / 2)] = 0;
-        }
+        const std::vector<std::complex<T>> ramp = kDerivativeRamp<T>(Kr, Pk);
         spectral::multiplyAlongAxis(out.ptr(), out.shape, 2, ramp.data());
         if (times) times->deriveMs += t.ms();
     }
@@ -136,6 +142,8 @@ void kResample(const spectral::Spectrum<T>& in, int64_t Kr, bool derivative,
 
 template class FourierVolume<float>;
 template class FourierVolume<double>;
+template std::vector<std::complex<float>> kDerivativeRamp<float>(int64_t, int64_t);
+template std::vector<std::complex<double>> kDerivativeRamp<double>(int64_t, int64_t);
 template void kResample<float>(const spectral::Spectrum<float>&, int64_t, bool,
                                spectral::Spectrum<float>&, int, KResampleTimes*);
 template void kResample<double>(const spectral::Spectrum<double>&, int64_t, bool,

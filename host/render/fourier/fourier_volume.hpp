@@ -73,6 +73,11 @@ uint64_t mixedVolumeBytes(const spectral::SpectrumShape& oriented, int64_t Kr) {
            sizeof(std::complex<T>);
 }
 
+// The k-derivative ramp of K resampling: i 2 pi zeta / Pk over Kr bins, the split halves of an
+// even Pk's Nyquist bin 0.
+template <typename T>
+std::vector<std::complex<T>> kDerivativeRamp(int64_t Kr, int64_t Pk);
+
 // K resampling of an oriented spectrum to Kr slices (see the file comment). `out` is
 // resized; its shape is {Pi, Pj, Kr} with the half layout.
 template <typename T>

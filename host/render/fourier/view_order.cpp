@@ -76,17 +76,6 @@ void resizedRow(const std::complex<T>* X, int64_t plane, int64_t cols, int64_t j
     }
 }
 
-// kResample's k-derivative ramp for Kr bins of a length-Pk spectrum.
-template <typename T>
-std::vector<std::complex<T>> kRamp(int64_t Kr, int64_t Pk) {
-    std::vector<std::complex<T>> ramp = spectral::derivativeFactors<T>(Kr, Pk);
-    if (Pk % 2 == 0 && Kr > Pk) {  // the split halves of the original Nyquist bin
-        ramp[std::size_t(Pk / 2)] = 0;
-        ramp[std::size_t(Kr - Pk / 2)] = 0;
-    }
-    return ramp;
-}
-
 }  // namespace
 
 template <typename T>
@@ -194,7 +183,7 @@ void mixedSlices(const spectral::Spectrum<T>& spectrum, int64_t Kr, int64_t k0, 
     if (dkHalf) dkHalf->resize(cols, Pj, n);
     const bool dk = dkFull || dkHalf;
     const std::vector<std::complex<T>> ramp =
-        dk ? kRamp<T>(Kr, Pk) : std::vector<std::complex<T>>();
+        dk ? kDerivativeRamp<T>(Kr, Pk) : std::vector<std::complex<T>>();
     spectral::FftDesc d;
     d.kind = spectral::FftKind::Backward;
     d.precision = spectral::precisionOf<T>();

@@ -4,7 +4,7 @@
 // volumes), which OpenCL and double-precision frames keep, it holds no x-halved spectrum nor
 // re-indexed copy, and its K resampling goes a row j at a time through contiguous buffers
 // (measured at 512^3 unshaded, fsw-bench scale: first image 7.3 s against 11.1 s, a second
-// frame 3.9 s against 9.9 s); a new principal axis costs a 3D FFT instead of a re-indexing.
+// frame 3.9 s against 8.9 s); a new principal axis costs a 3D FFT instead of a re-indexing.
 //
 // - The spectrum is taken straight in the view's (i, j, k) order: the bordered volume read
 //   re-indexed, rows padded to 2 (Pi / 2 + 1) reals, an in-place R2C, the window. It is the

@@ -560,21 +560,28 @@ TEST(Fourier, AViewOrderFrameInGroupsOrHalfPrecisionGivesTheSameImage) {
     }
 }
 
+// The angular error at the surface (opacity 0.5) of the band-limited 24^3 field, step 0.25,
+// zoom 4, border 0, at azimuth 30, elevation 20: in double, or in float with the k-derivative
+// in half precision (a budget that holds no float one).
+AngularError bandLimitedSurfaceError(bool dbl, bool halfDerivative) {
+    const BandLimitedField f = BandLimitedField::standard({24, 24, 24});
+    FourierRenderer fd(f.sample());
+    fd.recordSurfaceHits(0.5);
+    RenderOptions o = fourierOptions(0.25, 4, true, dbl);
+    o.fourier.border = 0;
+    const View view = squareView(30, 20, 64);
+    if (halfDerivative) o.memoryBudget = fd.estimateViewOrderBytes(view, o, 1, true) + 64 * 64 * 16;
+    fd.render(test::smoothTF(), view, o);
+    EXPECT_EQ(fd.lastStages().halfDerivative, halfDerivative);
+    return fd.gradientError(f);
+}
+
 // The half-precision k-derivative keeps the gradients' angular error at the surface of the
 // band-limited field (exact in the float frame: mean 3.0e-5 degrees in double,
 // Fourier.GradientAngularErrorAtTheSurface) within a hundredth of a degree: measured mean
 // 0.0039, p95 0.010, max 0.14 degrees (the Marschner-Lobb surface's own error is 7.6 mean).
 TEST(Fourier, AHalfPrecisionDerivativeKeepsTheAngularError) {
-    const BandLimitedField f = BandLimitedField::standard({24, 24, 24});
-    FourierRenderer fd(f.sample());
-    fd.recordSurfaceHits(0.5);
-    RenderOptions o = fourierOptions(0.25, 4, true, false);
-    o.fourier.border = 0;
-    const View view = squareView(30, 20, 64);
-    o.memoryBudget = fd.estimateViewOrderBytes(view, o, 1, true) + 64 * 64 * 16;
-    fd.render(test::smoothTF(), view, o);
-    ASSERT_TRUE(fd.lastStages().halfDerivative);
-    const AngularError e = fd.gradientError(f);
+    const AngularError e = bandLimitedSurfaceError(false, true);
     EXPECT_GT(e.count, 1000);
     EXPECT_LT(e.mean, 1e-2) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
     EXPECT_LT(e.p95, 3e-2) << "mean " << e.mean << " max " << e.max;
@@ -588,13 +595,7 @@ TEST(Fourier, AHalfPrecisionDerivativeKeepsTheAngularError) {
 // 7.6, p95 35 degrees (step 0.1, zoom 4, ml-iso).
 TEST(Fourier, GradientAngularErrorAtTheSurface) {
     {
-        const BandLimitedField f = BandLimitedField::standard({24, 24, 24});
-        FourierRenderer fd(f.sample());
-        fd.recordSurfaceHits(0.5);
-        RenderOptions o = fourierOptions(0.25, 4, true, true);
-        o.fourier.border = 0;
-        fd.render(test::smoothTF(), squareView(30, 20, 64), o);
-        const AngularError e = fd.gradientError(f);
+        const AngularError e = bandLimitedSurfaceError(true, false);
         EXPECT_GT(e.count, 1000);
         EXPECT_LT(e.mean, 1e-3) << "p95 " << e.p95 << " max " << e.max << " n " << e.count;
         EXPECT_LT(e.p95, 1e-2);
