@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(fsw VERSION 2.0.0 LANGUAGES C CXX
+project(fsw VERSION 2.1.0 LANGUAGES C CXX
         DESCRIPTION "Fourier-domain and pre-integrated shear-warp volume rendering")
 
 # include/fsw/version.hpp is the one place of the version; the project's must agree.
@@ -21,6 +21,7 @@ endif()
 option(FSW_BUILD_TESTS "Build the tests" ON)
 option(FSW_BUILD_BENCH "Build the benchmarks" ON)
 option(FSW_BUILD_PYTHON "Build the Python module (python/; needs pybind11)" ON)
+option(FSW_BUILD_MPI "Build fsw-mpi, sort-last rendering over MPI (needs OpenMPI)" ON)
 option(FSW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FSW_SANITIZE_THREAD "Build with ThreadSanitizer (the thread-rule tests)" OFF)
 
@@ -92,7 +93,7 @@ set(FSW_WARNINGS -Wall -Wextra)
 # by tests and benchmarks only.
 file(GLOB_RECURSE FSW_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
-list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/(cli|research)/")
+list(FILTER FSW_LIB_SOURCES EXCLUDE REGEX "/host/(cli|research|mpi)/")
 file(GLOB FSW_RESEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/research/*.cpp)
 
 set(FSW_PRIVATE_DEPS PkgConfig::FFTW3 ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY}
@@ -150,6 +151,19 @@ target_compile_options(fsw-cli PRIVATE ${FSW_WARNINGS})
 # The tool uses the public API only (the shared library), as any user program would.
 target_include_directories(fsw-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/cli)
 target_link_libraries(fsw-cli PRIVATE fsw fsw_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# ---- fsw-mpi: sort-last parallel rendering over MPI (Debian openmpi-bin, libopenmpi-dev) ----
+# The public API only, with fsw render's option parsing (host/cli) compiled in.
+if(FSW_BUILD_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_executable(fsw-mpi host/mpi/main.cpp host/mpi/collective.cpp host/mpi/direct_send.cpp
+                         host/cli/render_command.cpp host/cli/volume_options.cpp)
+  target_compile_options(fsw-mpi PRIVATE ${FSW_WARNINGS})
+  target_include_directories(fsw-mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host/cli
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/host/mpi)
+  target_link_libraries(fsw-mpi PRIVATE fsw MPI::MPI_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS fsw-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # ---- benchmarks ----
 if(FSW_BUILD_BENCH)

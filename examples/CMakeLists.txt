@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.18)
 project(fsw_examples LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
-find_package(fsw 2.0 REQUIRED)
+find_package(fsw 2.1 REQUIRED)
 foreach(example render_from_memory turntable)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE fsw::fsw)

@@ -26,7 +26,8 @@ fi
 if [ "${1:-}" = "--sanitize" ]; then
   build="$root/build-asan"
   extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSW_SANITIZE=ON -DFSW_BUILD_BENCH=OFF
-         -DFSW_BUILD_PYTHON=OFF)  # a Python interpreter does not load an ASan library
+         -DFSW_BUILD_PYTHON=OFF   # a Python interpreter does not load an ASan library
+         -DFSW_BUILD_MPI=OFF)     # OpenMPI's own allocations read as leaks; tests/api covers bricks
   # use_sigaltstack=0: GCC 12's ASan runtime fails a CHECK ("unable to unmap") unmapping a
   # thread's alternate signal stack when the viewer server's threads exit (ViewerServer.*);
   # with it off those tests pass clean (stack overflows are then reported as plain SEGVs).

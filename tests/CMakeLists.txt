@@ -76,3 +76,22 @@ add_test(NAME browser_viewer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:fsw-cli>
           ${CMAKE_CURRENT_BINARY_DIR}/browser ${FSW_BROWSER_VOLUME})
 set_tests_properties(browser_viewer PROPERTIES TIMEOUT 600 LABELS browser RUN_SERIAL ON)
+
+# fsw-mpi against fsw render (tests/mpi/test_fsw_mpi.py): mpirun on loopback and shared memory,
+# up to 4 ranks oversubscribed; Debian's Python (numpy, OpenImageIO) compares the images.
+if(FSW_BUILD_MPI)
+  set(FSW_TEST_PYTHON /usr/bin/python3)
+  if(NOT EXISTS ${FSW_TEST_PYTHON})
+    set(FSW_TEST_PYTHON python3)
+  endif()
+  foreach(case classic_gives_the_one_process_image preintegrated_gives_the_one_process_image
+               early_ray_termination_stays_within_the_bound
+               a_brick_that_fails_to_read_stops_every_rank_with_one_message
+               the_fourier_method_is_not_yet_over_mpi
+               engine_on_four_ranks_gives_the_one_process_image)
+    add_test(NAME mpi.${case}
+      COMMAND ${FSW_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_fsw_mpi.py
+              $<TARGET_FILE:fsw-cli> $<TARGET_FILE:fsw-mpi> FswMpi.test_${case})
+    set_tests_properties(mpi.${case} PROPERTIES TIMEOUT 600 LABELS mpi)
+  endforeach()
+endif()

@@ -64,6 +64,10 @@ struct RenderPlan {
 // without, the device is left as given and no OpenCL call is made.
 RenderPlan planRender(const RenderArgs& a, bool resolveDevice = true);
 
+// -o: refuses (InputError naming the flag) a path that cannot be written, before the volume
+// is read: a missing folder, a read-only one.
+void checkOutputPath(const std::string& path);
+
 // Bytes the command holds beyond the renderer's frame: the copy over the background, the
 // quantized pixels and the image writer's own copy of them.
 uint64_t imageCopyBytes(const RenderPlan& plan);

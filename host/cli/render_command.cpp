@@ -22,8 +22,6 @@
 
 namespace fsw::cli {
 
-namespace {
-
 // -o: a path that cannot be written (missing folder, read-only or virtual file system, name
 // too long) is bad input, refused before the volume is loaded. writeImage writes
 // "<path>.tmp<ext>" first and renames it, so that is the name probed (and removed).
@@ -46,6 +44,8 @@ void checkOutputPath(const std::string& path) {
     std::fclose(probe);
     std::filesystem::remove(tmp, ec);
 }
+
+namespace {
 
 std::pair<int, int> parseSize(const std::string& s) {
     int w = 0, h = 0;

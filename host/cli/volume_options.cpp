@@ -27,8 +27,9 @@ void VolumeOptions::add(CLI::App& app, bool optionalPath) {
                    "Voxel spacing X Y Z (overrides the file's; raw files default to 1 1 1)")
         ->expected(3);
     app.add_option("--header-bytes", headerBytes, "Raw volumes: bytes to skip before the data");
-    app.add_option("--frame", frame,
-                   "4D files (NRRD, NIfTI dim[4], MetaImage NDims 4): the frame to read (default 0)");
+    app.add_option(
+        "--frame", frame,
+        "4D files (NRRD, NIfTI dim[4], MetaImage NDims 4): the frame to read (default 0)");
     app.add_option("--component", component,
                    "Vector files (NRRD vector/list axis, NIfTI dim[5], MetaImage channels): the "
                    "component to read (default 0)");
@@ -39,27 +40,49 @@ void VolumeOptions::add(CLI::App& app, bool optionalPath) {
         ->capture_default_str();
 }
 
-Volume VolumeOptions::load() const {
-    Volume v;
+ReadOptions VolumeOptions::readOptions() const {
     ReadOptions options;
     options.frame = frame < 0 ? 0 : frame;
     options.component = component < 0 ? 0 : component;
     options.nan = nan == "refuse" ? NanPolicy::Refuse : NanPolicy::Transparent;
+    return options;
+}
+
+bool VolumeOptions::rawLayout(RawLayout& raw) const {
+    if (dims.empty()) return false;
+    raw.dims = {dims[0], dims[1], dims[2]};
+    raw.type = parseScalarType(type, "--type");
+    raw.endian = endian == "big" ? Endian::Big : Endian::Little;
+    raw.headerBytes = headerBytes;
+    return true;
+}
+
+std::optional<Vec3d> VolumeOptions::spacingOverride() const {
+    if (spacing.empty()) return std::nullopt;
+    for (int a = 0; a < 3; ++a) {
+        if (!(spacing[a] >= 1e-6 && spacing[a] <= 1e6)) {
+            std::ostringstream m;
+            m << "--spacing: "
+              << "xyz"[a] << " is " << spacing[a] << " (expected a voxel spacing in [1e-6, 1e6])";
+            throw InputError(m.str());
+        }
+    }
+    return Vec3d{spacing[0], spacing[1], spacing[2]};
+}
+
+Volume VolumeOptions::load() const {
+    Volume v;
+    const ReadOptions options = readOptions();
     ReadInfo info;
+    RawLayout raw;
     if (path.empty()) {
         if (frame > 0 || component > 0)
-            throw InputError("--frame/--component: the built-in volume has one frame of one "
-                             "component (expected 0)");
+            throw InputError(
+                "--frame/--component: the built-in volume has one frame of one "
+                "component (expected 0)");
         v = MarschnerLobbField::standard(41).sample();
-    } else if (!dims.empty()) {
-        RawLayout raw;
-        raw.dims = {dims[0], dims[1], dims[2]};
-        raw.type = parseScalarType(type, "--type");
-        raw.endian = endian == "big" ? Endian::Big : Endian::Little;
-        raw.headerBytes = headerBytes;
-        v = readVolume(path, &raw, options, &info);
     } else {
-        v = readVolume(path, nullptr, options, &info);
+        v = readVolume(path, rawLayout(raw) ? &raw : nullptr, options, &info);
     }
     if (frame < 0 && info.frames > 1)
         std::cerr << "note: " << path << " has " << info.frames
@@ -72,18 +95,7 @@ Volume VolumeOptions::load() const {
                   << (info.nanVoxels == 1 ? "" : "s") << " of " << v.voxelCount()
                   << " taken as no data: filled with the minimum " << v.rangeMin()
                   << " (transparent where the transfer function is; --nan refuse refuses them)\n";
-    if (!spacing.empty()) {
-        for (int a = 0; a < 3; ++a) {
-            if (!(spacing[a] >= 1e-6 && spacing[a] <= 1e6)) {
-                std::ostringstream m;
-                m << "--spacing: "
-                  << "xyz"[a] << " is " << spacing[a]
-                  << " (expected a voxel spacing in [1e-6, 1e6])";
-                throw InputError(m.str());
-            }
-        }
-        v.setSpacing({spacing[0], spacing[1], spacing[2]});
-    }
+    if (const std::optional<Vec3d> s = spacingOverride()) v.setSpacing(*s);
     return v;
 }
 

@@ -3,10 +3,12 @@
 // and how NaN is taken.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fsw/volume.hpp"
+#include "fsw/volume_io.hpp"
 
 namespace fsw::cli {
 
@@ -26,6 +28,13 @@ struct VolumeOptions {
     // Loads the volume (throws InputError on bad input). Notes on stderr: a file of several
     // frames or components read without --frame/--component, NaN voxels made transparent.
     Volume load() const;
+    // The reader's options from --frame, --component and --nan.
+    ReadOptions readOptions() const;
+    // The raw layout from --dims, --type, --endian, --header-bytes (false: not given, the
+    // file's header says).
+    bool rawLayout(RawLayout& raw) const;
+    // --spacing, checked (InputError naming the flag); nullopt when not given.
+    std::optional<Vec3d> spacingOverride() const;
     std::string describe() const;
 };
 

@@ -23,6 +23,7 @@
 
 #include "fsw/error.hpp"
 #include "fsw/volume_io.hpp"
+#include "io/in_place.hpp"
 #include "io/io_util.hpp"
 
 namespace fsw {
@@ -141,13 +142,22 @@ int64_t parseInt(const std::string& path, const std::string& key, const std::str
     return int64_t(n);
 }
 
-}  // namespace
+// What the header says of the samples: where they are, their type, order and layout.
+struct MetaLayout {
+    Dims dims{};
+    ScalarType type = ScalarType::UInt8;
+    Vec3d spacing{1, 1, 1};
+    Endian endian = Endian::Little;
+    bool compressed = false;
+    uint64_t n = 0;  // compressed bytes
+    std::string dataPath, where;
+    uint64_t offset = 0, dataBytes = 0, volumeBytes = 0;
+    int64_t frames = 1, components = 1, volumes = 1;
+    std::size_t elem = 1;
+};
 
-Volume readMetaImage(const std::string& path) {
-    return readMetaImage(path, ReadOptions{});
-}
-
-Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+// The header checked (InputError naming the field) and the data file's size against it.
+MetaLayout analyse(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     const uint64_t fsize = io::fileSize(path);
     const Header h = parseHeader(path, fsize);
 
@@ -243,8 +253,7 @@ Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadIn
     checkVolumeSize(dims, elem, path);
     // Every frame and component (read whole unless one frame block can be read alone).
     const int64_t volumes = frames * components;
-    const uint64_t volumeBytes =
-        uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * elem;
+    const uint64_t volumeBytes = uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * elem;
     if (double(volumeBytes) * double(volumes) > 281474976710656.0)  // 2^48
         io::fail(path, "DimSize = '" + *ds + "' with " + std::to_string(components) +
                            " channels exceeds 2^48 bytes (expected a file that can exist)");
@@ -329,6 +338,43 @@ Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadIn
         io::checkInflatable(path, n, dataBytes, where + "compressed data");
     }
 
+    MetaLayout L;
+    L.dims = dims;
+    L.type = type;
+    L.spacing = spacing;
+    L.endian = endian;
+    L.compressed = compressed;
+    L.n = n;
+    L.dataPath = dataPath;
+    L.where = where;
+    L.offset = offset;
+    L.dataBytes = dataBytes;
+    L.volumeBytes = volumeBytes;
+    L.frames = frames;
+    L.components = components;
+    L.volumes = volumes;
+    L.elem = elem;
+    return L;
+}
+
+}  // namespace
+
+Volume readMetaImage(const std::string& path) {
+    return readMetaImage(path, ReadOptions{});
+}
+
+Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+    const MetaLayout L = analyse(path, options, info);
+    const Dims& dims = L.dims;
+    const std::size_t elem = L.elem;
+    const int64_t components = L.components, volumes = L.volumes;
+    const uint64_t offset = L.offset, dataBytes = L.dataBytes, volumeBytes = L.volumeBytes;
+    const bool compressed = L.compressed;
+    const std::string &dataPath = L.dataPath, &where = L.where;
+    const uint64_t n = L.n;
+    const ScalarType type = L.type;
+    const Vec3d spacing = L.spacing;
+    const Endian endian = L.endian;
     Volume v(dims, type, spacing);
     const uint64_t frameOffset = uint64_t(options.frame) * volumeBytes;
     if (!compressed && components == 1) {  // one frame block, read alone
@@ -361,3 +407,23 @@ Volume readMetaImage(const std::string& path, const ReadOptions& options, ReadIn
 }
 
 }  // namespace fsw
+
+namespace fsw::io {
+
+std::optional<InPlaceLayout> metaImageInPlace(const std::string& path, const ReadOptions& options) {
+    InPlaceLayout out;
+    const MetaLayout L = analyse(path, options, &out.info);
+    if (L.compressed) return std::nullopt;
+    out.dataPath = L.dataPath;
+    out.offset = L.offset;
+    out.type = L.type;
+    out.endian = L.endian;
+    out.dims = L.dims;
+    out.spacing = L.spacing;
+    const int64_t c = L.components;
+    out.strides = {c, c * L.dims[0], c * L.dims[0] * L.dims[1]};
+    out.base = options.frame * c * L.dims[0] * L.dims[1] * L.dims[2] + options.component;
+    return out;
+}
+
+}  // namespace fsw::io

@@ -5,10 +5,10 @@
 // interprets the header bytes (nifti_convert_nhdr2nim: byte order, pixdim,
 // scl_slope/scl_inter), which must agree with our reading. NIfTI-2 (540 bytes, magic "n+2",
 // 64-bit dims and vox_offset, double pixdim and scaling) is parsed here from the field
-// offsets of nifti2.h; it reads as NIfTI-1 does. The samples are read with zlib's gzread (plain or gzip
-// files, extension in any case) and byte-swapped here rather than by nifti_image_load(),
-// so that a short read (truncated file or gzip stream) is an InputError and NaN/Inf stay
-// visible to the NaN policy (see the comment at the read).
+// offsets of nifti2.h; it reads as NIfTI-1 does. The samples are read with zlib's gzread (plain or
+// gzip files, extension in any case) and byte-swapped here rather than by nifti_image_load(), so
+// that a short read (truncated file or gzip stream) is an InputError and NaN/Inf stay visible to
+// the NaN policy (see the comment at the read).
 //
 // Choices:
 //  - Supported datatypes: DT_UINT8, DT_INT8, DT_UINT16, DT_INT16, DT_UINT32, DT_INT32,
@@ -33,6 +33,7 @@
 
 #include "fsw/error.hpp"
 #include "fsw/volume_io.hpp"
+#include "io/in_place.hpp"
 #include "io/io_util.hpp"
 
 namespace fsw {
@@ -168,13 +169,20 @@ struct NimFree {
     }
 };
 
-}  // namespace
+// What the header says of the samples (checked, InputError naming the field): their dims,
+// type, scaling and the byte of the frame and component read.
+struct NiftiLayout {
+    Dims dims{};
+    ScalarType stored = ScalarType::UInt8, scaledType = ScalarType::Float32;
+    Vec3d spacing{1, 1, 1};
+    double slope = 0, inter = 0;
+    bool scale = false, gz = false, swap = false, last = true;
+    std::size_t n = 0;
+    uint64_t offset = 0, at = 0, block = 0, volumeBytes = 0, dataBytes = 0;
+    std::string layout;
+};
 
-Volume readNifti(const std::string& path) {
-    return readNifti(path, ReadOptions{});
-}
-
-Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+NiftiLayout analyse(const std::string& path, const ReadOptions& options, ReadInfo* info) {
     const uint64_t fsize = io::fileSize(path);
     const bool gz = io::hasSuffix(path, ".gz");
     const RawHeader h = checkHeader(path);
@@ -214,11 +222,11 @@ Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* 
     }
     io::checkFrame(path, options, frames, components, info);
     const uint64_t dataBytes = volumeBytes * uint64_t(frames) * uint64_t(components);
-    const std::string layout = io::dimsString(dims) +
-                               (frames * components > 1
-                                    ? " x " + std::to_string(frames * components) + " volumes of"
-                                    : std::string()) +
-                               " " + scalarName(stored);
+    const std::string layout =
+        io::dimsString(dims) +
+        (frames * components > 1 ? " x " + std::to_string(frames * components) + " volumes of"
+                                 : std::string()) +
+        " " + scalarName(stored);
     // The samples start after the header and its 4-byte extension flag (352 for NIfTI-1, 544
     // for NIfTI-2) and no later than 2^48 bytes into the data, so that offset + size cannot
     // overflow.
@@ -277,20 +285,56 @@ Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* 
     if (!std::isfinite(inter)) inter = 0.0;
     const bool scale = std::isfinite(slope) && slope != 0 && !(slope == 1 && inter == 0);
     const std::size_t n = std::size_t(dims[0] * dims[1] * dims[2]);
-    const ScalarType scaledType = stored == ScalarType::Int32 || stored == ScalarType::UInt32 ||
-                                          stored == ScalarType::Float64
-                                      ? ScalarType::Float64
-                                      : ScalarType::Float32;
+    const ScalarType scaledType =
+        stored == ScalarType::Int32 || stored == ScalarType::UInt32 || stored == ScalarType::Float64
+            ? ScalarType::Float64
+            : ScalarType::Float32;
     if (scale)  // the stored samples plus the scaled volume
         checkVolumeSize(dims, scalarSize(stored) + scalarSize(scaledType), path);
 
+    NiftiLayout L;
+    L.dims = dims;
+    L.stored = stored;
+    L.scaledType = scaledType;
+    L.spacing = spacing;
+    L.slope = slope;
+    L.inter = inter;
+    L.scale = scale;
+    L.gz = gz;
+    L.swap = h.swap;
+    L.n = n;
+    L.offset = offset;
+    L.volumeBytes = volumeBytes;
+    L.dataBytes = dataBytes;
+    L.layout = layout;
+    L.block = uint64_t(options.component * frames + options.frame);
+    L.at = offset + L.block * volumeBytes;
+    L.last = L.block + 1 == uint64_t(frames * components);
+    return L;
+}
+
+}  // namespace
+
+Volume readNifti(const std::string& path) {
+    return readNifti(path, ReadOptions{});
+}
+
+Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* info) {
+    const NiftiLayout L = analyse(path, options, info);
+    const Dims& dims = L.dims;
+    const ScalarType stored = L.stored, scaledType = L.scaledType;
+    const Vec3d spacing = L.spacing;
+    const double slope = L.slope, inter = L.inter;
+    const bool scale = L.scale, gz = L.gz;
+    const std::size_t n = L.n;
+    const uint64_t offset = L.offset, volumeBytes = L.volumeBytes, dataBytes = L.dataBytes;
+    const std::string& layout = L.layout;
     // The samples are read here rather than by nifti_image_load(): nifticlib zero-fills a
     // short read (with only a warning on stderr) and silently replaces NaN/Inf floats by 0,
     // which would hide truncated files and bypass the NaN policy. One frame of one component
     // is read at its own offset.
-    const uint64_t block = uint64_t(options.component * frames + options.frame);
-    const uint64_t at = offset + block * volumeBytes;
-    const bool last = block + 1 == uint64_t(frames * components);
+    const uint64_t block = L.block, at = L.at;
+    const bool last = L.last;
     auto readSamples = [&](uint8_t* dst) {
         bool more = false;
         const std::size_t got = io::readMaybeGzip(path, at, dst, std::size_t(volumeBytes),
@@ -298,9 +342,9 @@ Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* 
         if (got != std::size_t(volumeBytes)) {
             std::ostringstream s;
             s << "truncated data: expected " << volumeBytes << " bytes of " << io::dimsString(dims)
-              << " " << scalarName(stored) << " samples at byte " << at << " (vox_offset "
-              << offset << (block > 0 ? ", volume " + std::to_string(block) : std::string())
-              << "), got " << got << (gz ? " (gzip stream ended early)" : "");
+              << " " << scalarName(stored) << " samples at byte " << at << " (vox_offset " << offset
+              << (block > 0 ? ", volume " + std::to_string(block) : std::string()) << "), got "
+              << got << (gz ? " (gzip stream ended early)" : "");
             io::fail(path, s.str());
         }
         if (gz && !last) {  // the stream must hold every volume the header declares
@@ -319,7 +363,7 @@ Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* 
               << ", the gzip stream holds more (dims disagree with the data size)";
             io::fail(path, s.str());
         }
-        if (h.swap) io::swapBytes(dst, n, scalarSize(stored));
+        if (L.swap) io::swapBytes(dst, n, scalarSize(stored));
     };
 
     if (!scale) {
@@ -340,3 +384,22 @@ Volume readNifti(const std::string& path, const ReadOptions& options, ReadInfo* 
 }
 
 }  // namespace fsw
+
+namespace fsw::io {
+
+std::optional<InPlaceLayout> niftiInPlace(const std::string& path, const ReadOptions& options) {
+    InPlaceLayout out;
+    const NiftiLayout L = analyse(path, options, &out.info);
+    if (L.gz || L.scale) return std::nullopt;
+    out.dataPath = path;
+    out.offset = L.at;
+    out.type = L.stored;
+    const bool fileBig = nativeIsLittleEndian() == L.swap;
+    out.endian = fileBig ? Endian::Big : Endian::Little;
+    out.dims = L.dims;
+    out.spacing = L.spacing;
+    out.strides = {1, L.dims[0], L.dims[0] * L.dims[1]};
+    return out;
+}
+
+}  // namespace fsw::io

@@ -31,6 +31,7 @@
 
 #include "fsw/error.hpp"
 #include "fsw/volume_io.hpp"
+#include "io/in_place.hpp"
 #include "io/io_util.hpp"
 
 namespace fsw {
@@ -247,8 +248,10 @@ NrrdHeader preParse(const std::string& path) {
             s << "sizes: axis " << a << " is " << h.sizes[a] << " (expected a positive size)";
             io::fail(path, s.str());
         }
-        if (all[2] > 0 && h.sizes[a] > (int64_t(1) << 40) / all[2]) all[2] = int64_t(1) << 40;
-        else all[2] *= h.sizes[a];
+        if (all[2] > 0 && h.sizes[a] > (int64_t(1) << 40) / all[2])
+            all[2] = int64_t(1) << 40;
+        else
+            all[2] *= h.sizes[a];
     }
     checkVolumeSize(all, h.sizes.size() > 3 ? inSize : 2 * inSize, path);
 
@@ -358,6 +361,57 @@ struct NrrdGuard {
     }
 };
 
+// The ScalarType of the NRRD's sample type; InputError for the types fsw does not read.
+ScalarType scalarTypeOf(const std::string& path, const Nrrd* nrrd) {
+    ScalarType out = ScalarType::UInt8;
+    switch (nrrd->type) {
+        case nrrdTypeUChar:
+            out = ScalarType::UInt8;
+            break;
+        case nrrdTypeChar:
+            out = ScalarType::Int8;
+            break;
+        case nrrdTypeUShort:
+            out = ScalarType::UInt16;
+            break;
+        case nrrdTypeShort:
+            out = ScalarType::Int16;
+            break;
+        case nrrdTypeUInt:
+            out = ScalarType::UInt32;
+            break;
+        case nrrdTypeInt:
+            out = ScalarType::Int32;
+            break;
+        case nrrdTypeFloat:
+            out = ScalarType::Float32;
+            break;
+        case nrrdTypeDouble:
+            out = ScalarType::Float64;
+            break;
+        default:
+            io::fail(path, std::string("unsupported type '") + airEnumStr(nrrdType, nrrd->type) +
+                               "' (expected " + kSupportedTypes + ")");
+    }
+    return out;
+}
+
+// The spacing of the spatial axes: the norm of the space direction, else the spacing (NaN
+// where neither is given, which io::sanitizeSpacing makes 1).
+Vec3d spacingOf(const Nrrd* nrrd, const AxisRoles& roles) {
+    Vec3d spacing{1, 1, 1};
+    for (int a = 0; a < 3; ++a) {
+        const NrrdAxisInfo& ax = nrrd->axis[roles.spatial[a]];
+        double s = std::nan("");
+        if (nrrd->spaceDim > 0 && !std::isnan(ax.spaceDirection[0]))
+            s = nrrdSpaceVecNorm(nrrd->spaceDim, ax.spaceDirection);
+        else if (std::isfinite(ax.spacing))
+            s = ax.spacing;
+        spacing[a] = s;
+    }
+    return io::sanitizeSpacing(spacing);
+}
+
 }  // namespace
 
 Volume readNrrd(const std::string& path) {
@@ -424,52 +478,13 @@ Volume readNrrd(const std::string& path, const ReadOptions& options, ReadInfo* i
                     int64_t(nrrd->axis[roles.spatial[1]].size),
                     int64_t(nrrd->axis[roles.spatial[2]].size)};
     const int64_t frames = roles.frame >= 0 ? int64_t(nrrd->axis[roles.frame].size) : 1;
-    const int64_t components =
-        roles.component >= 0 ? int64_t(nrrd->axis[roles.component].size) : 1;
+    const int64_t components = roles.component >= 0 ? int64_t(nrrd->axis[roles.component].size) : 1;
     io::checkFrame(path, options, frames, components, info);
-    ScalarType out = ScalarType::UInt8;
-    switch (nrrd->type) {
-        case nrrdTypeUChar:
-            out = ScalarType::UInt8;
-            break;
-        case nrrdTypeChar:
-            out = ScalarType::Int8;
-            break;
-        case nrrdTypeUShort:
-            out = ScalarType::UInt16;
-            break;
-        case nrrdTypeShort:
-            out = ScalarType::Int16;
-            break;
-        case nrrdTypeUInt:
-            out = ScalarType::UInt32;
-            break;
-        case nrrdTypeInt:
-            out = ScalarType::Int32;
-            break;
-        case nrrdTypeFloat:
-            out = ScalarType::Float32;
-            break;
-        case nrrdTypeDouble:
-            out = ScalarType::Float64;
-            break;
-        default:
-            io::fail(path, std::string("unsupported type '") + airEnumStr(nrrdType, nrrd->type) +
-                               "' (expected " + kSupportedTypes + ")");
-    }
+    const ScalarType out = scalarTypeOf(path, nrrd);
     checkVolumeSize(dims, scalarSize(out), path);
 
-    Vec3d spacing{1, 1, 1};
-    for (int a = 0; a < 3; ++a) {
-        const NrrdAxisInfo& ax = nrrd->axis[roles.spatial[a]];
-        double s = std::nan("");
-        if (nrrd->spaceDim > 0 && !std::isnan(ax.spaceDirection[0]))
-            s = nrrdSpaceVecNorm(nrrd->spaceDim, ax.spaceDirection);
-        else if (std::isfinite(ax.spacing))
-            s = ax.spacing;
-        spacing[a] = s;
-    }
-    Volume v(dims, out, io::sanitizeSpacing(spacing));
+    const Vec3d spacing = spacingOf(nrrd, roles);
+    Volume v(dims, out, spacing);
     const std::size_t n = std::size_t(v.voxelCount());
     const std::size_t total = std::size_t(n) * std::size_t(frames * components);
     const std::size_t elem = scalarSize(out);
@@ -503,13 +518,13 @@ Volume readNrrd(const std::string& path, const ReadOptions& options, ReadInfo* i
         std::vector<int64_t> stride(std::size_t(nrrd->dim), 1);
         for (unsigned a = 1; a < nrrd->dim; ++a)
             stride[a] = stride[a - 1] * int64_t(nrrd->axis[a - 1].size);
-        const int64_t base = (roles.frame >= 0 ? options.frame * stride[roles.frame] : 0) +
-                             (roles.component >= 0 ? options.component * stride[roles.component]
-                                                   : 0);
-        io::gatherVolume(static_cast<const uint8_t*>(src), elem, dims,
-                         {stride[roles.spatial[0]], stride[roles.spatial[1]],
-                          stride[roles.spatial[2]]},
-                         base, v.bytes());
+        const int64_t base =
+            (roles.frame >= 0 ? options.frame * stride[roles.frame] : 0) +
+            (roles.component >= 0 ? options.component * stride[roles.component] : 0);
+        io::gatherVolume(
+            static_cast<const uint8_t*>(src), elem, dims,
+            {stride[roles.spatial[0]], stride[roles.spatial[1]], stride[roles.spatial[2]]}, base,
+            v.bytes());
     } else if (src != v.bytes()) {
         std::memcpy(v.bytes(), src, v.byteSize());
     }
@@ -518,3 +533,50 @@ Volume readNrrd(const std::string& path, const ReadOptions& options, ReadInfo* i
 }
 
 }  // namespace fsw
+
+namespace fsw::io {
+
+std::optional<InPlaceLayout> nrrdInPlace(const std::string& path, const ReadOptions& options) {
+    const NrrdHeader h = preParse(path);
+    if (h.encoding != nrrdEncodingTypeRaw || h.singleDataPath.empty()) return std::nullopt;
+    NrrdGuard t;
+    t.nio->skipData = AIR_TRUE;
+    if (nrrdLoad(t.nrrd, path.c_str(), t.nio)) failTeem(path);
+    if (t.nio->lineSkip != 0 || t.nio->byteSkip < 0 ||
+        (t.nio->dataFNArr && t.nio->dataFNArr->len > 1))
+        return std::nullopt;
+    const Nrrd* nrrd = t.nrrd;
+    const AxisRoles roles = axisRoles(path, nrrd);
+    InPlaceLayout L;
+    L.dataPath = h.singleDataPath;
+    L.offset = (h.singleDataPath == path ? h.headerEnd : 0) + uint64_t(t.nio->byteSkip);
+    L.type = scalarTypeOf(path, nrrd);
+    L.endian = t.nio->endian == airEndianBig ? Endian::Big : Endian::Little;
+    for (int a = 0; a < 3; ++a) L.dims[std::size_t(a)] = int64_t(nrrd->axis[roles.spatial[a]].size);
+    checkVolumeSize(L.dims, scalarSize(L.type), path);
+    L.spacing = spacingOf(nrrd, roles);
+    const int64_t frames = roles.frame >= 0 ? int64_t(nrrd->axis[roles.frame].size) : 1;
+    const int64_t components = roles.component >= 0 ? int64_t(nrrd->axis[roles.component].size) : 1;
+    checkFrame(path, options, frames, components, &L.info);
+    std::vector<int64_t> stride(std::size_t(nrrd->dim), 1);
+    uint64_t total = 1;
+    for (unsigned a = 0; a < nrrd->dim; ++a) {
+        if (a > 0) stride[a] = stride[a - 1] * int64_t(nrrd->axis[a - 1].size);
+        total *= uint64_t(nrrd->axis[a].size);
+    }
+    for (int a = 0; a < 3; ++a) L.strides[std::size_t(a)] = stride[std::size_t(roles.spatial[a])];
+    L.base = (roles.frame >= 0 ? options.frame * stride[std::size_t(roles.frame)] : 0) +
+             (roles.component >= 0 ? options.component * stride[std::size_t(roles.component)] : 0);
+    const uint64_t need = L.offset + total * scalarSize(L.type);
+    const uint64_t have = fileSize(L.dataPath);
+    if (have < need) {
+        std::ostringstream s;
+        s << "truncated data: " << L.dataPath << " has " << have << " bytes (expected " << need
+          << ": " << L.offset << " before the samples and " << total << " samples of "
+          << scalarSize(L.type) << " bytes)";
+        fail(path, s.str());
+    }
+    return L;
+}
+
+}  // namespace fsw::io

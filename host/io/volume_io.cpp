@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fsw/error.hpp"
+#include "io/in_place.hpp"
 #include "io/io_util.hpp"
 
 namespace fsw {
@@ -97,10 +98,13 @@ Volume readRaw(const std::string& path, const RawLayout& layout) {
     return readRaw(path, layout, ReadOptions{});
 }
 
-Volume readRaw(const std::string& path, const RawLayout& layout, const ReadOptions& options,
-               ReadInfo* info) {
+namespace io {
+
+InPlaceLayout rawInPlace(const std::string& path, const RawLayout& layout,
+                         const ReadOptions& options) {
     const uint64_t size = io::fileSize(path);
-    io::checkFrame(path, options, 1, 1, info);
+    InPlaceLayout L;
+    io::checkFrame(path, options, 1, 1, &L.info);
     const std::size_t elem = scalarSize(layout.type);
     checkVolumeSize(layout.dims, elem, path);
     for (int a = 0; a < 3; ++a) {
@@ -124,9 +128,28 @@ Volume readRaw(const std::string& path, const RawLayout& layout, const ReadOptio
                                                     : " (wrong dims/type or header bytes)");
         io::fail(path, s.str());
     }
+    L.dataPath = path;
+    L.offset = layout.headerBytes;
+    L.type = layout.type;
+    L.endian = layout.endian;
+    L.dims = layout.dims;
+    L.spacing = layout.spacing;
+    L.strides = {1, layout.dims[0], layout.dims[0] * layout.dims[1]};
+    return L;
+}
+
+}  // namespace io
+
+Volume readRaw(const std::string& path, const RawLayout& layout, const ReadOptions& options,
+               ReadInfo* info) {
+    const io::InPlaceLayout L = io::rawInPlace(path, layout, options);
+    if (info) {
+        info->frames = L.info.frames;
+        info->components = L.info.components;
+    }
     Volume v(layout.dims, layout.type, layout.spacing);
     io::readExact(path, layout.headerBytes, v.bytes(), v.byteSize());
-    io::toNative(v.bytes(), std::size_t(v.voxelCount()), elem, layout.endian);
+    io::toNative(v.bytes(), std::size_t(v.voxelCount()), scalarSize(layout.type), layout.endian);
     io::finishVolume(v, path, options, info);
     return v;
 }

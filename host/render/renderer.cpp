@@ -10,6 +10,7 @@
 
 #include "fsw/factorization.hpp"
 #include "render/classic/classic_renderer.hpp"
+#include "render/common/guarded.hpp"
 #include "render/common/options_check.hpp"
 #include "render/common/render_control.hpp"
 #include "render/fourier/fourier_renderer.hpp"
@@ -53,22 +54,6 @@ namespace {
 // Renderers read the view when made and when invalidated: it must hold data.
 void requireData(const VolumeView& volume, const char* who) {
     if (volume.empty()) throw InputError(std::string(who) + ": the volume view is empty (no data)");
-}
-
-// Runs fn (`what`: "rendering", "reading the volume"), passing fsw errors through; memory
-// that could not be had is bad input (a request that cannot fit), anything else an Error.
-template <typename Fn>
-void guarded(const char* what, Fn&& fn) {
-    try {
-        fn();
-    } catch (const Error&) {
-        throw;
-    } catch (const std::bad_alloc&) {
-        throw InputError(std::string("out of memory while ") + what +
-                         " (try a smaller volume, image, step or zoom)");
-    } catch (const std::exception& e) {
-        throw Error(std::string("internal error while ") + what + ": " + e.what());
-    }
 }
 
 template <class Pipeline>

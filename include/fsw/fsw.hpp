@@ -8,6 +8,7 @@
 // Errors: everything fsw throws derives from fsw::Error (fsw/error.hpp).
 #pragma once
 #include "fsw/backend.hpp"
+#include "fsw/brick.hpp"
 #include "fsw/error.hpp"
 #include "fsw/export.hpp"
 #include "fsw/factorization.hpp"

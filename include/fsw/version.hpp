@@ -3,9 +3,9 @@
 #include "fsw/export.hpp"
 
 #define FSW_VERSION_MAJOR 2
-#define FSW_VERSION_MINOR 0
+#define FSW_VERSION_MINOR 1
 #define FSW_VERSION_PATCH 0
-#define FSW_VERSION_STRING "2.0.0"
+#define FSW_VERSION_STRING "2.1.0"
 
 namespace fsw {
 

@@ -2,6 +2,6 @@
 cmake_minimum_required(VERSION 3.18)
 project(fsw_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
-find_package(fsw 2.0 REQUIRED)
+find_package(fsw 2.1 REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE fsw::fsw)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fsw/brick.hpp"
 #include "fsw/error.hpp"
 #include "fsw/volume.hpp"
 #include "fsw/volume_io.hpp"
@@ -57,7 +58,8 @@ void expectInputError(const std::function<void()>& fn, const std::vector<std::st
 double seriesValue(int64_t i, int64_t f, int64_t c) {
     return double((i * 7 + f * 31 + c * 13) % 120);
 }
-Volume seriesVolume(const Dims& d, ScalarType t, int64_t f, int64_t c, const Vec3d& sp = {1, 1, 1}) {
+Volume seriesVolume(const Dims& d, ScalarType t, int64_t f, int64_t c,
+                    const Vec3d& sp = {1, 1, 1}) {
     Volume v(d, t, sp);
     for (int64_t i = 0; i < v.voxelCount(); ++i) v.setValueAt(i, seriesValue(i, f, c));
     v.updateRange();
@@ -285,8 +287,9 @@ TEST_F(VolumeFramesTest, Nifti2ReadsAsNifti1Does) {
         writeFile(path("v2.nii.gz"), gzip(nifti2(d, 1, dt, bits, bytesOf(want), {0.5, 0.75, 2})));
         expectVolume(readVolume(path("v2.nii.gz")), want);
         // Big-endian.
-        writeFile(path("be2.nii"), nifti2(d, 1, dt, bits, swappedBytes(bytesOf(want), scalarSize(t)),
-                                          {0.5, 0.75, 2}, 0, 0, true));
+        writeFile(path("be2.nii"),
+                  nifti2(d, 1, dt, bits, swappedBytes(bytesOf(want), scalarSize(t)), {0.5, 0.75, 2},
+                         0, 0, true));
         expectVolume(readVolume(path("be2.nii")), want);
     }
     // Frames and scaling (float32 result: slope * stored + inter).
@@ -372,8 +375,8 @@ TEST_F(VolumeFramesTest, MetaImageFramesAndChannels) {
     writeFile(path("short.mha"), header("", "MET_DOUBLE", 4) + frames.substr(0, frames.size() - 8));
     expectInputError([&] { readVolume(path("short.mha")); }, {"short.mha", "truncated"});
     // uint32 and int32.
-    for (auto [t, name] : {std::pair{ScalarType::UInt32, "MET_UINT"},
-                           std::pair{ScalarType::Int32, "MET_INT"}}) {
+    for (auto [t, name] :
+         {std::pair{ScalarType::UInt32, "MET_UINT"}, std::pair{ScalarType::Int32, "MET_INT"}}) {
         const Volume v = seriesVolume(d, t, 0, 0);
         writeFile(path("i.mha"), header("", name, 3) + bytesOf(v));
         expectVolume(readVolume(path("i.mha")), v);
@@ -457,4 +460,116 @@ TEST_F(VolumeFramesTest, RawAndDenHaveOneFrame) {
     raw.dims = v.dims();
     expectInputError([&] { readVolume(path("one.raw"), &raw, pick(1)); },
                      {"one.raw", "frame 1", "has 1 frame", "expected 0)"});
+}
+
+// ============================ VolumeFile's boxes ============================
+
+namespace {
+
+// The voxels of `box` copied out of a whole volume.
+Volume cropOf(const Volume& v, const Box& box) {
+    const Dims n = box.size();
+    Volume out(n, v.type(), v.spacing());
+    for (int64_t z = 0; z < n[2]; ++z)
+        for (int64_t y = 0; y < n[1]; ++y)
+            for (int64_t x = 0; x < n[0]; ++x)
+                out.setValueAt((z * n[1] + y) * n[0] + x,
+                               v.value(box.begin[0] + x, box.begin[1] + y, box.begin[2] + z));
+    out.updateRange();
+    return out;
+}
+
+// Every frame and component of `name` read a box at a time equals the same box of readVolume;
+// readsInPlace() as expected.
+void expectBoxesOfEveryFrame(const std::string& file, int64_t frames, int64_t components,
+                             bool inPlace) {
+    SCOPED_TRACE(file);
+    for (int64_t f = 0; f < frames; ++f)
+        for (int64_t c = 0; c < components; ++c) {
+            const Volume whole = readVolume(file, nullptr, pick(f, c));
+            const VolumeFile vf = VolumeFile::open(file, nullptr, pick(f, c));
+            EXPECT_EQ(vf.readsInPlace(), inPlace);
+            EXPECT_EQ(vf.dims(), whole.dims());
+            EXPECT_EQ(vf.info().frames, frames);
+            EXPECT_EQ(vf.info().components, components);
+            const Dims& d = whole.dims();
+            for (const Box& box :
+                 {Box{{0, 0, 0}, {d[0], d[1], d[2]}}, Box{{1, 1, d[2] / 2}, {d[0], d[1] - 1, d[2]}},
+                  Box{{0, 1, 0}, {d[0] - 1, 2, 1}}})
+                expectVolume(vf.readBox(box), cropOf(whole, box));
+        }
+}
+
+}  // namespace
+
+TEST_F(VolumeFramesTest, VolumeFileReadsBoxesOfEachFrameAndComponentInPlace) {
+    const Dims d{6, 5, 4};
+    // NRRD: a time axis, a vector axis (interleaved), and gzip (read whole).
+    const std::string hdr =
+        "NRRD0005\ntype: short\ndimension: 5\nsizes: 2 6 5 4 3\nkinds: list "
+        "space space space time\nendian: big\n";
+    const std::string data =
+        swappedBytes(seriesBytes(d, ScalarType::Int16, 3, 2, true), 2);  // written big endian
+    writeFile(path("five.nrrd"), hdr + "encoding: raw\n\n" + data);
+    writeFile(path("fivegz.nrrd"), hdr + "encoding: gzip\n\n" + gzip(data));
+    writeFile(path("detached.nhdr"), hdr + "encoding: raw\nbyte skip: 3\ndata file: five.bin\n");
+    writeFile(path("five.bin"), "abc" + data);
+    expectBoxesOfEveryFrame(path("five.nrrd"), 3, 2, true);
+    expectBoxesOfEveryFrame(path("detached.nhdr"), 3, 2, true);
+    expectBoxesOfEveryFrame(path("fivegz.nrrd"), 3, 2, false);
+    // NIfTI-1 frames and components (blocks), NIfTI-2 big endian, gzip and scaled (read whole).
+    const std::string nd = seriesBytes(d, ScalarType::Float32, 4, 2, false);
+    writeFile(path("ts.nii"), nifti1(d, 4, 2, DT_FLOAT32, 32, nd, {2, 2, 3}));
+    writeFile(path("ts.nii.gz"), gzip(nifti1(d, 4, 2, DT_FLOAT32, 32, nd, {2, 2, 3})));
+    const std::string n2 = swappedBytes(seriesBytes(d, ScalarType::UInt16, 2, 1, false), 2);
+    writeFile(path("big.nii"), nifti2(d, 2, DT_UINT16, 16, n2, {1, 1, 1}, 0, 0, true));
+    writeFile(path("scaled.nii"), nifti2(d, 2, DT_UINT16, 16, n2, {1, 1, 1}, 2, 1, true));
+    expectBoxesOfEveryFrame(path("ts.nii"), 4, 2, true);
+    expectBoxesOfEveryFrame(path("ts.nii.gz"), 4, 2, false);
+    expectBoxesOfEveryFrame(path("big.nii"), 2, 1, true);
+    expectBoxesOfEveryFrame(path("scaled.nii"), 2, 1, false);
+    // MetaImage: frames with interleaved channels, big endian; compressed (read whole).
+    const std::string mh =
+        "ObjectType = Image\nNDims = 4\nBinaryData = True\n"
+        "BinaryDataByteOrderMSB = True\nDimSize = 6 5 4 3\nElementType = "
+        "MET_SHORT\nElementNumberOfChannels = 2\n";
+    writeFile(path("c.mha"), mh + "ElementDataFile = LOCAL\n" + data);
+    writeFile(path("cz.mha"), mh + "CompressedData = True\nElementDataFile = LOCAL\n" + zlib(data));
+    expectBoxesOfEveryFrame(path("c.mha"), 3, 2, true);
+    expectBoxesOfEveryFrame(path("cz.mha"), 3, 2, false);
+    // A box past the volume names the file and the dims.
+    expectInputError(
+        [&] {
+            VolumeFile::open(path("c.mha")).readBox(Box{{0, 0, 0}, {6, 5, 5}});
+        },
+        {"c.mha", "not within the volume's 6x5x4"});
+}
+
+// NaN in a box is kept (the renderer takes it as the whole range's low end) and left out of
+// the box's range; Inf is refused naming the file and the box.
+TEST_F(VolumeFramesTest, VolumeFileBoxesKeepNanAndRefuseInf) {
+    const Dims d{4, 3, 5};
+    Volume v = seriesVolume(d, ScalarType::Float32, 0, 0);
+    reinterpret_cast<float*>(v.bytes())[v.index(1, 1, 4)] = std::nanf("");
+    writeNrrd(path("nan.nrrd"), v);
+    const VolumeFile f = VolumeFile::open(path("nan.nrrd"));
+    const Volume b = f.readBox(Box{{0, 0, 3}, {4, 3, 5}});
+    EXPECT_TRUE(std::isnan(b.value(1, 1, 1)));
+    double lo = 1e9, hi = -1e9;
+    for (int64_t z = 3; z < 5; ++z)
+        for (int64_t y = 0; y < 3; ++y)
+            for (int64_t x = 0; x < 4; ++x)
+                if (!std::isnan(v.value(x, y, z))) {
+                    lo = std::min(lo, v.value(x, y, z));
+                    hi = std::max(hi, v.value(x, y, z));
+                }
+    EXPECT_EQ(b.rangeMin(), lo);
+    EXPECT_EQ(b.rangeMax(), hi);
+    reinterpret_cast<float*>(v.bytes())[v.index(1, 1, 4)] = std::numeric_limits<float>::infinity();
+    writeNrrd(path("inf.nrrd"), v);
+    expectInputError(
+        [&] {
+            VolumeFile::open(path("inf.nrrd")).readBox(Box{{0, 0, 3}, {4, 3, 5}});
+        },
+        {"inf.nrrd", "box [0, 4) x [0, 3) x [3, 5)"});
 }

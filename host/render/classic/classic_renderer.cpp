@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -105,6 +106,7 @@ struct ClassicRenderer::Impl {
     ClassificationLut::Samples tfSamples;
     Image inter;
     ShearWarp sw;
+    std::optional<BrickGrid> brick;      // set: renders a brick's layer (fsw/brick.hpp)
     std::unique_ptr<ClassicOpenCL> gpu;  // the OpenCL backend, created on first use
 
     ClassicOpenCL& openCL(int requestedDevice) {
@@ -116,8 +118,10 @@ struct ClassicRenderer::Impl {
     // The stack of the frame's principal axis (stackForFrame); new blocks make the axis's
     // block runs stale.
     SliceStack& stack(const ShearWarp& f, const RenderOptions& opt, bool cpuFrame, int threads) {
-        const StackRequest q =
+        StackRequest q =
             StackRequest::of(f.principalAxis, f.perm, opt, cpuFrame, "classic render", threads);
+        // A brick takes coded or float taps as the whole volume would (the same image).
+        if (brick) q.wholeDims = brick->global;
         bool blocksChanged = false;
         SliceStack& s = stackForFrame(stacks, runs, source, q, blocksChanged);
         if (blocksChanged) runsKey[std::size_t(f.principalAxis)].clear();
@@ -148,11 +152,12 @@ struct ClassicRenderer::Impl {
     }
 };
 
-ClassicRenderer::ClassicRenderer(const VolumeView& volume, int threads)
+ClassicRenderer::ClassicRenderer(const VolumeView& volume, int threads, const BrickGrid* brick)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
     impl_->source = StackSource::of(volume, threads);
+    if (brick) impl_->brick = *brick;
 }
 
 ClassicRenderer::~ClassicRenderer() = default;
@@ -216,8 +221,9 @@ SliceRow sliceRow(const ClassicFrame& f, int k, int v) {
     r.j0 = PJ.tap(v);
     r.wj = PJ.w;
     r.wi = PI.w;
-    r.first = PI.first(S.I);
-    r.uEnd = PI.last(S.I);
+    const PixelWindow w = f.placements.window(k);
+    r.first = std::max(PI.first(S.I), w.u0);
+    r.uEnd = std::min(PI.last(S.I), w.u1);
     r.i0OfU0 = PI.tap(0);
     r.rowStart = std::size_t(S.index(0, r.j0, k));
     r.codes = S.codes.empty() ? nullptr : S.codes.data() + r.rowStart;
@@ -343,7 +349,9 @@ class ClassicBands {
             const int k = f.sw.frontIsK0 ? kk : K - 1 - kk;
             const bool hasNext = kk + 1 < K;
             const AxisPlacement& PJ = f.placements.j[std::size_t(k)];
-            int va = std::max(vBegin, PJ.first(f.S.J)), vb = std::min(vEnd - 1, PJ.last(f.S.J));
+            const PixelWindow w = f.placements.window(k);
+            int va = std::max({vBegin, PJ.first(f.S.J), w.v0});
+            int vb = std::min({vEnd - 1, PJ.last(f.S.J), w.v1});
             if (f.runs) {  // rows v tap row pair j0 = v + tap(0)
                 const std::array<int, 2>& has = f.runs->rowsWithRuns[std::size_t(k)];
                 va = std::max(va, has[0] - PJ.tap(0));
@@ -403,15 +411,19 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
                              Image& out, RenderStats* stats) {
     Timer total;
     const int threads = resolveThreads(opt.threads);
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    const BrickGrid* brick = impl_->brick ? &*impl_->brick : nullptr;
+    const Dims frameDims =
+        brick ? Dims{brick->global[0], brick->global[1], brick->global[2]} : impl_->dims;
+    const Mat4 M = viewMatrix(view, frameDims, impl_->spacing);
+    const ShearWarp sw = factorize(M, frameDims, impl_->spacing);
     impl_->sw = sw;
     ClassicOpenCL* gpu = opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
     Timer pre;
     const SliceStack& S = impl_->stack(sw, opt, !gpu, threads);
     const double preMs = pre.ms();
     const ClassificationLut lut = impl_->classification(tf, sw, threads);
-    const SlicePlacements placements(sw, S.K);
+    const SlicePlacements placements =
+        brick ? SlicePlacements(sw, S.K, *brick) : SlicePlacements(sw, S.K);
     Image& inter = impl_->inter;
     if (gpu) {
         out = gpu->render(S, placements.forDevice(S.I, S.J), sw, lut, view, opt, inter, stats);
@@ -457,7 +469,10 @@ void ClassicRenderer::render(const TransferFunction& tf, const View& view, const
     const double compMs = comp.ms();
 
     Timer warp;
-    warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
+    if (brick)
+        std::swap(out, inter);  // the layer is the intermediate image, warped by the caller
+    else
+        warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
     reportSliceFrame(stats, sw, S.K, preMs + runsMs, compMs, warp.ms(), total.ms(), samples.load());
 }
 

@@ -9,6 +9,7 @@
 #include "fsw/factorization.hpp"
 #include "fsw/render.hpp"
 #include "fsw/renderer.hpp"
+#include "render/common/slice_placement.hpp"
 
 namespace fsw {
 
@@ -17,7 +18,11 @@ class ClassicRenderer {
     // Keeps a normalized copy of the volume; per-principal-axis slice stacks, min-max
     // blocks and gradients are built on first use and cached.
     // `threads`: for reading the volume (0 = all cores).
-    explicit ClassicRenderer(const VolumeView& volume, int threads = 0);
+    // With `brick`, the volume is that brick of a bigger one (fsw/brick.hpp): frames are on the
+    // whole volume's slice grid, only the brick's own samples are composited, and render()
+    // gives the intermediate image (not warped). A brick renders on the CPU only.
+    explicit ClassicRenderer(const VolumeView& volume, int threads = 0,
+                             const BrickGrid* brick = nullptr);
     ~ClassicRenderer();
     // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
     uint64_t memoryBytes() const;

@@ -143,7 +143,9 @@ SliceStack& stackForFrame(std::array<std::unique_ptr<SliceStack>, 3>& stacks,
                           const StackRequest& q, bool& blocksChanged) {
     std::unique_ptr<SliceStack>& s = stacks[std::size_t(q.axis)];
     const uint64_t values = SliceStack::valueBytes(src.dims, q.perm);
-    const bool coded = q.cpuFrame && src.coded() && values >= SliceStack::codedTapsMinBytes();
+    const uint64_t deciding =
+        q.wholeDims[0] > 0 ? SliceStack::valueBytes(q.wholeDims, q.perm) : values;
+    const bool coded = q.cpuFrame && src.coded() && deciding >= SliceStack::codedTapsMinBytes();
     uint64_t need = 0;
     if (!s)
         need = SliceStack::estimateBytes(src.dims, q.perm, coded, q.gradients);

@@ -163,6 +163,8 @@ struct StackRequest {
     // floats at least SliceStack::codedTapsMinBytes); an OpenCL frame needs the floats.
     bool cpuFrame = true;
     uint64_t budget = 0;  // RenderOptions::memoryBudget
+    // A brick's whole volume, whose stack's size decides the coded taps (0: the source's own).
+    Dims wholeDims{0, 0, 0};
     const char* who = "";
     int threads = 0;
 

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <optional>
 
 #include "classify/shading.hpp"
 #include "render/common/frame_stats.hpp"
@@ -69,6 +70,7 @@ struct Frame {
     const SliceStack* S = nullptr;
     const AxisPlacement* pi = nullptr;
     const AxisPlacement* pj = nullptr;
+    const SlicePlacements* placements = nullptr;  // for a brick's windows
     int W = 0;
     bool frontIsK0 = true;
     TableView table;
@@ -120,11 +122,13 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
             const int kb = frontIsK0 ? kk + 1 : K - 2 - kk;
             const AxisPlacement &PJf = f.pj[kf], &PJb = f.pj[kb];
             if (v < PJf.first() || v > PJf.last(J) || v < PJb.first() || v > PJb.last(J)) continue;
+            const PixelWindow w = f.placements->window(std::min(kf, kb));
+            if (v < w.v0 || v > w.v1) continue;
             const AxisPlacement &PIf = f.pi[kf], &PIb = f.pi[kb];
             const int j0f = PJf.tap(v), j0b = PJb.tap(v);
             const float wif = PIf.w, wjf = PJf.w, wib = PIb.w, wjb = PJb.w;
             const int tf0 = PIf.tap(0), tb0 = PIb.tap(0);  // tap column = u + t0
-            const int uEnd = std::min(PIf.last(I), PIb.last(I));
+            const int uEnd = std::min({PIf.last(I), PIb.last(I), w.u1});
             const int64_t rowF = S.index(0, j0f, kf), rowB = S.index(0, j0b, kb);
             // Coded taps where the stack has codes, else its floats.
             const bool coded = !S.codes.empty();
@@ -143,7 +147,7 @@ int64_t compositeRows(const Frame& f, int v0, int v1) {
             const int fOff = kImageBuffer ? 0 : tf0, bOff = kImageBuffer ? 0 : tb0;
             int runEnd = -1;  // the current pair of min-max blocks covers pixels < runEnd
             bool runVisible = true;
-            int u = links.find(std::max(PIf.first(), PIb.first()));
+            int u = links.find(std::max({PIf.first(), PIb.first(), w.u0}));
             while (u <= uEnd) {
                 const int i0f = u + tf0, i0b = u + tb0;
                 if (skipEmpty) {
@@ -244,11 +248,12 @@ int64_t compositeBandsAvx2(const Frame& f, int band0, int band1) {
             const bool hasNext = kk + 2 < K;
             const AxisPlacement &PJf = f.pj[kf], &PJb = f.pj[kb];
             const AxisPlacement &PIf = f.pi[kf], &PIb = f.pi[kb];
-            const int va = std::max({vBegin, PJf.first(), PJb.first()});
-            const int vb = std::min({vEnd - 1, PJf.last(J), PJb.last(J)});
+            const PixelWindow w = f.placements->window(std::min(kf, kb));
+            const int va = std::max({vBegin, PJf.first(), PJb.first(), w.v0});
+            const int vb = std::min({vEnd - 1, PJf.last(J), PJb.last(J), w.v1});
             const int tf0 = PIf.tap(0), tb0 = PIb.tap(0);  // tap column = u + t0
-            const int uBegin = std::max(PIf.first(), PIb.first());
-            const int uEnd = std::min(PIf.last(I), PIb.last(I));
+            const int uBegin = std::max({PIf.first(), PIb.first(), w.u0});
+            const int uEnd = std::min({PIf.last(I), PIb.last(I), w.u1});
             for (int v = va; v <= vb; ++v) {
                 OpaqueLinks& links = bandLinks[std::size_t(v - vBegin)];
                 float* row = planarBand.row(v - vBegin);
@@ -344,6 +349,7 @@ struct PreintegratedRenderer::Impl {
     std::array<std::unique_ptr<SliceStack>, 3> stacks;  // by principal axis
     Image inter;
     ShearWarp sw;
+    std::optional<BrickGrid> brick;            // set: renders a brick's layer (fsw/brick.hpp)
     std::unique_ptr<PreintegratedOpenCL> gpu;  // the OpenCL backend, created on first use
 
     // The unit-length table of the last transfer function and its corrected copy.
@@ -409,8 +415,10 @@ struct PreintegratedRenderer::Impl {
     // The stack of the frame's principal axis (stackForFrame); new blocks make the axis's
     // slab runs stale.
     SliceStack& stack(const ShearWarp& f, const RenderOptions& opt, bool cpuFrame, int threads) {
-        const StackRequest q = StackRequest::of(f.principalAxis, f.perm, opt, cpuFrame,
-                                                "pre-integrated render", threads);
+        StackRequest q = StackRequest::of(f.principalAxis, f.perm, opt, cpuFrame,
+                                          "pre-integrated render", threads);
+        // A brick takes coded or float taps as the whole volume would (the same image).
+        if (brick) q.wholeDims = brick->global;
         bool blocksChanged = false;
         SliceStack& s = stackForFrame(stacks, runs, source, q, blocksChanged);
         if (blocksChanged) runsOf[std::size_t(f.principalAxis)] = ~uint64_t(0);
@@ -449,11 +457,13 @@ struct PreintegratedRenderer::Impl {
     }
 };
 
-PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume, int threads)
+PreintegratedRenderer::PreintegratedRenderer(const VolumeView& volume, int threads,
+                                             const BrickGrid* brick)
     : impl_(std::make_unique<Impl>()) {
     impl_->dims = volume.dims();
     impl_->spacing = volume.spacing();
     impl_->source = StackSource::of(volume, threads);
+    if (brick) impl_->brick = *brick;
 }
 
 PreintegratedRenderer::~PreintegratedRenderer() = default;
@@ -481,8 +491,11 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
                                    const RenderOptions& opt, Image& out, RenderStats* stats) {
     Timer total;
     const int threads = resolveThreads(opt.threads);
-    const Mat4 M = viewMatrix(view, impl_->dims, impl_->spacing);
-    const ShearWarp sw = factorize(M, impl_->dims, impl_->spacing);
+    const BrickGrid* brick = impl_->brick ? &*impl_->brick : nullptr;
+    const Dims frameDims =
+        brick ? Dims{brick->global[0], brick->global[1], brick->global[2]} : impl_->dims;
+    const Mat4 M = viewMatrix(view, frameDims, impl_->spacing);
+    const ShearWarp sw = factorize(M, frameDims, impl_->spacing);
     impl_->sw = sw;
     PreintegratedOpenCL* gpu =
         opt.backend == Backend::OpenCL ? &impl_->openCL(opt.device) : nullptr;
@@ -497,7 +510,8 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     const bool shade = opt.shading.enabled;
     const int W = sw.interWidth, H = sw.interHeight;
     const int I = S.I, J = S.J, K = S.K;
-    const SlicePlacements placements(sw, K);
+    const SlicePlacements placements =
+        brick ? SlicePlacements(sw, K, *brick) : SlicePlacements(sw, K);
     const std::vector<AxisPlacement>&pi = placements.i, &pj = placements.j;
     Image& inter = impl_->inter;
     if (gpu) {
@@ -512,6 +526,7 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     f.S = &S;
     f.pi = pi.data();
     f.pj = pj.data();
+    f.placements = &placements;
     f.W = W;
     f.frontIsK0 = sw.frontIsK0;
     f.table = TableView(table);
@@ -546,7 +561,10 @@ void PreintegratedRenderer::render(const TransferFunction& tf, const View& view,
     const double compMs = comp.ms();
 
     Timer warp;
-    warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
+    if (brick)
+        std::swap(out, inter);  // the layer is the intermediate image, warped by the caller
+    else
+        warpImageInto(out, inter, sw, view.width, view.height, opt.warp, threads);
     reportSliceFrame(stats, sw, K, preMs + runsMs, compMs, warp.ms(), total.ms(), samples.load());
 }
 

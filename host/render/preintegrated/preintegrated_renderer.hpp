@@ -12,6 +12,7 @@
 #include "fsw/preintegration.hpp"
 #include "fsw/render.hpp"
 #include "fsw/renderer.hpp"
+#include "render/common/slice_placement.hpp"
 
 namespace fsw {
 
@@ -22,7 +23,10 @@ class PreintegratedRenderer {
     // table (rebuilt when the transfer function, table size or integration method changes;
     // its opacity-corrected copy when, in addition, the slab length changes).
     // `threads`: for reading the volume (0 = all cores).
-    explicit PreintegratedRenderer(const VolumeView& volume, int threads = 0);
+    // With `brick`, the volume is that brick of a bigger one (fsw/brick.hpp), as for
+    // ClassicRenderer: a slab is the brick's when its slice of lower k has its tap there.
+    explicit PreintegratedRenderer(const VolumeView& volume, int threads = 0,
+                                   const BrickGrid* brick = nullptr);
     ~PreintegratedRenderer();
     // The bytes it holds: its representation of the volume, caches, the last frame\'s buffers.
     uint64_t memoryBytes() const;
