@@ -28,7 +28,7 @@ done
 seconds="${seconds:-60}"
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then usage; fi
 harnesses=(raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage_detached den dicom tiff
-           tf_json cli_options viewer_message)
+           tf_json cli_options viewer_message volume_box)
 all=" ${harnesses[*]} "
 if [ -n "$only" ]; then
   IFS=, read -r -a harnesses <<<"$only"

@@ -6,15 +6,19 @@
 // Exit codes: 0 success, 2 bad input or options, 1 any other failure; every rank exits with
 // the same code, and one message (from rank 0) names the rank that failed.
 #include <mpi.h>
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "collective.hpp"
 #include "direct_send.hpp"
@@ -28,6 +32,18 @@ namespace {
 
 double msSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// --threads 0: the machine's cores shared among the ranks on it (MPI_COMM_TYPE_SHARED), so
+// that P ranks on one machine do not run P times its cores.
+int threadsPerRank(const Ranks& r) {
+    MPI_Comm local;
+    MPI_Comm_split_type(r.comm, MPI_COMM_TYPE_SHARED, r.rank, MPI_INFO_NULL, &local);
+    int onNode = 1;
+    MPI_Comm_size(local, &onNode);
+    MPI_Comm_free(&local);
+    const int cores = int(std::thread::hardware_concurrency());
+    return std::max(1, cores / std::max(1, onNode));
 }
 
 // The methods and backends bricks render (BrickRenderer's own check, before any file is read).
@@ -94,6 +110,46 @@ RankVolume readRankVolume(const cli::VolumeOptions& vo, const Ranks& r, Brick& b
     return v;
 }
 
+// One rank's figures of a frame, for --report.
+struct RankFigures {
+    double readMs = 0, brickMs = 0, compositeMs = 0, exchangeMs = 0, gatherMs = 0;
+    double bytesSent = 0, peakRssBytes = 0, storedVoxels = 0;
+};
+
+double peakRssBytes() {
+    struct rusage u {};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) * 1024.0;  // kilobytes on Linux
+}
+
+std::vector<RankFigures> gatherFigures(const Ranks& r, const RankFigures& mine) {
+    constexpr int kFields = sizeof(RankFigures) / sizeof(double);
+    std::vector<RankFigures> all(static_cast<std::size_t>(r.size));
+    MPI_Gather(&mine, kFields, MPI_DOUBLE, all.data(), kFields, MPI_DOUBLE, 0, r.comm);
+    return all;
+}
+
+void writeReport(const std::string& path, const std::vector<RankFigures>& all,
+                 const std::string& method, const Dims& dims, int interW, int interH,
+                 double totalMs, bool inPlace) {
+    std::ofstream out(path);
+    out << "{\"method\": \"" << method << "\", \"ranks\": " << all.size()
+        << ", \"dims\": [" << dims[0] << ", " << dims[1] << ", " << dims[2]
+        << "], \"intermediate\": [" << interW << ", " << interH
+        << "], \"read_in_place\": " << (inPlace ? "true" : "false")
+        << ", \"total_ms\": " << totalMs << ", \"per_rank\": [";
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        const RankFigures& f = all[k];
+        out << (k ? ", " : "") << "{\"read_ms\": " << f.readMs << ", \"brick_ms\": " << f.brickMs
+            << ", \"composite_ms\": " << f.compositeMs << ", \"exchange_ms\": " << f.exchangeMs
+            << ", \"gather_ms\": " << f.gatherMs << ", \"bytes_sent\": " << uint64_t(f.bytesSent)
+            << ", \"peak_rss_bytes\": " << uint64_t(f.peakRssBytes)
+            << ", \"stored_voxels\": " << uint64_t(f.storedVoxels) << "}";
+    }
+    out << "]}\n";
+    if (!out) throw Error("--report " + path + ": cannot write the report");
+}
+
 // The transfer function of `fsw render` for the whole range (--iso, --tf, the defaults).
 TransferFunction transferFunction(const cli::RenderArgs& a, const ValueRange& range,
                                   std::string& spec) {
@@ -108,11 +164,13 @@ TransferFunction transferFunction(const cli::RenderArgs& a, const ValueRange& ra
     return TransferFunction::isoSolid(v);
 }
 
-int render(const cli::RenderArgs& a, const Ranks& r) {
+int render(const cli::RenderArgs& a, const std::string& report, const Ranks& r) {
     const auto start = std::chrono::steady_clock::now();
     cli::RenderPlan plan;
+    const int sharedThreads = threadsPerRank(r);  // collective: outside the step
     int code = runStep(r, "options", [&] {
         plan = cli::planRender(a, false);
+        if (a.threads == 0) plan.options.threads = sharedThreads;
         checkSupported(plan.options);
         if (r.rank == 0) cli::checkOutputPath(a.output);
     });
@@ -167,6 +225,21 @@ int render(const cli::RenderArgs& a, const Ranks& r) {
     if (code) return code;
     double slowest = stats.totalMs;
     MPI_Reduce(r.rank == 0 ? MPI_IN_PLACE : &slowest, &slowest, 1, MPI_DOUBLE, MPI_MAX, 0, r.comm);
+    if (!report.empty()) {
+        RankFigures mineFig;
+        mineFig.readMs = readMs;
+        mineFig.brickMs = stats.totalMs;
+        mineFig.compositeMs = compositeMs;
+        mineFig.exchangeMs = fig.exchangeMs;
+        mineFig.gatherMs = fig.gatherMs;
+        mineFig.bytesSent = double(fig.bytesSent);
+        mineFig.peakRssBytes = peakRssBytes();
+        mineFig.storedVoxels = double(mine.voxels.voxelCount());
+        const std::vector<RankFigures> all = gatherFigures(r, mineFig);
+        if (r.rank == 0)
+            writeReport(report, all, a.method, mine.dims, layer.width(), layer.height(),
+                        msSince(start), mine.inPlace);
+    }
     if (r.rank == 0 && !a.quiet)
         std::printf(
             "fsw-mpi: rendered %s (%s, %dx%d, %s) on %d ranks: read %.1f ms, slowest brick "
@@ -193,14 +266,22 @@ int main(int argc, char** argv) {
         "render",
         "Render a volume to an image, each rank a slab of it (the options of fsw render)");
     fsw::cli::addRenderOptions(*sub, args);
+    std::string report;
+    sub->add_option("--report", report,
+                    "Write every rank's figures as JSON (read, brick, composite ms; bytes sent; "
+                    "peak resident bytes)");
     int code = 0;
     try {
         app.parse(argc, argv);
-        code = fsw::mpi::render(args, r);
+        code = fsw::mpi::render(args, report, r);
     } catch (const CLI::ParseError& e) {
         // Every rank parsed the same arguments: rank 0 speaks for all.
         code = r.rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
         if (code != 0) code = 2;
+    } catch (const std::exception& e) {
+        // After the last collective step (the report): this rank alone.
+        std::fprintf(stderr, "fsw-mpi: rank %d of %d: %s\n", r.rank, r.size, e.what());
+        code = 1;
     }
     MPI_Finalize();
     return code;

@@ -40,7 +40,7 @@ find_package(ZLIB REQUIRED)
 
 # One executable per harness: fuzz_<name> from fuzz_<name>.cpp.
 set(FSW_FUZZ_HARNESSES raw nrrd nrrd_detached nifti nifti_gz metaimage metaimage_detached den
-                       dicom tiff tf_json cli_options viewer_message)
+                       dicom tiff tf_json cli_options viewer_message volume_box)
 foreach(name ${FSW_FUZZ_HARNESSES})
   set(sources fuzz_${name}.cpp)
   if(name STREQUAL "cli_options")

@@ -555,12 +555,21 @@ def viewer_message_seeds():
     yield "bad_value_text", ('{"type":"settings","window":"%s"}' % ("\u20ac" * 30)).encode()
 
 
+def volume_box_seeds():
+    """fuzz_volume_box: a format byte (0 NRRD, 1 NIfTI, 2 MetaImage), the box's corners as
+    six bytes, then the file: the readers' seeds with boxes inside, across and past the dims."""
+    boxes = [bytes([0, 0, 0, 255, 255, 255]), bytes([1, 0, 1, 3, 2, 2]), bytes([0, 2, 0, 9, 3, 1])]
+    for fmt, seeds in ((0, nrrd_seeds), (1, nifti_seeds), (2, metaimage_seeds)):
+        for n, (name, data) in enumerate(seeds()):
+            yield "%d_%s" % (fmt, name), bytes([fmt]) + boxes[n % len(boxes)] + data
+
+
 HARNESSES = {
     "raw": raw_seeds, "nrrd": nrrd_seeds, "nrrd_detached": nrrd_detached_seeds,
     "nifti": nifti_seeds, "nifti_gz": nifti_gz_seeds, "metaimage": metaimage_seeds,
     "metaimage_detached": metaimage_detached_seeds, "den": den_seeds, "dicom": dicom_seeds,
     "tiff": tiff_seeds, "tf_json": tf_json_seeds, "cli_options": cli_seeds,
-    "viewer_message": viewer_message_seeds,
+    "viewer_message": viewer_message_seeds, "volume_box": volume_box_seeds,
 }
 
 
