@@ -55,10 +55,9 @@ Run runOnce(const std::string& fswMpi, const std::string& volume, int64_t n,
     const std::string cmd = mpirunPrefix(ranks) + " " + shellQuote(fswMpi) + " render " +
                             shellQuote(volume) + " --dims " + std::to_string(n) + " " +
                             std::to_string(n) + " " + std::to_string(n) +
-                            " --type uint8 --method " + method + " --size " +
-                            std::to_string(size) + "x" + std::to_string(size) +
-                            " -q --report " + shellQuote(report) + " -o " + shellQuote(image) +
-                            " 2>&1";
+                            " --type uint8 --method " + method + " --size " + std::to_string(size) +
+                            "x" + std::to_string(size) + " -q --report " + shellQuote(report) +
+                            " -o " + shellQuote(image) + " 2>&1";
     std::string out;
     if (FILE* p = popen(cmd.c_str(), "r")) {
         char buf[4096];
@@ -98,8 +97,8 @@ std::string csvOf(const std::vector<Run>& runs, int64_t n, int cores) {
         std::snprintf(line, sizeof line,
                       "%s,%lld,%d,%d,%s,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%llu,%llu,%llu\n",
                       r.method.c_str(), static_cast<long long>(n), r.ranks, cores,
-                      r.ranks > cores ? "yes" : "no", r.totalMs, r.readMs, r.brickMs,
-                      r.compositeMs, one != runs.end() ? one->totalMs / r.totalMs : 0.0,
+                      r.ranks > cores ? "yes" : "no", r.totalMs, r.readMs, r.brickMs, r.compositeMs,
+                      one != runs.end() ? one->totalMs / r.totalMs : 0.0,
                       one != runs.end() ? one->brickMs / r.brickMs : 0.0,
                       static_cast<unsigned long long>(r.bytesSent),
                       static_cast<unsigned long long>(r.peakRss),
@@ -183,8 +182,7 @@ BenchAction addMpiBench(CLI::App& app) {
                 for (int p = 1; p <= a->maxRanks; ++p) {
                     Run best;
                     for (int rep = 0; rep < a->repeat; ++rep) {
-                        const Run r =
-                            runOnce(a->fswMpi, volume, a->n, m, p, a->size, dir.string());
+                        const Run r = runOnce(a->fswMpi, volume, a->n, m, p, a->size, dir.string());
                         if (rep == 0 || r.totalMs < best.totalMs) best = r;
                     }
                     runs.push_back(best);

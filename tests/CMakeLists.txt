@@ -86,6 +86,7 @@ if(FSW_BUILD_MPI)
   endif()
   foreach(case classic_gives_the_one_process_image preintegrated_gives_the_one_process_image
                early_ray_termination_stays_within_the_bound
+               only_the_layers_covered_rectangles_travel
                a_brick_that_fails_to_read_stops_every_rank_with_one_message
                the_fourier_method_is_not_yet_over_mpi
                engine_on_four_ranks_gives_the_one_process_image)

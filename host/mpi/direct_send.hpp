@@ -1,7 +1,9 @@
 // Sort-last compositing of the ranks' layers by direct send (radix-k in one round of k = P):
 // each rank owns a band of intermediate-image rows, receives that band of every rank's layer
 // (one MPI_Alltoallv), composites them front to back and sends its band to rank 0 (one
-// MPI_Gatherv), which then holds the whole composited intermediate image.
+// MPI_Gatherv), which then holds the whole composited intermediate image. Only the rectangle
+// outside which a layer (or a composited band) is zero travels, with its corners sent first:
+// a slab seen edge-on covers a band of the image, and the rest of its layer stays home.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -133,10 +133,9 @@ void writeReport(const std::string& path, const std::vector<RankFigures>& all,
                  const std::string& method, const Dims& dims, int interW, int interH,
                  double totalMs, bool inPlace) {
     std::ofstream out(path);
-    out << "{\"method\": \"" << method << "\", \"ranks\": " << all.size()
-        << ", \"dims\": [" << dims[0] << ", " << dims[1] << ", " << dims[2]
-        << "], \"intermediate\": [" << interW << ", " << interH
-        << "], \"read_in_place\": " << (inPlace ? "true" : "false")
+    out << "{\"method\": \"" << method << "\", \"ranks\": " << all.size() << ", \"dims\": ["
+        << dims[0] << ", " << dims[1] << ", " << dims[2] << "], \"intermediate\": [" << interW
+        << ", " << interH << "], \"read_in_place\": " << (inPlace ? "true" : "false")
         << ", \"total_ms\": " << totalMs << ", \"per_rank\": [";
     for (std::size_t k = 0; k < all.size(); ++k) {
         const RankFigures& f = all[k];

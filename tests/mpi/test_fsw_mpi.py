@@ -6,6 +6,7 @@ one message naming it; the Fourier method is refused as not yet.
 
 Run: /usr/bin/python3 test_fsw_mpi.py FSW FSW_MPI [unittest names...]
 """
+import json
 import os
 import subprocess
 import sys
@@ -115,6 +116,23 @@ class FswMpi(unittest.TestCase):
             one = self.render_one(self.coded, args, method + "-ert")
             got = self.render_mpi(self.coded, args, 3, method + "-ert")
             self.assertLessEqual(float(np.abs(got - one).max()), bound + 1e-5, method)
+
+    def test_only_the_layers_covered_rectangles_travel(self):
+        # Seen along x, each z-slab covers a band of the intermediate image: a rank sends the
+        # part of that band in each other rank's rows, not its whole layer.
+        args = ["--method", "classic", "--ert", "1", "--size", "160x128", "--azimuth", "90",
+                "--elevation", "0"]
+        one = self.render_one(self.coded, args, "edge-on")
+        report = os.path.join(self.dir.name, "edge-on.json")
+        got = self.render_mpi(self.coded, args + ["--report", report], 4, "edge-on")
+        self.assertLess(float(np.abs(got - one).max()), 1e-5)
+        with open(report) as f:
+            rep = json.load(f)
+        w, h = rep["intermediate"]
+        full = 4 * (3 / 4) * w * h * 16 + (3 / 4) * w * h * 16  # whole layers and bands
+        sent = sum(r["bytes_sent"] for r in rep["per_rank"])
+        self.assertGreater(sent, 0)
+        self.assertLess(sent, 0.6 * full, "sent %d of %d bytes" % (sent, full))
 
     def test_a_brick_that_fails_to_read_stops_every_rank_with_one_message(self):
         vol = smooth_volume((20, 18, 24), np.float32)
