@@ -16,7 +16,7 @@ packages=(
   libboost-dev libturbojpeg0-dev libpng-dev
   chromium
   clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: libFuzzer and the sanitizers' runtimes
-  openmpi-bin libopenmpi-dev    # fsw-mpi and its tests (CTest label mpi)
+  openmpi-bin libopenmpi-dev python3-mpi4py  # fsw-mpi, python/examples/mpi_bricks.py, label mpi
 )
 # The browser test's driver (puppeteer-core, tests/browser/package-lock.json) runs on Node.js:
 # Debian's nodejs and npm unless a node is already installed (e.g. NodeSource's, with its own

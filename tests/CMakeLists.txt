@@ -89,6 +89,7 @@ if(FSW_BUILD_MPI)
                only_the_layers_covered_rectangles_travel
                a_brick_that_fails_to_read_stops_every_rank_with_one_message
                the_fourier_method_is_not_yet_over_mpi
+               the_mpi4py_example_gives_the_one_process_image
                engine_on_four_ranks_gives_the_one_process_image)
     add_test(NAME mpi.${case}
       COMMAND ${FSW_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_fsw_mpi.py

@@ -11,11 +11,15 @@ C order); fsw.load(path) reads .nrrd/.nhdr, .nii(.gz), .mhd/.mha, .den or raw fi
 fsw.marschner_lobb(n) is the classic test volume.
 Rendering: fsw.Renderer(volume, method, backend, device, **options) and Renderer.render();
 images are (height, width, 4) float32 arrays of premultiplied RGBA, row 0 at the top.
+Bricks (sort-last, e.g. one per mpi4py rank): fsw.split_into_slabs, fsw.BrickRenderer,
+fsw.compositing_order, fsw.composite_behind, fsw.warp_intermediate (fsw/brick.hpp).
 Errors: fsw.InputError (a ValueError) for bad input, fsw.Cancelled, fsw.Error (a
 RuntimeError) for the rest; each carries the library's message.
 """
 
 from ._fsw import (  # noqa: F401
+    Brick,
+    BrickRenderer,
     Cancelled,
     Error,
     InputError,
@@ -23,17 +27,25 @@ from ._fsw import (  # noqa: F401
     TransferFunction,
     Volume,
     __version__,
+    brick_ghost_layers,
     clfft_version,
+    composite_behind,
+    compositing_order,
     devices,
+    ert_brick_bound,
     header_version,
     load,
     marschner_lobb,
     read_image,
     save_image,
+    split_into_slabs,
     volume,
+    warp_intermediate,
 )
 
 __all__ = [
+    "Brick",
+    "BrickRenderer",
     "Cancelled",
     "Error",
     "InputError",
@@ -41,11 +53,17 @@ __all__ = [
     "TransferFunction",
     "Volume",
     "__version__",
+    "brick_ghost_layers",
     "clfft_version",
+    "composite_behind",
+    "compositing_order",
     "devices",
+    "ert_brick_bound",
     "load",
     "marschner_lobb",
     "read_image",
     "save_image",
+    "split_into_slabs",
     "volume",
+    "warp_intermediate",
 ]

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "fsw/fsw.hpp"
 
@@ -30,6 +31,15 @@ struct PyVolume {
     void updateRange();
 };
 
+// True for float32 in this machine's byte order, whichever dtype object says so (an array
+// that came through pickle, e.g. from mpi4py, has an equal dtype but not the same object).
+inline bool isNativeFloat32(const py::dtype& d) {
+    const char order = d.byteorder();
+    const bool little = py::dtype("<f4").byteorder() == '=';
+    return d.num() == py::dtype::of<float>().num() &&
+           (order == '=' || order == '|' || order == (little ? '<' : '>'));
+}
+
 // Throws fsw::InputError with the message.
 [[noreturn]] void inputError(const std::string& message);
 
@@ -43,7 +53,14 @@ fsw::TransferFunction toTransferFunction(const py::handle& obj, double lo, doubl
 // A numpy (h, w, 4) float32 array with the image's pixels (a copy).
 py::array_t<float> imageToArray(const fsw::Image& image);
 
+// RenderOptions from fsw.Renderer's keywords (the CLI's names and checks).
+fsw::RenderOptions parseOptions(const std::string& method, const std::string& backend,
+                                const py::object& device, const py::kwargs& kw);
+// (width, height) from a pair or one number, each 1..16384.
+std::pair<int, int> toSize(const py::handle& size);
+
 void bindVolume(py::module_& m);
+void bindBricks(py::module_& m);
 void bindTransferFunction(py::module_& m);
 void bindRenderer(py::module_& m);
 

@@ -91,6 +91,7 @@ PYBIND11_MODULE(_fsw, m) {
     bindVolume(m);
     bindTransferFunction(m);
     bindRenderer(m);
+    bindBricks(m);
 
     m.def("devices", &devices,
           "Every OpenCL device of every platform as a list of dicts (index, platform, name, "

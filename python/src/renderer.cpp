@@ -67,6 +67,8 @@ bool flag(const py::handle& value, const char* name) {
     inputError(std::string(name) + "=" + reprOf(value) + " (expected True or False, or on/off)");
 }
 
+}  // namespace
+
 // RenderOptions from the keywords, with the CLI's names and checks (host/cli/render_command.cpp);
 // validateOptions (in makeRenderer) checks the rest against the method.
 fsw::RenderOptions parseOptions(const std::string& method, const std::string& backend,
@@ -187,6 +189,8 @@ std::pair<int, int> toSize(const py::handle& size) {
     return {s[0], s[1]};
 }
 
+namespace {
+
 class PyRenderer {
   public:
     PyRenderer(const py::object& volume, const std::string& method, const std::string& backend,
@@ -225,7 +229,7 @@ class PyRenderer {
             if (!py::isinstance<py::array>(out))
                 inputError("out=: expected a numpy float32 array of shape " + want);
             auto a = py::reinterpret_borrow<py::array>(out);
-            if (!a.dtype().is(py::dtype::of<float>()) || a.ndim() != 3 || a.shape(0) != h ||
+            if (!isNativeFloat32(a.dtype()) || a.ndim() != 3 || a.shape(0) != h ||
                 a.shape(1) != w || a.shape(2) != 4 || !(a.flags() & py::array::c_style) ||
                 !a.writeable())
                 inputError("out=: expected a writeable C-contiguous float32 array of shape " +

@@ -200,8 +200,8 @@ std::shared_ptr<PyVolume> ownVolume(fsw::Volume&& volume, const std::string& sou
 
 std::shared_ptr<PyVolume> loadVolume(const std::string& path, const py::handle& dims,
                                      const py::handle& dtype, const py::handle& endian,
-                                     const py::handle& spacing, uint64_t headerBytes,
-                                     int64_t frame, int64_t component, const std::string& nan) {
+                                     const py::handle& spacing, uint64_t headerBytes, int64_t frame,
+                                     int64_t component, const std::string& nan) {
     fsw::Volume vol;
     fsw::ReadOptions options;
     options.frame = frame;

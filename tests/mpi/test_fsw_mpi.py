@@ -157,6 +157,20 @@ class FswMpi(unittest.TestCase):
         self.assertIn("--method fourier: not yet over MPI", r.stderr)
         self.assertEqual(r.stderr.count("fsw-mpi: rank"), 1, r.stderr)
 
+    def test_the_mpi4py_example_gives_the_one_process_image(self):
+        build_python = os.path.join(os.path.dirname(os.path.abspath(FSW)), "python")
+        example = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python",
+                               "examples", "mpi_bricks.py")
+        if not os.path.isdir(os.path.join(build_python, "fsw")):
+            self.skipTest("the Python module is not built (FSW_BUILD_PYTHON=OFF)")
+        out = os.path.join(self.dir.name, "mpi4py.exr")
+        r = run(MPIRUN + ["-np", "3", "env", "PYTHONPATH=" + build_python, "/usr/bin/python3",
+                          example, self.coded, "--size", "128", "--out", out])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        one = self.render_one(self.coded, ["--method", "classic", "--ert", "1", "--size",
+                                           "128x128"], "mpi4py")
+        self.assertLess(float(np.abs(read_exr(out) - one).max()), 1e-5)
+
     def test_engine_on_four_ranks_gives_the_one_process_image(self):
         if not os.path.exists(ENGINE):
             self.skipTest("no ../shared/data/engine.nii.gz")
