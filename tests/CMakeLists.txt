@@ -89,6 +89,8 @@ if(FSW_BUILD_MPI)
                only_the_layers_covered_rectangles_travel
                a_brick_that_fails_to_read_stops_every_rank_with_one_message
                the_fourier_method_is_not_yet_over_mpi
+               slabs_all_nan_take_the_finite_range_of_the_others
+               a_report_that_cannot_be_written_is_refused_before_rendering
                the_mpi4py_example_gives_the_one_process_image
                engine_on_four_ranks_gives_the_one_process_image)
     add_test(NAME mpi.${case}

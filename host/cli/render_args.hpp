@@ -65,8 +65,9 @@ struct RenderPlan {
 RenderPlan planRender(const RenderArgs& a, bool resolveDevice = true);
 
 // -o: refuses (InputError naming the flag) a path that cannot be written, before the volume
-// is read: a missing folder, a read-only one.
-void checkOutputPath(const std::string& path);
+// is read: a missing folder, a read-only one. `flag` and `what` name it in the message.
+void checkOutputPath(const std::string& path, const std::string& flag = "-o",
+                     const std::string& what = "the image");
 
 // Bytes the command holds beyond the renderer's frame: the copy over the background, the
 // quantized pixels and the image writer's own copy of them.

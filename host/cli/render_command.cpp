@@ -25,12 +25,12 @@ namespace fsw::cli {
 // -o: a path that cannot be written (missing folder, read-only or virtual file system, name
 // too long) is bad input, refused before the volume is loaded. writeImage writes
 // "<path>.tmp<ext>" first and renames it, so that is the name probed (and removed).
-void checkOutputPath(const std::string& path) {
+void checkOutputPath(const std::string& path, const std::string& flag, const std::string& what) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(
-            "-o " + path + ": cannot write the image: folder " + parent.string() +
+            flag + " " + path + ": cannot write " + what + ": folder " + parent.string() +
             (std::filesystem::exists(parent, ec) ? " is not a folder" : " does not exist") +
             " (expected a path in an existing, writable folder)");
     const std::string tmp = path + ".tmp" + std::filesystem::path(path).extension().string();
@@ -38,8 +38,8 @@ void checkOutputPath(const std::string& path) {
     std::FILE* probe = std::fopen(tmp.c_str(), "wb");
     if (!probe) {
         const int err = errno;
-        throw InputError("-o " + path + ": cannot write the image: cannot create " + tmp + " (" +
-                         std::strerror(err) + "; expected a path in a writable folder)");
+        throw InputError(flag + " " + path + ": cannot write " + what + ": cannot create " + tmp +
+                         " (" + std::strerror(err) + "; expected a path in a writable folder)");
     }
     std::fclose(probe);
     std::filesystem::remove(tmp, ec);

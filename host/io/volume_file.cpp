@@ -100,16 +100,17 @@ VolumeFile VolumeFile::open(const std::string& path, const RawLayout* raw,
     auto m = std::make_unique<Impl>();
     m->path = path;
     m->options = options;
+    // readVolume's order of formats: a folder, then by extension, then raw with a layout.
     std::error_code ec;
     const bool folder = std::filesystem::is_directory(path, ec);
-    if (!folder && (io::hasSuffix(path, ".nrrd") || io::hasSuffix(path, ".nhdr")))
+    const auto is = [&](const char* suffix) { return !folder && io::hasSuffix(path, suffix); };
+    if (is(".nrrd") || is(".nhdr"))
         m->layout = io::nrrdInPlace(path, options);
-    else if (!folder && (io::hasSuffix(path, ".nii") || io::hasSuffix(path, ".nii.gz")))
+    else if (is(".nii") || is(".nii.gz"))
         m->layout = io::niftiInPlace(path, options);
-    else if (!folder && (io::hasSuffix(path, ".mhd") || io::hasSuffix(path, ".mha")))
+    else if (is(".mhd") || is(".mha"))
         m->layout = io::metaImageInPlace(path, options);
-    else if (!folder && raw && !io::hasSuffix(path, ".nii") && !io::hasSuffix(path, ".nii.gz") &&
-             !io::hasSuffix(path, ".mhd") && !io::hasSuffix(path, ".mha"))
+    else if (!folder && raw && !is(".den") && !io::isTiffFile(path))
         m->layout = io::rawInPlace(path, *raw, options);
     if (m->layout) {
         m->dims = m->layout->dims;

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,9 +62,11 @@ struct RankVolume {
     Dims dims{0, 0, 0};
     Vec3d spacing{1, 1, 1};
     ScalarType type = ScalarType::UInt8;
-    Volume voxels;         // the brick's stored box
-    bool inPlace = true;   // read a box at a time
-    std::string whyWhole;  // when not
+    Volume voxels;        // the brick's stored box
+    bool inPlace = true;  // read a box at a time
+    // The range of its finite samples ({+inf, -inf} when it holds none: all NaN).
+    ValueRange finite{std::numeric_limits<double>::infinity(),
+                      -std::numeric_limits<double>::infinity()};
 };
 
 RankVolume readRankVolume(const cli::VolumeOptions& vo, const Ranks& r, Brick& brick) {
@@ -107,6 +110,10 @@ RankVolume readRankVolume(const cli::VolumeOptions& vo, const Ranks& r, Brick& b
         v.voxels.updateRange();
     }
     v.voxels.setSpacing(v.spacing);
+    const Volume& b = v.voxels;
+    const VolumeView finite(b.bytes(), b.type(), b.dims(), denseStrides(b.dims()), b.spacing(),
+                            std::nullopt, NanPolicy::Transparent);
+    if (finite.nanCount() < finite.voxelCount()) v.finite = finite.range();
     return v;
 }
 
@@ -172,6 +179,7 @@ int render(const cli::RenderArgs& a, const std::string& report, const Ranks& r) 
         if (a.threads == 0) plan.options.threads = sharedThreads;
         checkSupported(plan.options);
         if (r.rank == 0) cli::checkOutputPath(a.output);
+        if (r.rank == 0 && !report.empty()) cli::checkOutputPath(report, "--report", "the report");
     });
     if (code) return code;
 
@@ -182,12 +190,12 @@ int render(const cli::RenderArgs& a, const std::string& report, const Ranks& r) 
     if (code) return code;
     if (r.rank == 0 && !mine.inPlace && !a.quiet)
         std::fprintf(stderr,
-                     "fsw-mpi: note: %s is not read in place (compressed or not raw/NRRD): each "
-                     "rank read it whole and kept its slab\n",
+                     "fsw-mpi: note: %s is not read in place (compressed, scaled NIfTI, DICOM, "
+                     "TIFF or .den): each rank read it whole and kept its slab\n",
                      a.volume.describe().c_str());
-    const ValueRange range = wholeRange(
-        r, mine.voxels.hasRange() ? ValueRange{mine.voxels.rangeMin(), mine.voxels.rangeMax()}
-                                  : ValueRange{0, 0});
+    // The union of the slabs' finite ranges; {0, 0} when every sample is NaN (as readVolume).
+    ValueRange range = wholeRange(r, mine.finite);
+    if (!(range.lo <= range.hi)) range = ValueRange{0, 0};
     const double readMs = msSince(start);
 
     Image layer;
@@ -278,8 +286,11 @@ int main(int argc, char** argv) {
         code = r.rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
         if (code != 0) code = 2;
     } catch (const std::exception& e) {
-        // After the last collective step (the report): this rank alone.
+        // Outside the agreed steps (e.g. memory for the compositing buffers): the other ranks
+        // may wait in a collective for this one, so the job is aborted, not left hanging.
         std::fprintf(stderr, "fsw-mpi: rank %d of %d: %s\n", r.rank, r.size, e.what());
+        std::fflush(stderr);
+        if (r.size > 1) MPI_Abort(r.comm, 1);
         code = 1;
     }
     MPI_Finalize();

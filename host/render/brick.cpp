@@ -213,8 +213,7 @@ Image warpIntermediate(const Image& intermediate, const View& view, const Dims& 
 
 double ertBrickBound(double t) {
     if (!(t < 1)) return 0;
-    if (!(t > 0)) return 1;
-    return (1 - t) / t;
+    return std::min(1.0, 1 - t);
 }
 
 }  // namespace fsw

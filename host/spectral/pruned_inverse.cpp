@@ -22,8 +22,7 @@ struct Fftw<double> {
                                   FFTW_BACKWARD, FFTW_MEASURE);
     }
     static void* c2r(int n, std::complex<double>* in, double* out) {
-        return fftw_plan_dft_c2r_1d(n, reinterpret_cast<fftw_complex*>(in), out,
-                                    FFTW_MEASURE | FFTW_PRESERVE_INPUT);
+        return fftw_plan_dft_c2r_1d(n, reinterpret_cast<fftw_complex*>(in), out, FFTW_MEASURE);
     }
     static void runMany(void* p, std::complex<double>* a) {
         auto* c = reinterpret_cast<fftw_complex*>(a);
@@ -43,8 +42,7 @@ struct Fftw<float> {
                                    FFTW_BACKWARD, FFTW_MEASURE);
     }
     static void* c2r(int n, std::complex<float>* in, float* out) {
-        return fftwf_plan_dft_c2r_1d(n, reinterpret_cast<fftwf_complex*>(in), out,
-                                     FFTW_MEASURE | FFTW_PRESERVE_INPUT);
+        return fftwf_plan_dft_c2r_1d(n, reinterpret_cast<fftwf_complex*>(in), out, FFTW_MEASURE);
     }
     static void runMany(void* p, std::complex<float>* a) {
         auto* c = reinterpret_cast<fftwf_complex*>(a);
@@ -93,8 +91,12 @@ void PrunedSliceInverse<T>::columns(std::complex<T>* compact) const {
 template <typename T>
 void PrunedSliceInverse<T>::row(const std::complex<T>* compact, int64_t j, std::complex<T>* scratch,
                                 T* out) const {
+    // The plan may overwrite its input (that spares FFTW a copy of it): the bins beyond `cols`
+    // are zeroed again for every row.
     std::memcpy(static_cast<void*>(scratch), compact + j * cols_,
                 std::size_t(cols_) * sizeof(std::complex<T>));
+    std::memset(static_cast<void*>(scratch + cols_), 0,
+                std::size_t(Iz_ / 2 + 1 - cols_) * sizeof(std::complex<T>));
     Fftw<T>::runC2r(rowPlan_, scratch, out);
 }
 

@@ -33,8 +33,10 @@ class PrunedSliceInverse {
     // First pass, in place on the compact cols x Jz array (SIMD-aligned).
     void columns(std::complex<T>* compact) const;
     // Second pass for row j: out[0..Iz) = C2R of the row's half spectrum (compact row j,
-    // zeros beyond `cols`). `scratch` holds Iz/2+1 complex values, SIMD-aligned, and must
-    // be zero beyond `cols` on entry (it stays so); `out` must be SIMD-aligned.
+    // zeros beyond `cols`). `scratch` holds Iz/2+1 complex values, SIMD-aligned; whatever it
+    // holds is overwritten (the row is copied in and the bins beyond `cols` zeroed, and the
+    // transform, planned without FFTW_PRESERVE_INPUT, may clobber it: that spares FFTW a copy
+    // of its input, 9-16% of a frame measured on 2026-12-21). `out` must be SIMD-aligned.
     void row(const std::complex<T>* compact, int64_t j, std::complex<T>* scratch, T* out) const;
 
   private:

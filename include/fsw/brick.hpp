@@ -103,9 +103,10 @@ FSW_API Image warpIntermediate(const Image& intermediate, const View& view, cons
                                const Vec3d& spacing, const RenderOptions& options);
 
 // With early ray termination at threshold t < 1, each channel of an intermediate image
-// composited from bricks differs from the whole volume's by at most (1 - t) / t (each ray's
-// samples after termination weigh at most 1 - t in one renderer, and at most (1 - t) / t over
-// bricks that each terminate); 0 for t = 1 (off), up to float rounding.
+// composited from bricks differs from the whole volume's by at most 1 - t: the bricks composite
+// every sample the whole renderer does (a brick's own opacity reaches t no sooner than the
+// whole ray's), and what they add after the whole renderer stops weighs at most its remaining
+// transmittance 1 - t. 0 for t = 1 (off); up to float rounding.
 FSW_API double ertBrickBound(double ertThreshold);
 
 // A volume file opened to read boxes of it. Read in place, each box alone: raw files, NRRD
@@ -129,10 +130,11 @@ class FSW_API VolumeFile {
     bool readsInPlace() const;
     const ReadInfo& info() const;  // frames and components (nanVoxels: left 0, see readBox)
     // The voxels of `box` (dims box.size(), the file's spacing), with the range of the box's
-    // own finite samples; NaN samples are kept as NaN (a VolumeView with NanPolicy::Transparent
-    // takes them as the whole range's low end, as readVolume's fill does), Inf is refused.
-    // Throws InputError naming the file when the box is empty or not within dims(), or the
-    // data is truncated.
+    // own finite samples ({0, 0} when all are NaN: check with a VolumeView's nanCount before
+    // taking the union of boxes' ranges); NaN samples are kept as NaN (a VolumeView with
+    // NanPolicy::Transparent takes them as the whole range's low end, as readVolume's fill does),
+    // Inf is refused. Throws InputError naming the file when the box is empty or not within dims(),
+    // or the data is truncated.
     Volume readBox(const Box& box) const;
 
   private:

@@ -210,7 +210,7 @@ possible, each stored box widened by `ghost` slices (default fsw.brick_ghost_lay
         "The view's image (height, width, 4) of the whole volume's composited intermediate image.");
     m.def("ert_brick_bound", &fsw::ertBrickBound, py::arg("ert"),
           "Per channel, how far bricks' composited layers may differ from one renderer's with "
-          "early ray termination at `ert`: (1 - ert) / ert (0 when off).");
+          "early ray termination at `ert`: 1 - ert (0 when off).");
 
     py::class_<PyBrickRenderer> cls(m, "BrickRenderer", R"doc(
 BrickRenderer(volume, brick, method="classic", **options): renders one brick's samples on the

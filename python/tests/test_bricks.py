@@ -51,4 +51,4 @@ def test_bad_requests_name_what_is_wrong():
     with pytest.raises(fsw.InputError):
         fsw.composite_behind(np.zeros((4, 4, 4), np.float32), np.zeros((4, 5, 4), np.float32))
     assert fsw.ert_brick_bound(1.0) == 0
-    assert abs(fsw.ert_brick_bound(0.9) - 0.1 / 0.9) < 1e-15
+    assert abs(fsw.ert_brick_bound(0.9) - 0.1) < 1e-15

@@ -136,27 +136,36 @@ TEST(Bricks, SlabsCompositedInOrderGiveTheWholeVolumesImage) {
     (void)tf;
 }
 
-// Early ray termination on: each brick stops its rays by itself, within ertBrickBound of the
-// whole renderer's intermediate image.
+// Early ray termination on: each brick stops its rays by itself, within ertBrickBound (1 - t) of
+// the whole renderer's intermediate image, and never below it.
 TEST(Bricks, WithEarlyRayTerminationTheLayersStayWithinTheBound) {
     const Volume whole = testVolume(ScalarType::UInt8, {33, 30, 36}, {1, 1, 1});
-    const TransferFunction tf =
-        TransferFunction::fromSpec("iso-solid", whole.rangeMin(), whole.rangeMax());
-    for (Method m : {Method::Classic, Method::Preintegrated}) {
-        RenderOptions o;
-        o.method = m;
-        o.ertThreshold = 0.9;
-        o.threads = 2;
-        const double bound = ertBrickBound(o.ertThreshold);
-        EXPECT_NEAR(bound, 0.1 / 0.9, 1e-15);
-        for (const View& view : testViews()) {
-            const auto r = makeRenderer(whole, o);
-            r->render(tf, view);
-            const Image inter = compositedLayers(whole, 3, tf, view, o);
-            EXPECT_LE(maxDiff(inter, r->intermediate()), bound + 1e-5)
-                << methodName(m) << " az " << view.azimuth << " el " << view.elevation;
+    for (const char* spec : {"iso-solid", "grey-ramp"})
+        for (Method m : {Method::Classic, Method::Preintegrated}) {
+            const TransferFunction tf =
+                TransferFunction::fromSpec(spec, whole.rangeMin(), whole.rangeMax());
+            RenderOptions o;
+            o.method = m;
+            o.ertThreshold = 0.9;
+            o.threads = 2;
+            const double bound = ertBrickBound(o.ertThreshold);
+            EXPECT_NEAR(bound, 0.1, 1e-15);
+            for (const View& view : testViews()) {
+                const auto r = makeRenderer(whole, o);
+                r->render(tf, view);
+                const Image inter = compositedLayers(whole, 3, tf, view, o);
+                const std::vector<float>&a = inter.pixels(), &w = r->intermediate().pixels();
+                ASSERT_EQ(a.size(), w.size());
+                double above = 0, below = 0;
+                for (std::size_t i = 0; i < a.size(); ++i) {
+                    above = std::max(above, double(a[i] - w[i]));
+                    below = std::max(below, double(w[i] - a[i]));
+                }
+                EXPECT_LE(above, bound + 1e-5)
+                    << spec << " " << methodName(m) << " az " << view.azimuth;
+                EXPECT_LE(below, 1e-5) << spec << " " << methodName(m) << " az " << view.azimuth;
+            }
         }
-    }
 }
 
 TEST(Bricks, SplitsIntoSlabsThatPartitionTheVolumeWithGhosts) {

@@ -106,10 +106,10 @@ class FswMpi(unittest.TestCase):
         self.same_image("preintegrated", ["--lookup", "bilinear"])
 
     def test_early_ray_termination_stays_within_the_bound(self):
-        # fsw/brick.hpp: (1 - t) / t per channel of the intermediate image; the bilinear warp's
+        # fsw/brick.hpp: 1 - t per channel of the intermediate image; the bilinear warp's
         # weights are positive and sum to 1, so the image keeps the bound.
         t = 0.9
-        bound = (1 - t) / t
+        bound = 1 - t
         for method in ("classic", "preintegrated"):
             args = ["--method", method, "--ert", str(t), "--warp", "bilinear", "--tf", "iso-solid",
                     "--size", "160x128"]
@@ -149,6 +149,28 @@ class FswMpi(unittest.TestCase):
         self.assertIn(raw, lines[0])
         self.assertIn("Inf", lines[0])
         self.assertFalse(os.path.exists(out))
+
+    def test_slabs_all_nan_take_the_finite_range_of_the_others(self):
+        # NaN is no data (--nan transparent): a slab holding nothing else must not widen the
+        # whole range the transfer function maps (its own range would be {0, 0}).
+        vol = smooth_volume((16, 16, 16), np.float32) * 100 + 100
+        vol[8:] = np.nan  # z >= 8: the last ranks' slabs of 4 are all NaN
+        path = os.path.join(self.dir.name, "half_nan.nrrd")
+        write_nrrd(path, vol, (1, 1, 1))
+        for method in ("classic", "preintegrated"):
+            args = ["--method", method, "--ert", "1", "--size", "96x96"]
+            one = self.render_one(path, args, "nan-" + method)
+            self.assertGreater(one[..., 3].mean(), 0.01)
+            for ranks in (3, 4):
+                got = self.render_mpi(path, args, ranks, "nan-" + method)
+                self.assertLess(float(np.abs(got - one).max()), 1e-5, "%s %d" % (method, ranks))
+
+    def test_a_report_that_cannot_be_written_is_refused_before_rendering(self):
+        r = run(MPIRUN + ["-np", "2", FSW_MPI, "render", self.coded, "--method", "classic",
+                          "--report", "/nonexistent-dir/r.json",
+                          "-o", os.path.join(self.dir.name, "r.png")])
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--report /nonexistent-dir/r.json: cannot write the report", r.stderr)
 
     def test_the_fourier_method_is_not_yet_over_mpi(self):
         r = run(MPIRUN + ["-np", "2", FSW_MPI, "render", self.coded, "-o",
