@@ -10,19 +10,6 @@ namespace fswpy {
 
 namespace {
 
-fsw::View makeView(double azimuth, double elevation, double roll, double magnify,
-                   const py::object& size) {
-    fsw::View view;
-    std::tie(view.width, view.height) = toSize(size);
-    view.azimuth = azimuth;
-    view.elevation = elevation;
-    view.roll = roll;
-    if (!(magnify > 0 && magnify <= 1000))
-        inputError("magnify=" + std::to_string(magnify) + " (expected a number in (0, 1000])");
-    view.zoom = magnify;
-    return view;
-}
-
 fsw::Dims toDims(const py::handle& h, const char* name) {
     std::vector<int64_t> d;
     try {

@@ -58,6 +58,9 @@ fsw::RenderOptions parseOptions(const std::string& method, const std::string& ba
                                 const py::object& device, const py::kwargs& kw);
 // (width, height) from a pair or one number, each 1..16384.
 std::pair<int, int> toSize(const py::handle& size);
+// The view of render()'s arguments (magnify in (0, 1000], size as toSize).
+fsw::View makeView(double azimuth, double elevation, double roll, double magnify,
+                   const py::handle& size);
 
 void bindVolume(py::module_& m);
 void bindBricks(py::module_& m);

@@ -189,6 +189,19 @@ std::pair<int, int> toSize(const py::handle& size) {
     return {s[0], s[1]};
 }
 
+fsw::View makeView(double azimuth, double elevation, double roll, double magnify,
+                   const py::handle& size) {
+    fsw::View view;
+    std::tie(view.width, view.height) = toSize(size);
+    view.azimuth = azimuth;
+    view.elevation = elevation;
+    view.roll = roll;
+    if (!(magnify > 0 && magnify <= 1000))
+        inputError("magnify=" + std::to_string(magnify) + " (expected a number in (0, 1000])");
+    view.zoom = magnify;
+    return view;
+}
+
 namespace {
 
 class PyRenderer {
@@ -207,14 +220,7 @@ class PyRenderer {
     py::array_t<float> render(const py::object& tfObj, double azimuth, double elevation,
                               double roll, double magnify, const py::object& size,
                               const py::object& out, const py::object& progress) {
-        fsw::View view;
-        std::tie(view.width, view.height) = toSize(size);
-        view.azimuth = azimuth;
-        view.elevation = elevation;
-        view.roll = roll;
-        if (!(magnify > 0 && magnify <= 1000))
-            inputError("magnify=" + std::to_string(magnify) + " (expected a number in (0, 1000])");
-        view.zoom = magnify;
+        const fsw::View view = makeView(azimuth, elevation, roll, magnify, size);
         const auto range = volume_->view.range();
         const fsw::TransferFunction tf = toTransferFunction(tfObj, range.lo, range.hi);
         if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
