@@ -110,10 +110,17 @@ RankVolume readRankVolume(const cli::VolumeOptions& vo, const Ranks& r, Brick& b
         v.voxels.updateRange();
     }
     v.voxels.setSpacing(v.spacing);
+    // The box's range is its finite samples' (readBox); only a float box can hold NaN alone,
+    // and only then is it scanned a second time, for the count.
     const Volume& b = v.voxels;
-    const VolumeView finite(b.bytes(), b.type(), b.dims(), denseStrides(b.dims()), b.spacing(),
-                            std::nullopt, NanPolicy::Transparent);
-    if (finite.nanCount() < finite.voxelCount()) v.finite = finite.range();
+    const bool floats = b.type() == ScalarType::Float32 || b.type() == ScalarType::Float64;
+    if (!floats) {
+        v.finite = ValueRange{b.rangeMin(), b.rangeMax()};
+    } else {
+        const VolumeView finite(b.bytes(), b.type(), b.dims(), denseStrides(b.dims()), b.spacing(),
+                                std::nullopt, NanPolicy::Transparent);
+        if (finite.nanCount() < finite.voxelCount()) v.finite = finite.range();
+    }
     return v;
 }
 
